@@ -1,1 +1,458 @@
-//! placeholder
+//! The thesis MPC: eq. 4.1 with set-point previewing (§4.1), on the model of eq. 4.14.
+//!
+//! With x(k) = [θ, ω] the model state ([`crate::model`]), r(k+i) the previewed set-point and
+//! u_j (j = 0…Nc−1) the future inputs in model volts, held at u_{Nc−1} from step Nc to Np − 1:
+//!
+//! ```text
+//! minimise  J = Σ_{i=1..Np} Q (θ(k+i) − r(k+i))²  +  Σ_{j=0..Nc−1} [ P u_j²  +  R Δu_j² ]      (eq. 4.1)
+//!           Δu_j = u_j − u_{j−1},  u_{−1} = the input applied at k−1
+//! subject to   u_min ≤ u_j ≤ u_max,   |Δu_j| ≤ Δu_max (optional),
+//!              θ_min ≤ θ(k+i) ≤ θ_max (optional)
+//! ```
+//!
+//! Condensed: θ(k+i) = Fᵢ x(k) + Gᵢ U, so J = ½ Uᵀ H U + fᵀ U + const with the constant
+//! H = 2 (GᵀQG + P I + R DᵀD) and f = 2 (GᵀQ (F x − r) − R u_{−1} e₀) (the factor 2 is dropped in the
+//! code). Nc = 1 has the closed form u₀ = clip(−f/H) onto the interval the constraints leave; Nc > 1 is
+//! solved exactly by [`crate::qp::DenseQp`]. Only the first input is applied (receding horizon).
+//!
+//! State estimate: θ(k) is the measured position; the velocity, which the testbed does not measure,
+//! is either the model's own prediction ω(k) = Φ₂₂ ω(k−1) + Γ₂ u(k−1) ([`VelocityEstimate::Model`],
+//! default) or the backward difference of the measured position ([`VelocityEstimate::Difference`]).
+//! The thesis does not say which its LabVIEW MPC used.
+
+use crate::error::{finite, non_negative, positive, ConfigError};
+use crate::model::{Discrete, PositionModel};
+use crate::qp::{DenseQp, QpStatus};
+use crate::signals::{Observation, StepStatus};
+use alloc::format;
+use alloc::vec;
+use alloc::vec::Vec;
+use serde::{Deserialize, Serialize};
+
+/// Largest prediction horizon accepted (sizes memory: Np × Nc).
+pub const NP_MAX: usize = 400;
+/// Largest control horizon accepted (sizes the QP).
+pub const NC_MAX: usize = 60;
+
+/// How the MPC estimates the motor velocity, which is not measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum VelocityEstimate {
+    /// Propagate the model's velocity with the applied input (an open-loop observer).
+    #[default]
+    Model,
+    /// Backward difference of the measured position over one sample.
+    Difference,
+}
+
+/// MPC configuration (thesis defaults: §4.3.3–4.3.4, Q = 10, R = 0.5, P = 0, Np = 5, Nc = 1).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MpcConfig {
+    /// Prediction horizon Np [samples], 1 ≤ Np ≤ 400. Default 5.
+    pub np: usize,
+    /// Control horizon Nc [samples], 1 ≤ Nc ≤ min(Np, 60). Default 1.
+    pub nc: usize,
+    /// Tracking-error weight Q [1/rev²], > 0. Default 10.
+    pub q: f64,
+    /// Input-rate weight R [1/V²], ≥ 0. Default 0.5.
+    pub r: f64,
+    /// Input weight P [1/V²], ≥ 0. Default 0 (§4.3.3: energy use is not penalised).
+    pub p: f64,
+    /// Sample time [s], > 0. Default 0.05 (§4.3).
+    pub ts_s: f64,
+    /// The prediction model (eq. 4.14).
+    pub model: PositionModel,
+    /// Lower input bound [model V], ≤ 0. Default −2.34 (3 V signal less the 5.34 V edge).
+    pub u_min_v: f64,
+    /// Upper input bound [model V], ≥ 0. Default 1.86 (9 V signal less the 7.14 V edge).
+    pub u_max_v: f64,
+    /// Optional bound on |Δu| per sample [V], > 0. Default none.
+    pub du_max_v: Option<f64>,
+    /// Optional lower bound on the predicted position [rev]. Default none.
+    pub position_min_rev: Option<f64>,
+    /// Optional upper bound on the predicted position [rev]. Default none.
+    pub position_max_rev: Option<f64>,
+    /// Velocity estimate used for the model state. Default [`VelocityEstimate::Model`].
+    pub velocity_estimate: VelocityEstimate,
+}
+
+impl Default for MpcConfig {
+    fn default() -> Self {
+        Self {
+            np: 5,
+            nc: 1,
+            q: 10.0,
+            r: 0.5,
+            p: 0.0,
+            ts_s: 0.05,
+            model: PositionModel::default(),
+            u_min_v: -2.34,
+            u_max_v: 1.86,
+            du_max_v: None,
+            position_min_rev: None,
+            position_max_rev: None,
+            velocity_estimate: VelocityEstimate::Model,
+        }
+    }
+}
+
+impl MpcConfig {
+    /// Checks every field (paths `mpc.*`).
+    pub fn validate(&self) -> Result<(), ConfigError> {
+        if self.np < 1 || self.np > NP_MAX {
+            return Err(ConfigError::OutOfRange { field: "mpc.np", value: self.np as f64, bound: "in [1, 400]" });
+        }
+        if self.nc < 1 || self.nc > self.np || self.nc > NC_MAX {
+            return Err(ConfigError::OutOfRange { field: "mpc.nc", value: self.nc as f64, bound: "in [1, min(np, 60)]" });
+        }
+        positive("mpc.q", self.q)?;
+        non_negative("mpc.r", self.r)?;
+        non_negative("mpc.p", self.p)?;
+        positive("mpc.ts_s", self.ts_s)?;
+        self.model.validate()?;
+        finite("mpc.u_min_v", self.u_min_v)?;
+        finite("mpc.u_max_v", self.u_max_v)?;
+        if self.u_min_v > 0.0 {
+            return Err(ConfigError::OutOfRange { field: "mpc.u_min_v", value: self.u_min_v, bound: "<= 0 (0 V must be admissible)" });
+        }
+        if self.u_max_v < 0.0 || self.u_max_v <= self.u_min_v {
+            return Err(ConfigError::OutOfRange { field: "mpc.u_max_v", value: self.u_max_v, bound: ">= 0 and > u_min_v" });
+        }
+        if let Some(du) = self.du_max_v {
+            positive("mpc.du_max_v", du)?;
+        }
+        if let Some(lo) = self.position_min_rev {
+            finite("mpc.position_min_rev", lo)?;
+        }
+        if let Some(hi) = self.position_max_rev {
+            finite("mpc.position_max_rev", hi)?;
+        }
+        if let (Some(lo), Some(hi)) = (self.position_min_rev, self.position_max_rev) {
+            if lo >= hi {
+                return Err(ConfigError::Inconsistent {
+                    field: "mpc.position_min_rev",
+                    reason: format!("position_min_rev = {lo} must be below position_max_rev = {hi}"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Where the rows of the constraint matrix sit (Nc > 1).
+#[derive(Debug, Clone, Copy)]
+struct RowLayout {
+    du: Option<usize>,
+    pos_min: Option<usize>,
+    pos_max: Option<usize>,
+    m: usize,
+}
+
+/// The thesis MPC. Built once ([`Mpc::new`] allocates everything); [`Mpc::step`] does not allocate.
+#[derive(Debug, Clone)]
+pub struct Mpc {
+    cfg: MpcConfig,
+    disc: Discrete,
+    /// Fᵢ = C Φⁱ, i = 1…Np.
+    f_rows: Vec<[f64; 2]>,
+    /// G, Np × Nc row-major: effect of u_j on θ(k+i+1).
+    g: Vec<f64>,
+    /// H (halved) for Nc = 1.
+    h11: f64,
+    qp: Option<DenseQp>,
+    layout: RowLayout,
+    // workspace
+    e: Vec<f64>,
+    f: Vec<f64>,
+    b: Vec<f64>,
+    u: Vec<f64>,
+    fx: Vec<f64>,
+    // state
+    u_prev: f64,
+    omega: f64,
+    theta_prev: f64,
+    started: bool,
+    last_active: usize,
+}
+
+impl Mpc {
+    /// Validates `cfg` and builds the condensed problem (all allocation happens here).
+    pub fn new(cfg: MpcConfig) -> Result<Self, ConfigError> {
+        cfg.validate()?;
+        let (np, nc) = (cfg.np, cfg.nc);
+        let disc = cfg.model.discretize(cfg.ts_s);
+        // Fᵢ = [1 0] Φⁱ and the step responses s_i = [1 0] Φ^{i} Γ
+        let mut f_rows = Vec::with_capacity(np);
+        let mut impulse = vec![0.0; np]; // θ(k+i+1) response to a unit input at k only
+        let mut phi_i = [[1.0, 0.0], [0.0, 1.0]];
+        for i in 0..np {
+            impulse[i] = phi_i[0][0] * disc.gamma[0] + phi_i[0][1] * disc.gamma[1];
+            phi_i = mat2_mul(phi_i, disc.phi);
+            f_rows.push(phi_i[0]);
+        }
+        let mut g = vec![0.0; np * nc];
+        for i in 0..np {
+            for j in 0..nc {
+                g[i * nc + j] = if j < nc - 1 {
+                    if i >= j { impulse[i - j] } else { 0.0 }
+                } else {
+                    (j..=i).map(|s| impulse[i - s]).sum()
+                };
+            }
+        }
+        // H = GᵀQG + P I + R DᵀD
+        let mut h = vec![0.0; nc * nc];
+        for a in 0..nc {
+            for c in 0..nc {
+                let mut s = 0.0;
+                for i in 0..np {
+                    s += g[i * nc + a] * g[i * nc + c];
+                }
+                h[a * nc + c] = cfg.q * s;
+            }
+        }
+        for a in 0..nc {
+            h[a * nc + a] += cfg.p + 2.0 * cfg.r;
+            if a + 1 < nc {
+                h[a * nc + a + 1] -= cfg.r;
+                h[(a + 1) * nc + a] -= cfg.r;
+            }
+        }
+        h[nc * nc - 1] -= cfg.r; // the last Δu has no successor
+        let h11 = h[0];
+
+        let mut m = 2 * nc;
+        let du = cfg.du_max_v.map(|_| {
+            let at = m;
+            m += 2 * nc;
+            at
+        });
+        let pos_min = cfg.position_min_rev.map(|_| {
+            let at = m;
+            m += np;
+            at
+        });
+        let pos_max = cfg.position_max_rev.map(|_| {
+            let at = m;
+            m += np;
+            at
+        });
+        let layout = RowLayout { du, pos_min, pos_max, m };
+        let mut b = vec![f64::NEG_INFINITY; m];
+        let qp = if nc > 1 {
+            let mut c = vec![0.0; m * nc];
+            for j in 0..nc {
+                c[(2 * j) * nc + j] = 1.0;
+                c[(2 * j + 1) * nc + j] = -1.0;
+                b[2 * j] = cfg.u_min_v;
+                b[2 * j + 1] = -cfg.u_max_v;
+            }
+            if let (Some(at), Some(dmax)) = (du, cfg.du_max_v) {
+                for j in 0..nc {
+                    let (lo, hi) = (at + 2 * j, at + 2 * j + 1);
+                    c[lo * nc + j] = 1.0;
+                    c[hi * nc + j] = -1.0;
+                    if j > 0 {
+                        c[lo * nc + j - 1] = -1.0;
+                        c[hi * nc + j - 1] = 1.0;
+                        b[lo] = -dmax;
+                        b[hi] = -dmax;
+                    }
+                }
+            }
+            for (at, sign) in [(pos_min, 1.0), (pos_max, -1.0)] {
+                if let Some(at) = at {
+                    for i in 0..np {
+                        for j in 0..nc {
+                            c[(at + i) * nc + j] = sign * g[i * nc + j];
+                        }
+                    }
+                }
+            }
+            Some(DenseQp::new(nc, &h, m, &c).map_err(|e| ConfigError::Inconsistent {
+                field: "mpc",
+                reason: format!("the condensed Hessian is not positive definite ({e:?})"),
+            })?)
+        } else {
+            None
+        };
+        Ok(Self {
+            cfg,
+            disc,
+            f_rows,
+            g,
+            h11,
+            qp,
+            layout,
+            e: vec![0.0; np],
+            f: vec![0.0; nc],
+            b,
+            u: vec![0.0; nc],
+            fx: vec![0.0; np],
+            u_prev: 0.0,
+            omega: 0.0,
+            theta_prev: 0.0,
+            started: false,
+            last_active: 0,
+        })
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &MpcConfig {
+        &self.cfg
+    }
+
+    /// The discretised model in use.
+    pub fn discrete_model(&self) -> Discrete {
+        self.disc
+    }
+
+    /// The current state estimate [θ rev, ω rev/s] as used by the last step, and the previous
+    /// input u(k−1) [V] — what the next step's QP is built from apart from the preview.
+    pub fn state(&self) -> ([f64; 2], f64) {
+        ([self.theta_prev, self.omega], self.u_prev)
+    }
+
+    /// Number of constraints active at the last step's solution.
+    pub fn active_constraints(&self) -> usize {
+        self.last_active
+    }
+
+    /// The optimal input sequence of the last step [model V] (length Nc).
+    pub fn input_sequence(&self) -> &[f64] {
+        &self.u
+    }
+
+    /// One receding-horizon step: returns u(k) [model V] and the status.
+    pub fn step(&mut self, obs: &Observation<'_>) -> (f64, StepStatus) {
+        let theta = obs.position_rev;
+        if !theta.is_finite() {
+            return (0.0, StepStatus::InvalidMeasurement);
+        }
+        let np = self.cfg.np;
+        for i in 0..np {
+            let r = obs.reference_at(i + 1);
+            if !r.is_finite() {
+                return (0.0, StepStatus::InvalidReference);
+            }
+            self.e[i] = r; // holds r for now; becomes F x − r below
+        }
+        // state estimate
+        if !self.started {
+            self.omega = 0.0;
+            self.started = true;
+        } else {
+            self.omega = match self.cfg.velocity_estimate {
+                VelocityEstimate::Model => self.disc.phi[1][1] * self.omega + self.disc.gamma[1] * self.u_prev,
+                VelocityEstimate::Difference => (theta - self.theta_prev) / self.cfg.ts_s,
+            };
+        }
+        self.theta_prev = theta;
+        let x = [theta, self.omega];
+        for i in 0..np {
+            self.fx[i] = self.f_rows[i][0] * x[0] + self.f_rows[i][1] * x[1];
+            self.e[i] = self.fx[i] - self.e[i];
+        }
+        let nc = self.cfg.nc;
+        for j in 0..nc {
+            let mut s = 0.0;
+            for i in 0..np {
+                s += self.g[i * nc + j] * self.e[i];
+            }
+            self.f[j] = self.cfg.q * s;
+        }
+        self.f[0] -= self.cfg.r * self.u_prev;
+
+        let (u0, status) = if nc == 1 { self.solve_scalar() } else { self.solve_qp() };
+        self.u_prev = u0;
+        (u0, status)
+    }
+
+    /// Nc = 1: the exact minimiser of a scalar convex quadratic on an interval.
+    fn solve_scalar(&mut self) -> (f64, StepStatus) {
+        let u_star = -self.f[0] / self.h11;
+        let (mut lo, mut hi) = (self.cfg.u_min_v, self.cfg.u_max_v);
+        if let Some(du) = self.cfg.du_max_v {
+            lo = lo.max(self.u_prev - du);
+            hi = hi.min(self.u_prev + du);
+        }
+        for i in 0..self.cfg.np {
+            let gi = self.g[i]; // > 0: a held positive input always moves θ forward
+            if let Some(ymin) = self.cfg.position_min_rev {
+                lo = lo.max((ymin - self.fx[i]) / gi);
+            }
+            if let Some(ymax) = self.cfg.position_max_rev {
+                hi = hi.min((ymax - self.fx[i]) / gi);
+            }
+        }
+        if lo > hi {
+            let u = u_star.clamp(self.cfg.u_min_v, self.cfg.u_max_v);
+            self.u[0] = u;
+            self.last_active = usize::from(u != u_star);
+            return (u, StepStatus::SolverFallback);
+        }
+        let u = u_star.clamp(lo, hi);
+        self.u[0] = u;
+        self.last_active = usize::from(u != u_star);
+        (u, if u != u_star { StepStatus::Constrained } else { StepStatus::Ok })
+    }
+
+    /// Nc > 1: the dense active-set QP.
+    fn solve_qp(&mut self) -> (f64, StepStatus) {
+        let Self { qp, layout, b, f, u, cfg, fx, u_prev, .. } = self;
+        let qp = qp.as_mut().expect("nc > 1 has a QP");
+        if let (Some(at), Some(du)) = (layout.du, cfg.du_max_v) {
+            b[at] = *u_prev - du;
+            b[at + 1] = -(*u_prev + du);
+        }
+        if let (Some(at), Some(ymin)) = (layout.pos_min, cfg.position_min_rev) {
+            for i in 0..cfg.np {
+                b[at + i] = ymin - fx[i];
+            }
+        }
+        if let (Some(at), Some(ymax)) = (layout.pos_max, cfg.position_max_rev) {
+            for i in 0..cfg.np {
+                b[at + i] = -(ymax - fx[i]);
+            }
+        }
+        let mut status = match qp.solve(f, b, u) {
+            QpStatus::Optimal { active, .. } => {
+                self.last_active = active;
+                if active > 0 { StepStatus::Constrained } else { StepStatus::Ok }
+            }
+            QpStatus::Infeasible | QpStatus::IterationLimit => StepStatus::SolverFallback,
+        };
+        if status == StepStatus::SolverFallback {
+            // the input box alone is always feasible (u_min ≤ 0 ≤ u_max)
+            b[2 * cfg.nc..layout.m].fill(f64::NEG_INFINITY);
+            if let QpStatus::Optimal { active, .. } = qp.solve(f, b, u) {
+                self.last_active = active;
+            } else {
+                u.fill(0.0);
+                status = StepStatus::SolverFallback;
+            }
+        }
+        (u[0], status)
+    }
+
+    /// Forgets the state estimate and the previous input.
+    pub fn reset(&mut self) {
+        self.u_prev = 0.0;
+        self.omega = 0.0;
+        self.theta_prev = 0.0;
+        self.started = false;
+        self.u.fill(0.0);
+        self.last_active = 0;
+    }
+}
+
+fn mat2_mul(a: [[f64; 2]; 2], b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+    [
+        [a[0][0] * b[0][0] + a[0][1] * b[1][0], a[0][0] * b[0][1] + a[0][1] * b[1][1]],
+        [a[1][0] * b[0][0] + a[1][1] * b[1][0], a[1][0] * b[0][1] + a[1][1] * b[1][1]],
+    ]
+}
+
+#[cfg(test)]
+mod tests;

@@ -73,6 +73,9 @@ pub struct DenseQp {
     u: Vec<f64>,
     act: Vec<usize>,
     is_active: Vec<bool>,
+    /// Rows found, within round-off, to be satisfied but linearly dependent on the active set at a
+    /// degenerate vertex; not chased again in this solve.
+    ignored: Vec<bool>,
 }
 
 #[inline]
@@ -146,6 +149,7 @@ impl DenseQp {
             u: vec![0.0; n],
             act: vec![0; n],
             is_active: vec![false; m],
+            ignored: vec![false; m],
         })
     }
 
@@ -188,6 +192,7 @@ impl DenseQp {
         self.unconstrained(f, x);
         self.j.copy_from_slice(&self.j0);
         self.is_active.fill(false);
+        self.ignored.fill(false);
         let mut q = 0usize; // number of active constraints
         let mut iterations = 0usize;
 
@@ -197,11 +202,13 @@ impl DenseQp {
             let mut p = usize::MAX;
             let mut worst = 0.0;
             for i in 0..self.m {
-                if self.is_active[i] || b[i] == f64::NEG_INFINITY {
+                if self.is_active[i] || self.ignored[i] || b[i] == f64::NEG_INFINITY {
                     continue;
                 }
-                let s = dot(self.row(i), x) - b[i];
-                let tol = 1e-11 * (1.0 + libm::fabs(b[i]));
+                let row = self.row(i);
+                let s = dot(row, x) - b[i];
+                let scale: f64 = row.iter().zip(x.iter()).map(|(c, v)| libm::fabs(c * v)).sum();
+                let tol = 1e-11 * (1.0 + libm::fabs(b[i]) + scale);
                 if s < -tol && s < worst {
                     worst = s;
                     p = i;
@@ -262,6 +269,13 @@ impl DenseQp {
                 let t2 = if full_step_possible { -s_p / d2_sq } else { f64::INFINITY };
                 let t = if t1 < t2 { t1 } else { t2 };
                 if t == f64::INFINITY {
+                    // n⁺ depends on the active normals and no multiplier limits the dual step:
+                    // infeasible — unless the violation is round-off at a degenerate vertex
+                    let scale: f64 = self.c[p * n..(p + 1) * n].iter().zip(x.iter()).map(|(c, v)| libm::fabs(c * v)).sum();
+                    if -s_p <= 1e-8 * (1.0 + libm::fabs(b[p]) + scale) {
+                        self.ignored[p] = true;
+                        break;
+                    }
                     return QpStatus::Infeasible;
                 }
                 // take the step

@@ -151,3 +151,4 @@ fn agrees_with_clarabel_on_random_problems() {
         }
     }
 }
+

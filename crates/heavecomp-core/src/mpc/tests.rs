@@ -1,0 +1,237 @@
+//! MPC tests: the solution against an independent formulation solved by Clarabel, constraint
+//! satisfaction (property tests), tracking on its own model, configuration errors.
+use super::*;
+use proptest::prelude::*;
+
+/// The MPC QP rebuilt from scratch by simulating the discrete model (no condensing code shared
+/// with the controller) and solved by Clarabel. Returns u₀.
+fn clarabel_u0(cfg: &MpcConfig, x: [f64; 2], u_prev: f64, r: &[f64]) -> f64 {
+    use clarabel::algebra::CscMatrix;
+    use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT};
+    let d = cfg.model.discretize(cfg.ts_s);
+    let (np, nc) = (cfg.np, cfg.nc);
+    // θ trajectory as an affine function of U: simulate the free response and unit responses
+    let sim = |x0: [f64; 2], us: &dyn Fn(usize) -> f64| -> Vec<f64> {
+        let mut x = x0;
+        (0..np)
+            .map(|i| {
+                let u = us(i);
+                x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+                x[0]
+            })
+            .collect()
+    };
+    let free = sim(x, &|_| 0.0);
+    let cols: Vec<Vec<f64>> = (0..nc)
+        .map(|j| sim([0.0, 0.0], &|i| if i == j || (j == nc - 1 && i >= j) { 1.0 } else { 0.0 }))
+        .collect();
+    // J = Q|free + G U − r|² + P|U|² + R|D U − e0 u_prev|², as ½UᵀHU + fᵀU
+    let mut h = vec![vec![0.0; nc]; nc];
+    let mut f = vec![0.0; nc];
+    for a in 0..nc {
+        for c in 0..nc {
+            h[a][c] = 2.0 * cfg.q * (0..np).map(|i| cols[a][i] * cols[c][i]).sum::<f64>();
+        }
+        f[a] = 2.0 * cfg.q * (0..np).map(|i| cols[a][i] * (free[i] - r[i])).sum::<f64>();
+        h[a][a] += 2.0 * cfg.p;
+    }
+    // Δu terms: rows of D
+    for j in 0..nc {
+        let mut row = vec![0.0; nc];
+        row[j] = 1.0;
+        let mut c0 = 0.0;
+        if j > 0 {
+            row[j - 1] = -1.0;
+        } else {
+            c0 = -u_prev;
+        }
+        for a in 0..nc {
+            for c in 0..nc {
+                h[a][c] += 2.0 * cfg.r * row[a] * row[c];
+            }
+            f[a] += 2.0 * cfg.r * row[a] * c0;
+        }
+    }
+    // constraints A U + s = b, s ≥ 0
+    let mut a_rows: Vec<Vec<f64>> = vec![];
+    let mut b = vec![];
+    for j in 0..nc {
+        let mut e = vec![0.0; nc];
+        e[j] = 1.0;
+        a_rows.push(e.clone());
+        b.push(cfg.u_max_v);
+        a_rows.push(e.iter().map(|v| -v).collect());
+        b.push(-cfg.u_min_v);
+        if let Some(du) = cfg.du_max_v {
+            let mut row = e.clone();
+            let mut off = 0.0;
+            if j > 0 {
+                row[j - 1] = -1.0;
+            } else {
+                off = u_prev;
+            }
+            a_rows.push(row.clone());
+            b.push(du + off);
+            a_rows.push(row.iter().map(|v| -v).collect());
+            b.push(du - off);
+        }
+    }
+    for i in 0..np {
+        let gi: Vec<f64> = (0..nc).map(|j| cols[j][i]).collect();
+        if let Some(hi) = cfg.position_max_rev {
+            a_rows.push(gi.clone());
+            b.push(hi - free[i]);
+        }
+        if let Some(lo) = cfg.position_min_rev {
+            a_rows.push(gi.iter().map(|v| -v).collect());
+            b.push(free[i] - lo);
+        }
+    }
+    let upper: Vec<Vec<f64>> = (0..nc).map(|a| (0..nc).map(|c| if c >= a { h[a][c] } else { 0.0 }).collect()).collect();
+    let settings = DefaultSettingsBuilder::default()
+        .verbose(false)
+        .tol_gap_abs(1e-12)
+        .tol_gap_rel(1e-12)
+        .tol_feas(1e-12)
+        .build()
+        .unwrap();
+    let m = a_rows.len();
+    let mut s = DefaultSolver::new(
+        &CscMatrix::from(&upper),
+        &f,
+        &CscMatrix::from(&a_rows),
+        &b,
+        &[NonnegativeConeT(m)],
+        settings,
+    )
+    .unwrap();
+    s.solve();
+    s.solution.x[0]
+}
+
+
+/// Runs the MPC on its own model against a saturating 0.25 Hz sine (the thesis-shaped QP of
+/// numbers.md) and compares every step's input with Clarabel's.
+fn compare_with_clarabel(cfg: MpcConfig, steps: usize) -> usize {
+    let mut mpc = Mpc::new(cfg).unwrap();
+    let d = mpc.discrete_model();
+    let mut x = [0.0, 0.0];
+    let mut u_prev = 0.0;
+    let mut constrained = 0;
+    let reference = |k: usize| 3.0 * libm::sin(core::f64::consts::TAU * 0.25 * k as f64 * cfg.ts_s);
+    for k in 0..steps {
+        let r: Vec<f64> = (0..=cfg.np).map(|i| reference(k + i)).collect();
+        let (u, st) = mpc.step(&Observation { position_rev: x[0], reference_rev: &r });
+        assert!(st.is_nominal(), "step {k}: {st:?}");
+        if st == StepStatus::Constrained {
+            constrained += 1;
+        }
+        let (xs, _) = mpc.state();
+        let u_ref = clarabel_u0(&cfg, xs, u_prev, &r[1..]);
+        assert!((u - u_ref).abs() < 1e-6, "step {k}: u = {u}, Clarabel {u_ref}, status {st:?}");
+        x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+        u_prev = u;
+    }
+    constrained
+}
+
+#[test]
+fn thesis_mpc_matches_clarabel() {
+    let n = compare_with_clarabel(MpcConfig::default(), 200);
+    assert!(n > 10, "the saturating reference should hit the input bounds ({n} steps)");
+}
+
+#[test]
+fn long_horizons_with_rate_bounds_match_clarabel() {
+    for (np, nc) in [(20, 5), (50, 10), (10, 10)] {
+        let cfg = MpcConfig { np, nc, du_max_v: Some(0.5), ..Default::default() };
+        let n = compare_with_clarabel(cfg, 160);
+        assert!(n > 10, "(np, nc) = ({np}, {nc}): constraints active in only {n} steps");
+    }
+}
+
+#[test]
+fn position_bounds_match_clarabel() {
+    for nc in [1, 4] {
+        let cfg = MpcConfig { np: 12, nc, position_min_rev: Some(-2.0), position_max_rev: Some(2.2), ..Default::default() };
+        compare_with_clarabel(cfg, 160);
+    }
+}
+
+#[test]
+fn tracks_a_previewed_sine_on_its_own_model() {
+    let cfg = MpcConfig::default();
+    let mut mpc = Mpc::new(cfg).unwrap();
+    let d = mpc.discrete_model();
+    let mut x = [0.0, 0.0];
+    let mut worst: f64 = 0.0;
+    for k in 0..400 {
+        let r: Vec<f64> = (0..=cfg.np).map(|i| 2.0 * libm::sin(core::f64::consts::TAU * 0.1 * (k + i) as f64 * 0.05)).collect();
+        if k > 40 {
+            worst = worst.max((x[0] - r[0]).abs());
+        }
+        let (u, _) = mpc.step(&Observation { position_rev: x[0], reference_rev: &r });
+        x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+    }
+    assert!(worst < 0.01, "max tracking error {worst} rev");
+}
+
+#[test]
+fn infeasible_position_bounds_fall_back_to_the_input_box() {
+    // the motor is far outside a narrow position window it cannot reach within the horizon
+    let cfg = MpcConfig { np: 5, nc: 2, position_min_rev: Some(9.0), position_max_rev: Some(9.1), ..Default::default() };
+    let mut mpc = Mpc::new(cfg).unwrap();
+    let (u, st) = mpc.step(&Observation { position_rev: 0.0, reference_rev: &[9.05] });
+    assert_eq!(st, StepStatus::SolverFallback);
+    assert!(u <= cfg.u_max_v && u >= cfg.u_min_v);
+    let mut mpc1 = Mpc::new(MpcConfig { nc: 1, ..cfg }).unwrap();
+    let (u1, st1) = mpc1.step(&Observation { position_rev: 0.0, reference_rev: &[9.05] });
+    assert_eq!(st1, StepStatus::SolverFallback);
+    assert_eq!(u1, cfg.u_max_v);
+}
+
+#[test]
+fn bad_observations_give_a_neutral_command() {
+    let mut mpc = Mpc::new(MpcConfig::default()).unwrap();
+    assert_eq!(mpc.step(&Observation { position_rev: f64::NAN, reference_rev: &[0.0] }), (0.0, StepStatus::InvalidMeasurement));
+    assert_eq!(mpc.step(&Observation { position_rev: 0.0, reference_rev: &[0.0, f64::INFINITY] }), (0.0, StepStatus::InvalidReference));
+    assert_eq!(mpc.step(&Observation { position_rev: 0.0, reference_rev: &[] }), (0.0, StepStatus::InvalidReference));
+}
+
+#[test]
+fn configuration_errors_name_field_and_bound() {
+    let e = Mpc::new(MpcConfig { nc: 6, ..Default::default() }).unwrap_err();
+    assert_eq!(e.to_string(), "mpc.nc = 6 is out of range: must be in [1, min(np, 60)]");
+    let e = Mpc::new(MpcConfig { q: 0.0, ..Default::default() }).unwrap_err();
+    assert!(e.to_string().starts_with("mpc.q = 0"), "{e}");
+    let e = Mpc::new(MpcConfig { model: PositionModel { corner_rad_s: -1.0, ..Default::default() }, ..Default::default() }).unwrap_err();
+    assert!(e.to_string().starts_with("model.corner_rad_s"), "{e}");
+    let e = Mpc::new(MpcConfig { u_min_v: 0.5, ..Default::default() }).unwrap_err();
+    assert!(e.to_string().contains("mpc.u_min_v"), "{e}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// For arbitrary states, previous inputs and previews, the command respects the input and
+    /// rate bounds.
+    #[test]
+    fn command_respects_input_and_rate_bounds(
+        nc in 1usize..6,
+        extra in 0usize..10,
+        theta in -50.0f64..50.0,
+        refs in proptest::collection::vec(-60.0f64..60.0, 16),
+        history in proptest::collection::vec(-5.0f64..5.0, 1..6),
+    ) {
+        let cfg = MpcConfig { np: nc + extra, nc, du_max_v: Some(0.4), ..Default::default() };
+        let mut mpc = Mpc::new(cfg).unwrap();
+        let mut prev = 0.0;
+        for (k, h) in history.iter().enumerate() {
+            let (u, st) = mpc.step(&Observation { position_rev: theta + h, reference_rev: &refs[k..] });
+            prop_assert!(st.is_nominal());
+            prop_assert!(u >= cfg.u_min_v - 1e-9 && u <= cfg.u_max_v + 1e-9, "u = {}", u);
+            prop_assert!((u - prev).abs() <= 0.4 + 1e-9, "du = {}", u - prev);
+            prev = u;
+        }
+    }
+}
