@@ -213,6 +213,15 @@ mod tests {
     }
 
     #[test]
+    fn default_mpc_bounds_are_the_ends_of_the_valve_signal_range() {
+        let v = ValveCorrection::new(&ValveCorrectionConfig::default()).unwrap();
+        let m = MpcConfig::default();
+        let (lo, hi) = (v.valve_signal(m.u_min_v), v.valve_signal(m.u_max_v));
+        assert!((3.0..3.01).contains(&lo), "{lo}");
+        assert!((8.99..=9.0).contains(&hi), "{hi}");
+    }
+
+    #[test]
     fn zero_error_gives_a_neutral_valve() {
         let mut lp = ControlLoop::new(&LoopConfig::default()).unwrap();
         let out = lp.step(&Observation { position_rev: 0.0, reference_rev: &[0.0; 6] });

@@ -63,9 +63,12 @@ pub struct MpcConfig {
     pub ts_s: f64,
     /// The prediction model (eq. 4.14).
     pub model: PositionModel,
-    /// Lower input bound [model V], ≤ 0. Default −2.34 (3 V signal less the 5.34 V edge).
+    /// Lower input bound [model V], ≤ 0. Default −4.59: the model volts that the default gain and
+    /// deadband corrections map to the 3 V end of the valve signal range (−2.34 V past the 5.34 V
+    /// edge), so the bound is the valve's own limit.
     pub u_min_v: f64,
-    /// Upper input bound [model V], ≥ 0. Default 1.86 (9 V signal less the 7.14 V edge).
+    /// Upper input bound [model V], ≥ 0. Default 3.90: the model volts mapped to the 9 V end of the
+    /// signal range (1.86 V past the 7.14 V edge).
     pub u_max_v: f64,
     /// Optional bound on |Δu| per sample [V], > 0. Default none.
     pub du_max_v: Option<f64>,
@@ -87,8 +90,8 @@ impl Default for MpcConfig {
             p: 0.0,
             ts_s: 0.05,
             model: PositionModel::default(),
-            u_min_v: -2.34,
-            u_max_v: 1.86,
+            u_min_v: -4.59,
+            u_max_v: 3.90,
             du_max_v: None,
             position_min_rev: None,
             position_max_rev: None,
@@ -433,7 +436,8 @@ impl Mpc {
                 status = StepStatus::SolverFallback;
             }
         }
-        (u[0], status)
+        // the QP meets the box to round-off; the applied input meets it exactly
+        (u[0].clamp(cfg.u_min_v, cfg.u_max_v), status)
     }
 
     /// Forgets the state estimate and the previous input.

@@ -110,6 +110,12 @@ fn clarabel_u0(cfg: &MpcConfig, x: [f64; 2], u_prev: f64, r: &[f64]) -> f64 {
 }
 
 
+/// The QP shape of `shared/reference/numbers.md`: u ∈ [−2.34, 1.86] V (the signal range less the
+/// deadband edges, without gain correction).
+fn thesis_shaped() -> MpcConfig {
+    MpcConfig { u_min_v: -2.34, u_max_v: 1.86, ..Default::default() }
+}
+
 /// Runs the MPC on its own model against a saturating 0.25 Hz sine (the thesis-shaped QP of
 /// numbers.md) and compares every step's input with Clarabel's.
 fn compare_with_clarabel(cfg: MpcConfig, steps: usize) -> usize {
@@ -137,14 +143,14 @@ fn compare_with_clarabel(cfg: MpcConfig, steps: usize) -> usize {
 
 #[test]
 fn thesis_mpc_matches_clarabel() {
-    let n = compare_with_clarabel(MpcConfig::default(), 200);
+    let n = compare_with_clarabel(thesis_shaped(), 200);
     assert!(n > 10, "the saturating reference should hit the input bounds ({n} steps)");
 }
 
 #[test]
 fn long_horizons_with_rate_bounds_match_clarabel() {
     for (np, nc) in [(20, 5), (50, 10), (10, 10)] {
-        let cfg = MpcConfig { np, nc, du_max_v: Some(0.5), ..Default::default() };
+        let cfg = MpcConfig { np, nc, du_max_v: Some(0.5), ..thesis_shaped() };
         let n = compare_with_clarabel(cfg, 160);
         assert!(n > 10, "(np, nc) = ({np}, {nc}): constraints active in only {n} steps");
     }
@@ -153,7 +159,7 @@ fn long_horizons_with_rate_bounds_match_clarabel() {
 #[test]
 fn position_bounds_match_clarabel() {
     for nc in [1, 4] {
-        let cfg = MpcConfig { np: 12, nc, position_min_rev: Some(-2.0), position_max_rev: Some(2.2), ..Default::default() };
+        let cfg = MpcConfig { np: 12, nc, position_min_rev: Some(-2.0), position_max_rev: Some(2.2), ..thesis_shaped() };
         compare_with_clarabel(cfg, 160);
     }
 }

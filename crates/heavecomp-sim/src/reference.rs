@@ -1,0 +1,288 @@
+//! What the winch is asked to do: a position set-point (closed loop) or a valve-signal profile
+//! (open loop, for identification).
+//!
+//! Heave records become motor set-points through the drum (thesis §4.4.2, Figs. 4.12–4.15 plot both
+//! axes): r [rev] = heave [m] / (π · 0.4064 m). **Sign convention:** positive heave is the ship (the
+//! winch) moving **up**; to keep the payload still the winch must then pay line **out** by the same
+//! amount, and positive motor rotation pays out (lowers the load relative to the winch; the thesis's
+//! §5.5.2 calls positive angular position slope "lowering the load"). So r = +heave / (π D).
+
+use crate::error::SimError;
+use heavecomp_core::units::{m_to_rev, VALVE_MAX_V, VALVE_MIN_V};
+use heavecomp_core::ConfigError;
+use serde::{Deserialize, Serialize};
+
+/// The drive of a run (`{"kind": "sine", ...}` etc.).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum ReferenceConfig {
+    /// r(t) = offset + A sin(2π f t) (thesis §4.4.1: 2 rev peak, 0.1–0.2 Hz).
+    Sine {
+        /// Frequency f [Hz], in (0, 1/(2 ts)).
+        freq_hz: f64,
+        /// Peak amplitude A [rev].
+        amplitude_rev: f64,
+        /// Offset [rev]. Default 0.
+        #[serde(default)]
+        offset_rev: f64,
+    },
+    /// r(t) = 0 before `at_s`, `amplitude_rev` after (thesis §4.3.5, Fig. 4.10).
+    Step {
+        /// Step height [rev].
+        amplitude_rev: f64,
+        /// Step time [s], ≥ 0. Default 1.
+        #[serde(default = "one")]
+        at_s: f64,
+    },
+    /// A heave record (ship/winch vertical motion, positive up), converted through the drum and
+    /// linearly interpolated to the controller sample times; held at its last value past its end.
+    Heave {
+        /// Sample times [s], strictly increasing.
+        t_s: Vec<f64>,
+        /// Heave [m], positive up.
+        heave_m: Vec<f64>,
+    },
+    /// Open loop (no controller): the valve signal holds `low_v` for `hold_s`, ramps to `high_v`
+    /// over `ramp_s` and back over `ramp_s` (thesis §3.4, Fig. 3.8: 3 → 9 → 3 V, 60 s each way).
+    VoltageRamp {
+        /// Low end [V]. Default 3.
+        #[serde(default = "three")]
+        low_v: f64,
+        /// High end [V]. Default 9.
+        #[serde(default = "nine")]
+        high_v: f64,
+        /// Duration of each ramp [s], > 0. Default 60.
+        #[serde(default = "sixty")]
+        ramp_s: f64,
+        /// Initial hold at `low_v` [s], ≥ 0. Default 0.
+        #[serde(default)]
+        hold_s: f64,
+    },
+}
+
+fn one() -> f64 {
+    1.0
+}
+fn three() -> f64 {
+    3.0
+}
+fn nine() -> f64 {
+    9.0
+}
+fn sixty() -> f64 {
+    60.0
+}
+
+impl Default for ReferenceConfig {
+    fn default() -> Self {
+        ReferenceConfig::Sine { freq_hz: 0.1, amplitude_rev: 2.0, offset_rev: 0.0 }
+    }
+}
+
+/// The reference of a run, ready for the runner.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drive {
+    /// Position set-points [rev] at the controller sample times k·ts, k = 0 … n + preview − 1.
+    SetPoint(Vec<f64>),
+    /// Open-loop valve signal [V] as a function of time.
+    Valve(ValveProfile),
+}
+
+/// An open-loop valve-signal profile.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ValveProfile {
+    low_v: f64,
+    high_v: f64,
+    ramp_s: f64,
+    hold_s: f64,
+}
+
+impl ValveProfile {
+    /// The signal at time `t_s` [V].
+    #[inline]
+    pub fn at(&self, t_s: f64) -> f64 {
+        let t = t_s - self.hold_s;
+        let span = self.high_v - self.low_v;
+        if t <= 0.0 {
+            self.low_v
+        } else if t <= self.ramp_s {
+            self.low_v + span * t / self.ramp_s
+        } else if t <= 2.0 * self.ramp_s {
+            self.high_v - span * (t - self.ramp_s) / self.ramp_s
+        } else {
+            self.low_v
+        }
+    }
+
+    /// Total length of the profile [s].
+    pub fn length_s(&self) -> f64 {
+        self.hold_s + 2.0 * self.ramp_s
+    }
+}
+
+impl ReferenceConfig {
+    /// Short name for reports.
+    pub fn name(&self) -> &'static str {
+        match self {
+            ReferenceConfig::Sine { .. } => "sine",
+            ReferenceConfig::Step { .. } => "step",
+            ReferenceConfig::Heave { .. } => "heave",
+            ReferenceConfig::VoltageRamp { .. } => "voltage-ramp",
+        }
+    }
+
+    /// Natural duration of the reference, if it has one (a record's length, a ramp's length).
+    pub fn natural_duration_s(&self) -> Option<f64> {
+        match self {
+            ReferenceConfig::Heave { t_s, .. } => match (t_s.first(), t_s.last()) {
+                (Some(a), Some(b)) => Some(b - a),
+                _ => None,
+            },
+            ReferenceConfig::VoltageRamp { low_v, high_v, ramp_s, hold_s } => {
+                Some(ValveProfile { low_v: *low_v, high_v: *high_v, ramp_s: *ramp_s, hold_s: *hold_s }.length_s())
+            }
+            _ => None,
+        }
+    }
+
+    /// Validates and samples the reference at `n` controller instants k·ts (k = 0 … n−1).
+    pub fn build(&self, ts_s: f64, n: usize) -> Result<Drive, SimError> {
+        match self {
+            ReferenceConfig::Sine { freq_hz, amplitude_rev, offset_rev } => {
+                let nyquist = 0.5 / ts_s;
+                if !(freq_hz.is_finite() && *freq_hz > 0.0 && *freq_hz < nyquist) {
+                    return Err(ConfigError::Inconsistent {
+                        field: "reference.freq_hz",
+                        reason: format!(
+                            "{freq_hz} Hz is out of range: must be > 0 and below the controller's Nyquist frequency {nyquist} Hz"
+                        ),
+                    }
+                    .into());
+                }
+                finite("reference.amplitude_rev", *amplitude_rev)?;
+                finite("reference.offset_rev", *offset_rev)?;
+                let w = std::f64::consts::TAU * freq_hz * ts_s;
+                Ok(Drive::SetPoint((0..n).map(|k| offset_rev + amplitude_rev * (w * k as f64).sin()).collect()))
+            }
+            ReferenceConfig::Step { amplitude_rev, at_s } => {
+                finite("reference.amplitude_rev", *amplitude_rev)?;
+                if !(at_s.is_finite() && *at_s >= 0.0) {
+                    return Err(ConfigError::OutOfRange { field: "reference.at_s", value: *at_s, bound: ">= 0" }.into());
+                }
+                Ok(Drive::SetPoint((0..n).map(|k| if k as f64 * ts_s >= *at_s { *amplitude_rev } else { 0.0 }).collect()))
+            }
+            ReferenceConfig::Heave { t_s, heave_m } => Ok(Drive::SetPoint(resample_heave(t_s, heave_m, ts_s, n)?)),
+            ReferenceConfig::VoltageRamp { low_v, high_v, ramp_s, hold_s } => {
+                for (field, v) in [("reference.low_v", *low_v), ("reference.high_v", *high_v)] {
+                    if !(v.is_finite() && (VALVE_MIN_V..=VALVE_MAX_V).contains(&v)) {
+                        return Err(ConfigError::OutOfRange { field, value: v, bound: "in [3, 9] V" }.into());
+                    }
+                }
+                if low_v >= high_v {
+                    return Err(ConfigError::Inconsistent {
+                        field: "reference.low_v",
+                        reason: format!("low_v = {low_v} must be below high_v = {high_v}"),
+                    }
+                    .into());
+                }
+                if !(ramp_s.is_finite() && *ramp_s > 0.0) {
+                    return Err(ConfigError::OutOfRange { field: "reference.ramp_s", value: *ramp_s, bound: "> 0" }.into());
+                }
+                if !(hold_s.is_finite() && *hold_s >= 0.0) {
+                    return Err(ConfigError::OutOfRange { field: "reference.hold_s", value: *hold_s, bound: ">= 0" }.into());
+                }
+                Ok(Drive::Valve(ValveProfile { low_v: *low_v, high_v: *high_v, ramp_s: *ramp_s, hold_s: *hold_s }))
+            }
+        }
+    }
+}
+
+fn finite(field: &'static str, v: f64) -> Result<(), SimError> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(ConfigError::NotFinite { field, value: v }.into())
+    }
+}
+
+/// Checks a heave record and resamples it, through the drum, to `n` instants k·ts measured from the
+/// record's first sample (linear interpolation; the last value is held past the end).
+pub fn resample_heave(t_s: &[f64], heave_m: &[f64], ts_s: f64, n: usize) -> Result<Vec<f64>, SimError> {
+    let data = |field, reason: String| SimError::Data { field, reason };
+    if t_s.len() != heave_m.len() {
+        return Err(data("reference.heave_m", format!("has {} samples but t_s has {}", heave_m.len(), t_s.len())));
+    }
+    if t_s.len() < 2 {
+        return Err(data("reference.t_s", format!("needs at least 2 samples, got {}", t_s.len())));
+    }
+    for (i, (&t, &h)) in t_s.iter().zip(heave_m).enumerate() {
+        if !t.is_finite() {
+            return Err(data("reference.t_s", format!("sample {i} is {t}")));
+        }
+        if !h.is_finite() {
+            return Err(data("reference.heave_m", format!("sample {i} (t = {t} s) is {h}")));
+        }
+        if i > 0 && t <= t_s[i - 1] {
+            return Err(data("reference.t_s", format!("time must increase: sample {i} has t = {t} s after {} s", t_s[i - 1])));
+        }
+    }
+    let t0 = t_s[0];
+    let mut j = 0;
+    Ok((0..n)
+        .map(|k| {
+            let t = t0 + k as f64 * ts_s;
+            while j + 2 < t_s.len() && t > t_s[j + 1] {
+                j += 1;
+            }
+            let h = if t >= t_s[t_s.len() - 1] {
+                heave_m[heave_m.len() - 1]
+            } else {
+                let a = ((t - t_s[j]) / (t_s[j + 1] - t_s[j])).clamp(0.0, 1.0);
+                heave_m[j] + a * (heave_m[j + 1] - heave_m[j])
+            };
+            m_to_rev(h)
+        })
+        .collect())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heave_becomes_revolutions_through_the_drum() {
+        let r = resample_heave(&[0.0, 1.0, 2.0], &[0.0, 1.2767, 0.0], 0.25, 10).unwrap();
+        assert!((r[4] - 1.0).abs() < 1e-4, "{r:?}");
+        assert!((r[2] - 0.5).abs() < 1e-4);
+        assert_eq!(r[9], 0.0); // held past the end
+    }
+
+    #[test]
+    fn bad_heave_records_say_what_and_where() {
+        let e = resample_heave(&[0.0, 1.0, 1.0], &[0.0, 0.1, 0.2], 0.05, 5).unwrap_err();
+        assert_eq!(e.to_string(), "reference.t_s: time must increase: sample 2 has t = 1 s after 1 s");
+        let e = resample_heave(&[0.0, 1.0], &[0.0, f64::NAN], 0.05, 5).unwrap_err();
+        assert!(e.to_string().contains("sample 1 (t = 1 s) is NaN"), "{e}");
+        assert!(resample_heave(&[0.0], &[0.0], 0.05, 5).is_err());
+        assert!(resample_heave(&[0.0, 1.0], &[0.0], 0.05, 5).is_err());
+    }
+
+    #[test]
+    fn sine_above_nyquist_is_rejected() {
+        let e = ReferenceConfig::Sine { freq_hz: 12.0, amplitude_rev: 1.0, offset_rev: 0.0 }.build(0.05, 10).unwrap_err();
+        assert!(e.to_string().starts_with("reference.freq_hz: 12 Hz is out of range"), "{e}");
+        assert!(ReferenceConfig::Sine { freq_hz: -0.1, amplitude_rev: 1.0, offset_rev: 0.0 }.build(0.05, 10).is_err());
+    }
+
+    #[test]
+    fn voltage_ramp_is_3_9_3() {
+        let Drive::Valve(p) = ReferenceConfig::VoltageRamp { low_v: 3.0, high_v: 9.0, ramp_s: 60.0, hold_s: 0.0 }.build(0.05, 1).unwrap() else {
+            panic!()
+        };
+        assert_eq!(p.at(0.0), 3.0);
+        assert_eq!(p.at(30.0), 6.0);
+        assert_eq!(p.at(60.0), 9.0);
+        assert_eq!(p.at(90.0), 6.0);
+        assert_eq!(p.length_s(), 120.0);
+    }
+}

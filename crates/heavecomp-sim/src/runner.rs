@@ -1,0 +1,201 @@
+//! The closed-loop runner: the plant integrated at a fixed step `dt` (≤ 1 ms), the control loop
+//! stepped every controller sample `ts` (20 Hz in the thesis) with a zero-order hold on its
+//! output, the dither added to the valve signal at every plant step (§3.4: "permanently added to
+//! all control signals passing to the hydraulic valve").
+//!
+//! ```text
+//! for k = 0 … n−1:                       t_k = k·ts
+//!     θ_meas = encoder(θ(t_k))
+//!     (u, v, status) = loop.step(θ_meas, r(k … k+Np))
+//!     for s = 0 … ts/dt − 1:             t = t_k + s·dt
+//!         plant.step(clamp(v + dither(t)), dt)
+//! ```
+
+use crate::error::SimError;
+use crate::metrics::{self, Metrics, SolveTime};
+use crate::plant::{Plant, PlantConfig};
+use crate::reference::{Drive, ValveProfile};
+use crate::scenario::{PreviewMode, Scenario};
+use crate::trace::Trace;
+use heavecomp_core::pipeline::{ControlLoop, Controller};
+use heavecomp_core::signals::Observation;
+use serde::Serialize;
+use std::time::Instant;
+
+/// Everything a run produces.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunResult {
+    /// The time series.
+    pub trace: Trace,
+    /// Tracking metrics over the scoring window.
+    pub metrics: Metrics,
+    /// Control-step wall time.
+    pub solve_time: SolveTime,
+    /// Wall time of the whole run [s].
+    pub wall_time_s: f64,
+    /// Controller kind (`mpc`, `pid`, or `open-loop`).
+    pub controller: &'static str,
+    /// Plant kind.
+    pub plant: &'static str,
+}
+
+/// Runs a scenario.
+pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
+    let start = Instant::now();
+    let mut lp = ControlLoop::new(&s.loop_config())?;
+    let ts = lp.controller().ts_s();
+    let substeps = s.substeps(ts)?;
+    let duration = s.duration()?;
+    let (from, to) = s.score_window(duration)?;
+    let n = (duration / ts + 1e-9).floor() as usize + 1;
+    let preview = lp.controller().preview_len();
+    let drive = s.reference.build(ts, n + preview)?;
+    let trace = match &s.plant {
+        PlantConfig::Identified(_) => {
+            let plant = s.plant.identified()?;
+            simulate(&plant, &mut lp, &drive, s.preview, n, substeps, s.dt_s, ts)
+        }
+    };
+    let controller = match (&drive, &s.controller) {
+        (Drive::Valve(_), _) => "open-loop",
+        (_, heavecomp_core::pipeline::ControllerConfig::Mpc(_)) => "mpc",
+        (_, heavecomp_core::pipeline::ControllerConfig::Pid(_)) => "pid",
+    };
+    Ok(RunResult {
+        metrics: metrics::tracking(&trace, from, to),
+        solve_time: metrics::solve_time(&trace),
+        trace,
+        wall_time_s: start.elapsed().as_secs_f64(),
+        controller,
+        plant: s.plant.name(),
+    })
+}
+
+/// The fixed-step loop for one plant type.
+#[allow(clippy::too_many_arguments)]
+fn simulate<P: Plant, C: Controller>(
+    plant: &P,
+    lp: &mut ControlLoop<C>,
+    drive: &Drive,
+    preview: PreviewMode,
+    n: usize,
+    substeps: usize,
+    dt: f64,
+    ts: f64,
+) -> Trace {
+    let mut x = plant.initial_state();
+    let mut tr = Trace::with_capacity(n);
+    let preview_len = lp.controller().preview_len();
+    for k in 0..n {
+        let t_k = k as f64 * ts;
+        let theta = plant.measured_position_rev(&x);
+        let (r0, model_v, valve_v, status, solve_ns, profile): (f64, f64, f64, u8, f64, Option<&ValveProfile>) =
+            match drive {
+                Drive::SetPoint(r) => {
+                    let window = match preview {
+                        PreviewMode::Exact => &r[k..k + preview_len],
+                        PreviewMode::Hold => &r[k..k + 1],
+                    };
+                    let t0 = Instant::now();
+                    let out = lp.step(&Observation { position_rev: theta, reference_rev: window });
+                    let ns = t0.elapsed().as_nanos() as f64;
+                    (r[k], out.model_v, out.valve_v, out.status.code(), ns, None)
+                }
+                Drive::Valve(p) => (f64::NAN, f64::NAN, p.at(t_k), 0, f64::NAN, Some(p)),
+            };
+        tr.time_s.push(t_k);
+        tr.reference_rev.push(r0);
+        tr.position_rev.push(theta);
+        tr.error_rev.push(theta - r0);
+        tr.velocity_rps.push(plant.velocity_rps(&x));
+        tr.model_v.push(model_v);
+        tr.valve_v.push(valve_v);
+        tr.status.push(status);
+        tr.solve_ns.push(solve_ns);
+        for s in 0..substeps {
+            let t = t_k + s as f64 * dt;
+            let v = match profile {
+                Some(p) => p.at(t),
+                None => valve_v,
+            };
+            plant.step(&mut x, lp.valve_output(v, t), dt);
+        }
+    }
+    tr
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::ReferenceConfig;
+    use heavecomp_core::pid::PidConfig;
+    use heavecomp_core::pipeline::ControllerConfig;
+
+    fn sine(controller: ControllerConfig, f: f64) -> RunResult {
+        run(&Scenario {
+            controller,
+            reference: ReferenceConfig::Sine { freq_hz: f, amplitude_rev: 2.0, offset_rev: 0.0 },
+            duration_s: Some(20.0),
+            score_from_s: 2.0,
+            ..Default::default()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn trace_has_one_row_per_controller_sample() {
+        let r = sine(ControllerConfig::default(), 0.1);
+        assert_eq!(r.trace.len(), 401);
+        assert!((r.trace.time_s[400] - 20.0).abs() < 1e-9);
+        assert_eq!(r.metrics.n_scored, 361);
+        assert_eq!(r.controller, "mpc");
+    }
+
+    #[test]
+    fn zero_reference_holds_the_load_still() {
+        let r = run(&Scenario {
+            reference: ReferenceConfig::Step { amplitude_rev: 0.0, at_s: 0.0 },
+            ..Default::default()
+        })
+        .unwrap();
+        assert!(r.trace.position_rev.iter().all(|&p| p == 0.0));
+        assert!(r.trace.valve_v.iter().all(|&v| v == 6.0));
+    }
+
+    #[test]
+    fn the_loop_tracks_a_step() {
+        let r = run(&Scenario {
+            controller: ControllerConfig::Pid(PidConfig::default()),
+            reference: ReferenceConfig::Step { amplitude_rev: 1.0, at_s: 1.0 },
+            duration_s: Some(6.0),
+            score_from_s: 4.0,
+            ..Default::default()
+        })
+        .unwrap();
+        assert!(r.metrics.error_max_abs_rev < 0.01, "{:?}", r.metrics);
+    }
+
+    #[test]
+    fn runs_are_deterministic() {
+        let a = sine(ControllerConfig::default(), 0.15);
+        let b = sine(ControllerConfig::default(), 0.15);
+        assert_eq!(a.trace.position_rev, b.trace.position_rev);
+        assert_eq!(a.trace.valve_v, b.trace.valve_v);
+    }
+
+    #[test]
+    fn valve_signal_stays_in_range() {
+        let r = sine(ControllerConfig::Pid(PidConfig::default()), 0.2);
+        assert!(r.trace.valve_v.iter().all(|v| (3.0..=9.0).contains(v)));
+    }
+
+    #[test]
+    fn bad_rates_are_rejected_by_field() {
+        let e = run(&Scenario { dt_s: 0.003, ..Default::default() }).unwrap_err();
+        assert!(e.to_string().starts_with("dt_s = 0.003"), "{e}");
+        let e = run(&Scenario { dt_s: 0.0007, ..Default::default() }).unwrap_err();
+        assert!(e.to_string().contains("must divide"), "{e}");
+        let e = run(&Scenario { duration_s: Some(-1.0), ..Default::default() }).unwrap_err();
+        assert!(e.to_string().starts_with("duration_s = -1"), "{e}");
+    }
+}

@@ -1,0 +1,122 @@
+//! A scenario fully determines a run: controller, valve corrections, plant, reference, preview,
+//! rates and duration. It (de)serialises from TOML/JSON with defaults for every field, and rejects
+//! unknown fields.
+
+use crate::error::SimError;
+use crate::plant::PlantConfig;
+use crate::reference::ReferenceConfig;
+use heavecomp_core::pipeline::{ControllerConfig, LoopConfig};
+use heavecomp_core::valve::ValveCorrectionConfig;
+use heavecomp_core::ConfigError;
+use serde::{Deserialize, Serialize};
+
+/// Longest run accepted [s] (bounds the trace memory: one row per controller sample).
+pub const MAX_DURATION_S: f64 = 86_400.0;
+/// Largest plant step accepted [s] (the requirement: ≤ 1 ms).
+pub const MAX_DT_S: f64 = 1e-3;
+
+/// What the controller is told about the future set-point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PreviewMode {
+    /// The exact future reference (the thesis's "optimal" preview, Table 4.2).
+    #[default]
+    Exact,
+    /// No preview: the current set-point held over the horizon.
+    Hold,
+}
+
+/// One closed-loop (or open-loop) run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Scenario {
+    /// The controller (MPC by default).
+    pub controller: ControllerConfig,
+    /// The valve-signal corrections shared by all controllers.
+    pub valve: ValveCorrectionConfig,
+    /// The plant.
+    pub plant: PlantConfig,
+    /// The reference (or the open-loop valve profile).
+    pub reference: ReferenceConfig,
+    /// Set-point preview given to the controller. Default exact.
+    pub preview: PreviewMode,
+    /// Run length [s], in (0, 86 400]. Default: the reference's own length (heave record, ramp),
+    /// else 20 s.
+    pub duration_s: Option<f64>,
+    /// Plant integration step [s], in (0, 0.001], dividing the controller sample time. Default 0.001.
+    pub dt_s: f64,
+    /// Start of the scoring window [s], ≥ 0. Default 0.
+    pub score_from_s: f64,
+    /// End of the scoring window [s]. Default: the end of the run.
+    pub score_to_s: Option<f64>,
+}
+
+impl Default for Scenario {
+    fn default() -> Self {
+        Self {
+            controller: ControllerConfig::default(),
+            valve: ValveCorrectionConfig::default(),
+            plant: PlantConfig::default(),
+            reference: ReferenceConfig::default(),
+            preview: PreviewMode::Exact,
+            duration_s: None,
+            dt_s: MAX_DT_S,
+            score_from_s: 0.0,
+            score_to_s: None,
+        }
+    }
+}
+
+impl Scenario {
+    /// The control-loop part of the scenario.
+    pub fn loop_config(&self) -> LoopConfig {
+        LoopConfig { controller: self.controller.clone(), valve: self.valve.clone() }
+    }
+
+    /// The run length [s] after defaults, validated.
+    pub fn duration(&self) -> Result<f64, SimError> {
+        let d = self.duration_s.or_else(|| self.reference.natural_duration_s()).unwrap_or(20.0);
+        if !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S) {
+            return Err(ConfigError::OutOfRange { field: "duration_s", value: d, bound: "in (0, 86400] s" }.into());
+        }
+        Ok(d)
+    }
+
+    /// Plant sub-steps per controller sample, validating `dt_s` against the sample time `ts_s`.
+    pub fn substeps(&self, ts_s: f64) -> Result<usize, SimError> {
+        let dt = self.dt_s;
+        if !(dt.is_finite() && dt > 0.0 && dt <= MAX_DT_S) {
+            return Err(ConfigError::OutOfRange { field: "dt_s", value: dt, bound: "in (0, 0.001] s" }.into());
+        }
+        let n = (ts_s / dt).round();
+        if (n * dt - ts_s).abs() > 1e-9 * ts_s {
+            return Err(ConfigError::Inconsistent {
+                field: "dt_s",
+                reason: format!("dt_s = {dt} s must divide the controller sample time {ts_s} s"),
+            }
+            .into());
+        }
+        Ok(n as usize)
+    }
+
+    /// The scoring window [from, to] after defaults, validated against the run length.
+    pub fn score_window(&self, duration_s: f64) -> Result<(f64, f64), SimError> {
+        let from = self.score_from_s;
+        let to = self.score_to_s.unwrap_or(duration_s);
+        if !(from.is_finite() && from >= 0.0 && from < duration_s) {
+            return Err(ConfigError::Inconsistent {
+                field: "score_from_s",
+                reason: format!("{from} s must be >= 0 and before the end of the run ({duration_s} s)"),
+            }
+            .into());
+        }
+        if !(to.is_finite() && to > from) {
+            return Err(ConfigError::Inconsistent {
+                field: "score_to_s",
+                reason: format!("{to} s must be after score_from_s = {from} s"),
+            }
+            .into());
+        }
+        Ok((from, to))
+    }
+}
