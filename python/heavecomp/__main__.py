@@ -1,0 +1,3 @@
+from heavecomp.cli import main
+
+main()

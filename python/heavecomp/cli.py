@@ -1,0 +1,272 @@
+"""The ``heavecomp`` command line.
+
+Every user mistake (an unknown option value, an out-of-range number, a bad file) ends in one line
+``heavecomp: error: ...`` naming the problem and a non-zero exit status (2 for usage errors, 1 for
+configuration and data errors) — never a traceback. Heavy imports (matplotlib) happen only when a
+plot is asked for, so ``heavecomp --help`` stays fast.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import re
+import sys
+import tomllib
+from enum import Enum
+from pathlib import Path
+from typing import Annotated, Any, Optional
+
+import typer
+
+app = typer.Typer(
+    name="heavecomp",
+    help="Active heave compensation of hydraulic winches: simulate, control, identify, reproduce the thesis.",
+    add_completion=False,
+    no_args_is_help=True,
+    pretty_exceptions_enable=False,
+    rich_markup_mode=None,
+)
+
+
+class Controller(str, Enum):
+    pid = "pid"
+    mpc = "mpc"
+
+
+class PlantName(str, Enum):
+    identified = "identified"
+
+
+class Reference(str, Enum):
+    sine = "sine"
+    step = "step"
+    heave_file = "heave-file"
+    voltage_ramp = "voltage-ramp"
+
+
+class Preview(str, Enum):
+    exact = "exact"
+    hold = "hold"
+
+
+# scenario field → CLI option, so that errors from Rust name what the user typed
+_FIELD_TO_OPTION = {
+    "reference.freq_hz": "--freq-hz",
+    "reference.amplitude_rev": "--amplitude-rev",
+    "reference.at_s": "--step-at-s",
+    "duration_s": "--duration-s",
+    "score_from_s": "--score-from-s",
+    "score_to_s": "--score-to-s",
+    "dt_s": "--dt-s",
+    "mpc.np": "--np",
+    "mpc.nc": "--nc",
+    "mpc.q": "--q",
+    "mpc.r": "--r",
+    "mpc.p": "--p",
+}
+
+
+def _option_names(msg: str) -> str:
+    m = re.match(r"([a-z_.]+)\b", msg)
+    if m and m.group(1) in _FIELD_TO_OPTION:
+        return f"{_FIELD_TO_OPTION[m.group(1)]} ({m.group(1)}){msg[m.end():]}"
+    return msg
+
+
+def _click_exception() -> type[Exception] | None:
+    try:
+        import click
+    except ImportError:
+        return None
+    return click.ClickException
+
+
+def _load_scenario_file(path: Path) -> dict[str, Any]:
+    from heavecomp.errors import DataError
+
+    if not path.is_file():
+        raise DataError(f"{path}: no such file")
+    text = path.read_text()
+    try:
+        return json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
+    except (json.JSONDecodeError, tomllib.TOMLDecodeError) as e:
+        raise DataError(f"{path}: {e}") from None
+
+
+def _version(value: bool) -> None:
+    if value:
+        from heavecomp import __version__
+
+        typer.echo(f"heavecomp {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _root(
+    version: Annotated[
+        bool, typer.Option("--version", help="Print the version and exit.", is_eager=True, callback=_version)
+    ] = False,
+) -> None:
+    """Active heave compensation of hydraulic winches: simulate, control, identify, reproduce the thesis."""
+
+
+@app.command()
+def run(
+    controller: Annotated[Optional[Controller], typer.Option(help="Controller: the thesis MPC or PID. [default: mpc]")] = None,
+    plant: Annotated[Optional[PlantName], typer.Option(help="Plant model. [default: identified]")] = None,
+    reference: Annotated[
+        Optional[Reference], typer.Option(help="Set-point: sine, step, a heave record, or an open-loop 3-9-3 V ramp. [default: sine]")
+    ] = None,
+    freq_hz: Annotated[Optional[float], typer.Option(help="Sine frequency [Hz]. [default: 0.1, as thesis Table 4.1]")] = None,
+    amplitude_rev: Annotated[Optional[float], typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")] = None,
+    step_at_s: Annotated[Optional[float], typer.Option(help="Step time [s].")] = None,
+    heave_file: Annotated[Optional[Path], typer.Option(help="CSV with time_s, heave_m (heave positive up).")] = None,
+    duration_s: Annotated[Optional[float], typer.Option(help="Run length [s]. [default: the record's length, else 20]")] = None,
+    score_from_s: Annotated[Optional[float], typer.Option(help="Start of the scoring window [s]. [default: 0]")] = None,
+    score_to_s: Annotated[Optional[float], typer.Option(help="End of the scoring window [s]. [default: end]")] = None,
+    np_: Annotated[Optional[int], typer.Option("--np", help="MPC prediction horizon [samples]. [default: 5]")] = None,
+    nc: Annotated[Optional[int], typer.Option(help="MPC control horizon [samples]. [default: 1]")] = None,
+    q: Annotated[Optional[float], typer.Option(help="MPC tracking weight Q. [default: 10]")] = None,
+    r: Annotated[Optional[float], typer.Option(help="MPC input-rate weight R. [default: 0.5]")] = None,
+    preview: Annotated[Optional[Preview], typer.Option(help="Set-point preview for the MPC. [default: exact]")] = None,
+    dt_s: Annotated[Optional[float], typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
+    scenario_file: Annotated[
+        Optional[Path], typer.Option("--scenario", help="Scenario file (TOML or JSON); the options above override it.")
+    ] = None,
+    json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
+    trace_csv: Annotated[Optional[Path], typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
+    plot: Annotated[Optional[Path], typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
+) -> None:
+    """Run one closed-loop simulation and print its tracking metrics."""
+    from heavecomp.api import run_scenario, scenario
+
+    base = _load_scenario_file(scenario_file) if scenario_file else {}
+    ref = reference.value if reference else None
+    if ref is None and "reference" not in base:
+        ref = "sine"
+    if ref == "sine":
+        freq_hz = 0.1 if freq_hz is None else freq_hz
+        amplitude_rev = 2.0 if amplitude_rev is None else amplitude_rev
+    if ref is None and any(v is not None for v in (freq_hz, amplitude_rev, step_at_s, heave_file)):
+        raise typer.BadParameter("--freq-hz/--amplitude-rev/--step-at-s/--heave-file need --reference")
+    if ref == "heave-file" and heave_file is None:
+        raise typer.BadParameter("--reference heave-file needs --heave-file FILE.csv")
+    s = scenario(
+        base,
+        controller=controller.value if controller else None,
+        plant=plant.value if plant else None,
+        reference=ref,
+        freq_hz=freq_hz,
+        amplitude_rev=amplitude_rev,
+        step_at_s=step_at_s,
+        heave_file=heave_file,
+        duration_s=duration_s,
+        score_from_s=score_from_s,
+        score_to_s=score_to_s,
+        dt_s=dt_s,
+        preview=preview.value if preview else None,
+        np=np_,
+        nc=nc,
+        q=q,
+        r=r,
+    )
+    res = run_scenario(s)
+    if trace_csv:
+        res.trace.to_csv(trace_csv)
+    if plot:
+        from heavecomp.plots import tracking_figure
+
+        tracking_figure(res, title=_title(res)).savefig(plot, dpi=120)
+    summary = res.summary()
+    if json_out:
+        typer.echo(json.dumps(summary, allow_nan=False, default=_json_default, indent=None) if _finite(summary) else json.dumps(_nan_to_none(summary)))
+    else:
+        _print_summary(res, summary)
+
+
+def _title(res) -> str:
+    ref = res.scenario.get("reference", {})
+    if ref.get("kind") == "sine":
+        return f"{res.controller.upper()} tracking a {ref['freq_hz']:g} Hz, {ref['amplitude_rev']:g} rev sine ({res.plant} plant)"
+    return f"{res.controller.upper()} on the {res.plant} plant ({ref.get('kind', '?')})"
+
+
+def _json_default(o):
+    raise TypeError(f"not JSON serialisable: {o!r}")
+
+
+def _finite(o) -> bool:
+    if isinstance(o, float):
+        return math.isfinite(o)
+    if isinstance(o, dict):
+        return all(_finite(v) for v in o.values())
+    return True
+
+
+def _nan_to_none(o):
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if isinstance(o, dict):
+        return {k: _nan_to_none(v) for k, v in o.items()}
+    return o
+
+
+def _print_summary(res, s: dict[str, Any]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=_title(res), show_header=False, box=None)
+    t.add_row("tracking error std", f"{s['error_std_rev']:.5f} rev", f"{s['error_std_m']:.5f} m")
+    t.add_row("max |error|", f"{s['error_max_abs_rev']:.5f} rev", f"{s['error_max_abs_m']:.5f} m")
+    t.add_row("mean error", f"{s['error_mean_rev']:.5f} rev", "")
+    t.add_row("scored", f"{s['n_scored']} samples", f"{s['score_from_s']:g}–{s['score_to_s']:g} s")
+    st = s["solve_time_us"]
+    if st["median"] == st["median"]:
+        t.add_row("control step", f"median {st['median']:.2f} µs", f"p99 {st['p99']:.2f} µs")
+    t.add_row("wall time", f"{s['wall_time_s'] * 1e3:.1f} ms", "")
+    Console().print(t)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Entry point of the ``heavecomp`` console script."""
+    from heavecomp.errors import HeavecompError
+
+    cmd = typer.main.get_command(app)
+    try:
+        rc = cmd.main(args=argv, prog_name="heavecomp", standalone_mode=False)
+    except typer.Abort:
+        print("heavecomp: interrupted", file=sys.stderr)
+        sys.exit(130)
+    except _CLICK_ERRORS as e:
+        if type(e).__name__ == "NoArgsIsHelpError":
+            print(e.format_message())
+            sys.exit(0)
+        print(f"heavecomp: error: {e.format_message()}{_help_hint(e)}", file=sys.stderr)
+        sys.exit(getattr(e, "exit_code", 2))
+    except HeavecompError as e:
+        print(f"heavecomp: error: {_option_names(str(e))}", file=sys.stderr)
+        sys.exit(1)
+    except OSError as e:
+        print(f"heavecomp: error: {e.filename or ''}: {e.strerror}", file=sys.stderr)
+        sys.exit(1)
+    except KeyboardInterrupt:
+        print("heavecomp: interrupted", file=sys.stderr)
+        sys.exit(130)
+    sys.exit(rc if isinstance(rc, int) else 0)
+
+
+# usage errors: typer ≥ 0.20 carries its own click (typer.TyperException); older typer uses click's
+_CLICK_ERRORS: tuple[type[Exception], ...] = tuple(
+    c for c in (getattr(typer, "TyperException", None), _click_exception()) if c is not None
+)
+
+
+def _help_hint(e: Exception) -> str:
+    ctx = getattr(e, "ctx", None)
+    name = getattr(getattr(ctx, "command", None), "name", None)
+    return f" (see 'heavecomp {name} --help')" if name and name != "heavecomp" else ""
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,65 @@
+"""Reading recorded motion.
+
+Heave CSV files have a header row with at least the columns ``time_s`` and ``heave_m`` (heave in
+metres, **positive up**); other columns are ignored, blank lines and lines starting with ``#`` are
+skipped. Every problem is reported with the file, the line and the column.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from pathlib import Path
+
+import numpy as np
+
+from heavecomp.errors import DataError
+
+REQUIRED = ("time_s", "heave_m")
+
+
+def read_heave_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray]:
+    """Reads ``time_s, heave_m`` from a CSV file.
+
+    Returns ``(t_s, heave_m)`` as float arrays. Raises :class:`DataError` for a missing file, missing
+    columns, a non-numeric or NaN value, or time that does not strictly increase.
+    """
+    p = Path(path)
+    if not p.is_file():
+        raise DataError(f"{p}: no such file")
+    t: list[float] = []
+    h: list[float] = []
+    with p.open(newline="") as fh:
+        lines = [(n, line) for n, line in enumerate(fh, start=1) if line.strip() and not line.lstrip().startswith("#")]
+    if not lines:
+        raise DataError(f"{p}: empty file (expected a header with {', '.join(REQUIRED)})")
+    rows = csv.reader(line for _, line in lines)
+    header = [c.strip() for c in next(rows)]
+    missing = [c for c in REQUIRED if c not in header]
+    if missing:
+        raise DataError(
+            f"{p}: missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} "
+            f"(found: {', '.join(header)})"
+        )
+    it, ih = header.index("time_s"), header.index("heave_m")
+    for (line_no, _), row in zip(lines[1:], rows):
+        vals = []
+        for name, i in (("time_s", it), ("heave_m", ih)):
+            if i >= len(row):
+                raise DataError(f"{p} line {line_no}: no value for {name}")
+            try:
+                v = float(row[i])
+            except ValueError:
+                raise DataError(f"{p} line {line_no}: {name} = {row[i].strip()!r} is not a number") from None
+            if not math.isfinite(v):
+                raise DataError(f"{p} line {line_no}: {name} is {v}")
+            vals.append(v)
+        if t and vals[0] <= t[-1]:
+            raise DataError(
+                f"{p} line {line_no}: time_s = {vals[0]} does not increase (previous {t[-1]})"
+            )
+        t.append(vals[0])
+        h.append(vals[1])
+    if len(t) < 2:
+        raise DataError(f"{p}: needs at least 2 samples, has {len(t)}")
+    return np.asarray(t), np.asarray(h)

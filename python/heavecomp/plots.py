@@ -1,0 +1,41 @@
+"""Figures in the thesis's style: position and error against time, with motor revolutions on the
+left axis and metres of heave (16 in drum) on the right (thesis Figs. 4.7, 4.11–4.15).
+
+matplotlib is imported here only, and only when a figure is asked for.
+"""
+
+from __future__ import annotations
+
+from heavecomp.units import M_PER_REV
+
+
+def _metres_axis(ax):
+    sec = ax.secondary_yaxis("right", functions=(lambda r: r * M_PER_REV, lambda m: m / M_PER_REV))
+    sec.set_ylabel("heave [m]")
+    return sec
+
+
+def tracking_figure(res, title: str | None = None):
+    """Set-point and motor position (top), tracking error (bottom), over the whole run."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    tr = res.trace
+    fig, (top, bot) = plt.subplots(2, 1, figsize=(9, 6), sharex=True, constrained_layout=True)
+    top.plot(tr.time_s, tr.reference_rev, color="0.3", lw=1.2, label="set-point")
+    top.plot(tr.time_s, tr.position_rev, color="tab:blue", lw=1.0, label="motor position")
+    top.set_ylabel("motor rotation [rev]")
+    top.legend(loc="upper right")
+    _metres_axis(top)
+    bot.plot(tr.time_s, tr.error_rev, color="tab:red", lw=0.9)
+    m = res.metrics
+    bot.axvspan(m.score_from_s, m.score_to_s, color="0.92", zorder=0, label="scored")
+    bot.set_ylabel("error [rev]")
+    bot.set_xlabel("time [s]")
+    bot.set_title(f"error std {m.error_std_rev:.4f} rev ({m.error_std_m:.4f} m)", fontsize=10)
+    _metres_axis(bot)
+    if title:
+        fig.suptitle(title)
+    return fig

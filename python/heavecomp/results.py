@@ -1,0 +1,115 @@
+"""Result objects of a run: named fields, NumPy arrays, no bare tuples."""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from heavecomp.units import rev_to_m
+
+# status codes of heavecomp_core::signals::StepStatus
+STATUS_NAMES = {0: "ok", 1: "constrained", 2: "invalid_measurement", 3: "invalid_reference", 4: "solver_fallback"}
+
+
+@dataclass(frozen=True)
+class Trace:
+    """One row per controller sample. Positions in motor revolutions, voltages in volts."""
+
+    time_s: np.ndarray
+    reference_rev: np.ndarray
+    position_rev: np.ndarray
+    error_rev: np.ndarray
+    velocity_rps: np.ndarray
+    model_v: np.ndarray
+    valve_v: np.ndarray
+    status: np.ndarray
+    solve_ns: np.ndarray
+
+    @property
+    def error_m(self) -> np.ndarray:
+        """Tracking error in metres of heave."""
+        return rev_to_m(self.error_rev)
+
+    def __len__(self) -> int:
+        return len(self.time_s)
+
+    def to_csv(self, path: str | Path) -> None:
+        """Writes the trace as CSV with a header row (column names as the fields)."""
+        names = list(self.__dataclass_fields__)
+        cols = [getattr(self, n) for n in names]
+        with Path(path).open("w", newline="") as fh:
+            w = csv.writer(fh)
+            w.writerow(names)
+            for row in zip(*cols):
+                w.writerow([repr(float(v)) if isinstance(v, np.floating) else int(v) for v in row])
+
+
+@dataclass(frozen=True)
+class Metrics:
+    """Tracking-error statistics over the scoring window (thesis §4.3: error standard deviation)."""
+
+    error_std_rev: float
+    error_std_m: float
+    error_mean_rev: float
+    error_max_abs_rev: float
+    error_max_abs_m: float
+    n_scored: int
+    score_from_s: float
+    score_to_s: float
+
+
+@dataclass(frozen=True)
+class SolveTime:
+    """Wall time of one control step (controller + valve corrections), in microseconds."""
+
+    median_us: float
+    p99_us: float
+    max_us: float
+
+
+@dataclass(frozen=True)
+class RunResult:
+    """Everything one run produced, plus the fully resolved scenario that produced it."""
+
+    trace: Trace
+    metrics: Metrics
+    solve_time: SolveTime
+    wall_time_s: float
+    controller: str
+    plant: str
+    scenario: dict[str, Any] = field(repr=False)
+
+    @classmethod
+    def _from_core(cls, d: dict[str, Any], scenario: dict[str, Any]) -> RunResult:
+        return cls(
+            trace=Trace(**d["trace"]),
+            metrics=Metrics(**{k: _num(v) for k, v in d["metrics"].items()}),
+            solve_time=SolveTime(**{k: _num(v) for k, v in d["solve_time"].items()}),
+            wall_time_s=d["wall_time_s"],
+            controller=d["controller"],
+            plant=d["plant"],
+            scenario=scenario,
+        )
+
+    def summary(self) -> dict[str, Any]:
+        """The metrics and run information as a flat, JSON-ready dict (the CLI's ``--json`` output)."""
+        out: dict[str, Any] = {"controller": self.controller, "plant": self.plant}
+        out["reference"] = self.scenario.get("reference", {}).get("kind")
+        out.update(asdict(self.metrics))
+        out["wall_time_s"] = self.wall_time_s
+        st = self.solve_time
+        out["solve_time_us"] = {"median": st.median_us, "p99": st.p99_us, "max": st.max_us}
+        out["status_counts"] = {
+            STATUS_NAMES.get(int(c), str(int(c))): int(n)
+            for c, n in zip(*np.unique(self.trace.status, return_counts=True))
+        }
+        return out
+
+
+def _num(v: Any) -> float:
+    """Rust serialises NaN as None; bring it back as NaN."""
+    return float("nan") if v is None else v
