@@ -35,6 +35,7 @@ def scenario(
     amplitude_rev: float | None = None,
     step_at_s: float | None = None,
     heave_file: str | Path | None = None,
+    fill_gaps: bool = False,
     duration_s: float | None = None,
     score_from_s: float | None = None,
     score_to_s: float | None = None,
@@ -45,7 +46,8 @@ def scenario(
     """Builds a scenario dict (the layout of the Rust ``Scenario``) from options.
 
     ``base`` (e.g. a dict loaded from a TOML scenario file) is copied and the given options override
-    it. MPC weights and horizons (``np``, ``nc``, ``q``, ``r``, ``p``) apply to the MPC only.
+    it. ``fill_gaps`` lets a heave file's missing samples and gaps be interpolated instead of being an
+    error. MPC weights and horizons (``np``, ``nc``, ``q``, ``r``, ``p``) apply to the MPC only.
     """
     s: dict[str, Any] = copy.deepcopy(base) if base else {}
     unknown = set(mpc) - set(_MPC_OPTIONS)
@@ -69,7 +71,7 @@ def scenario(
         s["plant"] = prev if prev.get("kind") == plant else {"kind": plant}
     if reference is not None:
         _choice("reference", reference, REFERENCES)
-        s["reference"] = _reference(reference, freq_hz, amplitude_rev, step_at_s, heave_file)
+        s["reference"] = _reference(reference, freq_hz, amplitude_rev, step_at_s, heave_file, fill_gaps)
     elif any(v is not None for v in (freq_hz, amplitude_rev, step_at_s, heave_file)):
         raise ConfigError("freq_hz / amplitude_rev / step_at_s / heave_file need a reference kind")
     for key, val in (("duration_s", duration_s), ("score_from_s", score_from_s), ("score_to_s", score_to_s), ("dt_s", dt_s)):
@@ -86,7 +88,7 @@ def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
         raise ConfigError(f"{name} = {value!r} is not one of {', '.join(allowed)}")
 
 
-def _reference(kind, freq_hz, amplitude_rev, step_at_s, heave_file) -> dict[str, Any]:
+def _reference(kind, freq_hz, amplitude_rev, step_at_s, heave_file, fill_gaps) -> dict[str, Any]:
     if kind == "sine":
         if freq_hz is None or amplitude_rev is None:
             raise ConfigError("reference sine needs freq_hz and amplitude_rev")
@@ -99,7 +101,7 @@ def _reference(kind, freq_hz, amplitude_rev, step_at_s, heave_file) -> dict[str,
     if kind == "heave-file":
         if heave_file is None:
             raise ConfigError("reference heave-file needs heave_file (a CSV with time_s, heave_m)")
-        t, h = read_heave_csv(heave_file)
+        t, h = read_heave_csv(heave_file, gaps="interpolate" if fill_gaps else "error")
         return {"kind": "heave", "t_s": t.tolist(), "heave_m": h.tolist()}
     return {"kind": "voltage_ramp"}
 

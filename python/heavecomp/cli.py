@@ -122,6 +122,9 @@ def run(
     amplitude_rev: Annotated[Optional[float], typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")] = None,
     step_at_s: Annotated[Optional[float], typer.Option(help="Step time [s].")] = None,
     heave_file: Annotated[Optional[Path], typer.Option(help="CSV with time_s, heave_m (heave positive up).")] = None,
+    fill_gaps: Annotated[
+        bool, typer.Option("--fill-gaps", help="Interpolate across missing samples and gaps in --heave-file.")
+    ] = False,
     duration_s: Annotated[Optional[float], typer.Option(help="Run length [s]. [default: the record's length, else 20]")] = None,
     score_from_s: Annotated[Optional[float], typer.Option(help="Start of the scoring window [s]. [default: 0]")] = None,
     score_to_s: Annotated[Optional[float], typer.Option(help="End of the scoring window [s]. [default: end]")] = None,
@@ -161,6 +164,7 @@ def run(
         amplitude_rev=amplitude_rev,
         step_at_s=step_at_s,
         heave_file=heave_file,
+        fill_gaps=fill_gaps,
         duration_s=duration_s,
         score_from_s=score_from_s,
         score_to_s=score_to_s,

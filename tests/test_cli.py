@@ -1,0 +1,99 @@
+"""The CLI contract (`heavecomp run ... [--json]`) and its errors: one line, non-zero exit, no
+traceback."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+JSON_KEYS = {"error_std_rev", "error_std_m", "error_max_abs_rev", "n_scored", "controller", "plant", "wall_time_s"}
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "heavecomp", *args], capture_output=True, text=True, timeout=120)
+
+
+def test_run_json_contract():
+    p = cli("run", "--controller", "mpc", "--plant", "identified", "--reference", "sine", "--freq-hz", "0.1",
+            "--amplitude-rev", "2", "--duration-s", "20", "--score-from-s", "2", "--np", "5", "--nc", "1",
+            "--q", "10", "--r", "0.5", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert JSON_KEYS <= out.keys()
+    assert out["controller"] == "mpc" and out["plant"] == "identified" and out["n_scored"] == 361
+    assert set(out["solve_time_us"]) >= {"median", "p99"}
+    assert 0 < out["error_std_rev"] < 0.05
+
+
+def test_run_heave_file(heave_csv):
+    rows = "\n".join(f"{0.1 * k:.1f},{0.5 * __import__('math').sin(0.1 * k):.6f}" for k in range(600))
+    p = cli("run", "--controller", "pid", "--reference", "heave-file", "--heave-file",
+            str(heave_csv("time_s,heave_m\n" + rows + "\n")), "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert out["reference"] == "heave" and out["score_to_s"] == pytest.approx(59.9)
+
+
+def test_human_summary_and_trace_csv(tmp_path):
+    trace = tmp_path / "trace.csv"
+    p = cli("run", "--duration-s", "5", "--trace", str(trace))
+    assert p.returncode == 0, p.stderr
+    assert "tracking error std" in p.stdout
+    header = trace.read_text().splitlines()[0]
+    assert header.startswith("time_s,reference_rev,position_rev,error_rev")
+
+
+@pytest.mark.parametrize(
+    "args, needle, code",
+    [
+        (["run", "--controller", "lqr"], "'lqr' is not one of", 2),
+        (["run", "--freq-hz", "0"], "--freq-hz (reference.freq_hz): 0 Hz is out of range", 1),
+        (["run", "--freq-hz", "-0.2"], "--freq-hz", 1),
+        (["run", "--freq-hz", "15"], "Nyquist", 1),
+        (["run", "--duration-s", "-5"], "--duration-s (duration_s) = -5 is out of range", 1),
+        (["run", "--nc", "9"], "--nc (mpc.nc) = 9 is out of range: must be in [1, min(np, 60)]", 1),
+        (["run", "--reference", "heave-file"], "needs --heave-file", 2),
+        (["run", "--reference", "heave-file", "--heave-file", "/no/such.csv"], "no such file", 1),
+        (["run", "--bogus"], "No such option", 2),
+    ],
+)
+def test_user_mistakes_give_one_line(args, needle, code):
+    p = cli(*args)
+    assert p.returncode == code, (p.returncode, p.stderr)
+    lines = p.stderr.strip().splitlines()
+    assert len(lines) == 1, p.stderr
+    assert lines[0].startswith("heavecomp: error:") and needle in lines[0], lines[0]
+    assert "Traceback" not in p.stderr
+
+
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ("time_s,heave_m\n0,0.1\n1,NaN\n", "line 3: heave_m is nan"),
+        ("time_s,height\n0,0.1\n1,0.2\n", "missing column heave_m"),
+        ("time_s,heave_m\n0,0.1\n2,0.2\n1,0.3\n", "line 4: time_s = 1.0 does not increase"),
+    ],
+)
+def test_bad_heave_files_give_one_line(heave_csv, text, needle):
+    p = cli("run", "--reference", "heave-file", "--heave-file", str(heave_csv(text)))
+    assert p.returncode == 1
+    assert len(p.stderr.strip().splitlines()) == 1 and needle in p.stderr, p.stderr
+
+
+def test_version_and_help():
+    assert cli("--version").stdout.startswith("heavecomp ")
+    h = cli("run", "--help")
+    assert h.returncode == 0 and "--heave-file" in h.stdout
+
+
+def test_scenario_file_with_overrides(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('duration_s = 8.0\n[controller]\nkind = "mpc"\nnp = 8\n[reference]\nkind = "step"\namplitude_rev = 0.3\n')
+    p = cli("run", "--scenario", str(f), "--r", "1.0", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["score_to_s"] == 8.0
+    bad = tmp_path / "bad.toml"
+    bad.write_text("duration_s = \n")
+    p = cli("run", "--scenario", str(bad))
+    assert p.returncode == 1 and "bad.toml" in p.stderr

@@ -1,0 +1,43 @@
+"""Thesis Table 4.4 on the identified plant: sine tracking, 2 rev peak, 20 s scored from 2 s.
+
+* PID within ±25 % of the testbed PID (thesis Table 4.4);
+* the MPC (Np = 5, Nc = 1, Q = 10, R = 0.5, exact preview) beats the PID at every frequency, and
+  the PID/MPC ratio grows with frequency (the Table 4.4 trend).
+"""
+
+import pytest
+
+import heavecomp
+
+# frequency [Hz] -> (thesis testbed MPC, thesis testbed PID) error std [rev], Table 4.4
+TABLE_4_4 = {0.1: (0.0279, 0.0298), 0.125: (0.0242, 0.0457), 0.15: (0.0270, 0.0651), 0.2: (0.0360, 0.1076)}
+
+
+def _sine(controller: str, f: float) -> float:
+    r = heavecomp.run(
+        controller=controller, reference="sine", freq_hz=f, amplitude_rev=2.0, duration_s=20, score_from_s=2
+    )
+    return r.metrics.error_std_rev
+
+
+@pytest.fixture(scope="module")
+def errors():
+    return {f: (_sine("mpc", f), _sine("pid", f)) for f in TABLE_4_4}
+
+
+@pytest.mark.parametrize("f", sorted(TABLE_4_4))
+def test_pid_matches_the_testbed_within_25_percent(errors, f):
+    pid = errors[f][1]
+    thesis = TABLE_4_4[f][1]
+    assert 0.75 * thesis <= pid <= 1.25 * thesis, f"{f} Hz: PID {pid:.4f} rev vs thesis {thesis:.4f}"
+
+
+@pytest.mark.parametrize("f", sorted(TABLE_4_4))
+def test_mpc_beats_pid(errors, f):
+    mpc, pid = errors[f]
+    assert mpc < pid, f"{f} Hz: MPC {mpc:.4f} vs PID {pid:.4f}"
+
+
+def test_pid_to_mpc_ratio_grows_with_frequency(errors):
+    ratios = [errors[f][1] / errors[f][0] for f in sorted(TABLE_4_4)]
+    assert all(b > a for a, b in zip(ratios, ratios[1:])), ratios
