@@ -143,12 +143,12 @@ impl MpcConfig {
     }
 }
 
-/// Where the rows of the constraint matrix sit (Nc > 1).
+/// Where the rows of the constraint matrix sit (Nc > 1): input rows `0..nc`, then the rate rows,
+/// then the predicted-position rows.
 #[derive(Debug, Clone, Copy)]
 struct RowLayout {
     du: Option<usize>,
-    pos_min: Option<usize>,
-    pos_max: Option<usize>,
+    pos: Option<usize>,
     m: usize,
 }
 
@@ -168,7 +168,8 @@ pub struct Mpc {
     // workspace
     e: Vec<f64>,
     f: Vec<f64>,
-    b: Vec<f64>,
+    lo: Vec<f64>,
+    hi: Vec<f64>,
     u: Vec<f64>,
     fx: Vec<f64>,
     // state
@@ -177,6 +178,7 @@ pub struct Mpc {
     theta_prev: f64,
     started: bool,
     last_active: usize,
+    last_iterations: usize,
 }
 
 impl Mpc {
@@ -225,53 +227,36 @@ impl Mpc {
         h[nc * nc - 1] -= cfg.r; // the last Δu has no successor
         let h11 = h[0];
 
-        let mut m = 2 * nc;
+        let mut m = nc;
         let du = cfg.du_max_v.map(|_| {
-            let at = m;
-            m += 2 * nc;
-            at
+            m += nc;
+            m - nc
         });
-        let pos_min = cfg.position_min_rev.map(|_| {
-            let at = m;
+        let pos = (cfg.position_min_rev.is_some() || cfg.position_max_rev.is_some()).then(|| {
             m += np;
-            at
+            m - np
         });
-        let pos_max = cfg.position_max_rev.map(|_| {
-            let at = m;
-            m += np;
-            at
-        });
-        let layout = RowLayout { du, pos_min, pos_max, m };
-        let mut b = vec![f64::NEG_INFINITY; m];
+        let layout = RowLayout { du, pos, m };
+        let mut lo = vec![f64::NEG_INFINITY; m];
+        let mut hi = vec![f64::INFINITY; m];
         let qp = if nc > 1 {
             let mut c = vec![0.0; m * nc];
             for j in 0..nc {
-                c[(2 * j) * nc + j] = 1.0;
-                c[(2 * j + 1) * nc + j] = -1.0;
-                b[2 * j] = cfg.u_min_v;
-                b[2 * j + 1] = -cfg.u_max_v;
+                c[j * nc + j] = 1.0;
+                lo[j] = cfg.u_min_v;
+                hi[j] = cfg.u_max_v;
             }
-            if let (Some(at), Some(dmax)) = (du, cfg.du_max_v) {
+            if let Some(at) = du {
+                // Δu_j = u_j − u_{j−1}, u_{−1} = u(k−1): bounds set per step in `solve_qp`
                 for j in 0..nc {
-                    let (lo, hi) = (at + 2 * j, at + 2 * j + 1);
-                    c[lo * nc + j] = 1.0;
-                    c[hi * nc + j] = -1.0;
+                    c[(at + j) * nc + j] = 1.0;
                     if j > 0 {
-                        c[lo * nc + j - 1] = -1.0;
-                        c[hi * nc + j - 1] = 1.0;
-                        b[lo] = -dmax;
-                        b[hi] = -dmax;
+                        c[(at + j) * nc + j - 1] = -1.0;
                     }
                 }
             }
-            for (at, sign) in [(pos_min, 1.0), (pos_max, -1.0)] {
-                if let Some(at) = at {
-                    for i in 0..np {
-                        for j in 0..nc {
-                            c[(at + i) * nc + j] = sign * g[i * nc + j];
-                        }
-                    }
-                }
+            if let Some(at) = pos {
+                c[at * nc..(at + np) * nc].copy_from_slice(&g);
             }
             Some(DenseQp::new(nc, &h, m, &c).map_err(|e| ConfigError::Inconsistent {
                 field: "mpc",
@@ -290,7 +275,8 @@ impl Mpc {
             layout,
             e: vec![0.0; np],
             f: vec![0.0; nc],
-            b,
+            lo,
+            hi,
             u: vec![0.0; nc],
             fx: vec![0.0; np],
             u_prev: 0.0,
@@ -298,6 +284,7 @@ impl Mpc {
             theta_prev: 0.0,
             started: false,
             last_active: 0,
+            last_iterations: 0,
         })
     }
 
@@ -320,6 +307,11 @@ impl Mpc {
     /// Number of constraints active at the last step's solution.
     pub fn active_constraints(&self) -> usize {
         self.last_active
+    }
+
+    /// QP add/drop iterations of the last step (0 for Nc = 1).
+    pub fn qp_iterations(&self) -> usize {
+        self.last_iterations
     }
 
     /// The optimal input sequence of the last step [model V] (length Nc).
@@ -403,33 +395,34 @@ impl Mpc {
 
     /// Nc > 1: the dense active-set QP.
     fn solve_qp(&mut self) -> (f64, StepStatus) {
-        let Self { qp, layout, b, f, u, cfg, fx, u_prev, .. } = self;
+        let Self { qp, layout, lo, hi, f, u, cfg, fx, u_prev, .. } = self;
         let qp = qp.as_mut().expect("nc > 1 has a QP");
+        // all non-box bounds are written every step (a fallback below opens them)
         if let (Some(at), Some(du)) = (layout.du, cfg.du_max_v) {
-            b[at] = *u_prev - du;
-            b[at + 1] = -(*u_prev + du);
+            lo[at..at + cfg.nc].fill(-du);
+            hi[at..at + cfg.nc].fill(du);
+            lo[at] = *u_prev - du;
+            hi[at] = *u_prev + du;
         }
-        if let (Some(at), Some(ymin)) = (layout.pos_min, cfg.position_min_rev) {
+        if let Some(at) = layout.pos {
             for i in 0..cfg.np {
-                b[at + i] = ymin - fx[i];
+                lo[at + i] = cfg.position_min_rev.map_or(f64::NEG_INFINITY, |y| y - fx[i]);
+                hi[at + i] = cfg.position_max_rev.map_or(f64::INFINITY, |y| y - fx[i]);
             }
         }
-        if let (Some(at), Some(ymax)) = (layout.pos_max, cfg.position_max_rev) {
-            for i in 0..cfg.np {
-                b[at + i] = -(ymax - fx[i]);
-            }
-        }
-        let mut status = match qp.solve(f, b, u) {
-            QpStatus::Optimal { active, .. } => {
+        let mut status = match qp.solve(f, lo, hi, u) {
+            QpStatus::Optimal { active, iterations } => {
                 self.last_active = active;
+                self.last_iterations = iterations;
                 if active > 0 { StepStatus::Constrained } else { StepStatus::Ok }
             }
             QpStatus::Infeasible | QpStatus::IterationLimit => StepStatus::SolverFallback,
         };
         if status == StepStatus::SolverFallback {
             // the input box alone is always feasible (u_min ≤ 0 ≤ u_max)
-            b[2 * cfg.nc..layout.m].fill(f64::NEG_INFINITY);
-            if let QpStatus::Optimal { active, .. } = qp.solve(f, b, u) {
+            lo[cfg.nc..layout.m].fill(f64::NEG_INFINITY);
+            hi[cfg.nc..layout.m].fill(f64::INFINITY);
+            if let QpStatus::Optimal { active, .. } = qp.solve(f, lo, hi, u) {
                 self.last_active = active;
             } else {
                 u.fill(0.0);

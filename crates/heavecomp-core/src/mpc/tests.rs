@@ -197,6 +197,25 @@ fn infeasible_position_bounds_fall_back_to_the_input_box() {
 }
 
 #[test]
+fn rate_bounds_hold_again_after_a_fallback() {
+    // a window [5, 100] rev that the motor at 0 cannot reach within the horizon
+    let cfg = MpcConfig { np: 8, nc: 3, du_max_v: Some(0.2), position_min_rev: Some(5.0), position_max_rev: Some(100.0), ..Default::default() };
+    let mut mpc = Mpc::new(cfg).unwrap();
+    assert_eq!(mpc.step(&Observation { position_rev: 0.0, reference_rev: &[50.0] }).1, StepStatus::SolverFallback);
+    let u0 = mpc.input_sequence().to_vec();
+    // the fallback dropped the rate rows for that solve only
+    assert!((u0[1] - u0[0]).abs() > 0.2 || (u0[2] - u0[1]).abs() > 0.2 || u0[0].abs() > 0.2, "{u0:?}");
+    // once the window is reachable, the rate bounds hold over the whole planned sequence
+    let (u1, st) = mpc.step(&Observation { position_rev: 50.0, reference_rev: &[50.0] });
+    assert!(st.is_nominal(), "{st:?}");
+    let seq = mpc.input_sequence();
+    assert!((u1 - u0[0].clamp(cfg.u_min_v, cfg.u_max_v)).abs() <= 0.2 + 1e-9);
+    for w in seq.windows(2) {
+        assert!((w[1] - w[0]).abs() <= 0.2 + 1e-9, "{seq:?}");
+    }
+}
+
+#[test]
 fn bad_observations_give_a_neutral_command() {
     let mut mpc = Mpc::new(MpcConfig::default()).unwrap();
     assert_eq!(mpc.step(&Observation { position_rev: f64::NAN, reference_rev: &[0.0] }), (0.0, StepStatus::InvalidMeasurement));

@@ -3,25 +3,27 @@
 //! Solves
 //!
 //! ```text
-//! minimise ½ xᵀ H x + fᵀ x    subject to   cᵢᵀ x ≥ bᵢ,  i = 1…m
+//! minimise ½ xᵀ H x + fᵀ x    subject to   loᵢ ≤ aᵢᵀ x ≤ hiᵢ,  i = 1…m
 //! ```
 //!
-//! for a fixed positive-definite `H` and a fixed constraint matrix `C` (rows cᵢᵀ), with `f` and `b`
-//! changing from solve to solve — exactly the shape of the condensed MPC problem, whose Hessian and
+//! for a fixed positive-definite `H` and a fixed constraint matrix `A` (rows aᵢᵀ), with `f`, `lo` and
+//! `hi` changing from solve to solve — exactly the shape of the condensed MPC problem, whose Hessian and
 //! constraint normals depend only on the configuration. Everything that depends on `H` alone (the
 //! Cholesky factor L and J₀ = L⁻ᵀ) is computed once in [`DenseQp::new`]; [`DenseQp::solve`] works in
-//! buffers allocated there and never allocates.
+//! buffers allocated there and never allocates. An infinite bound disables that side.
 //!
 //! Method (D. Goldfarb and A. Idnani, "A numerically stable dual method for solving strictly convex
 //! quadratic programs", Math. Programming 27, 1983): start at the unconstrained minimum
-//! x = −H⁻¹f; repeatedly add the most violated constraint, taking primal/dual steps and dropping
+//! x = −H⁻¹f; repeatedly add the most violated constraint side, taking primal/dual steps and dropping
 //! constraints whose multiplier would turn negative; maintain J = L⁻ᵀQ and the triangular R of the
 //! QR factorisation of L⁻¹N (N the active normals) with Givens rotations. It terminates in a finite
 //! number of steps with the exact optimum (up to rounding), which is what the MPC needs: a first-order
 //! solver at default tolerance (OSQP) returns inputs off by 0.1–0.3 V on these problems
 //! (`shared/reference/numbers.md`).
 //!
-//! A row with bᵢ = −∞ is never active, so two-sided bounds with an open side cost nothing.
+//! Each two-sided row is one linear form with two "sides" (aᵢᵀx ≥ loᵢ with normal +aᵢ, and
+//! −aᵢᵀx ≥ −hiᵢ with normal −aᵢ): the scan for the most violated side evaluates aᵢᵀx once per row,
+//! and rows are stored sparse (MPC input and rate rows have one or two non-zeros).
 
 use alloc::vec;
 use alloc::vec::Vec;
@@ -61,8 +63,13 @@ pub struct DenseQp {
     m: usize,
     /// J₀ = L⁻ᵀ, column-major n×n.
     j0: Vec<f64>,
-    /// Constraint normals, row-major m×n.
-    c: Vec<f64>,
+    /// Constraint rows, compressed (CSR): row i has entries `c_val[c_ptr[i]..c_ptr[i+1]]` in
+    /// columns `c_idx[..]`.
+    c_ptr: Vec<usize>,
+    c_idx: Vec<usize>,
+    c_val: Vec<f64>,
+    /// ‖cᵢ‖₁, for the scale of the feasibility tolerance.
+    c_l1: Vec<f64>,
     max_iter: usize,
     // --- workspace (sized in `new`) ---
     j: Vec<f64>,
@@ -71,11 +78,25 @@ pub struct DenseQp {
     z: Vec<f64>,
     rdir: Vec<f64>,
     u: Vec<f64>,
+    /// Active sides: side v = 2i (lower bound of row i) or 2i + 1 (upper bound).
     act: Vec<usize>,
-    is_active: Vec<bool>,
-    /// Rows found, within round-off, to be satisfied but linearly dependent on the active set at a
-    /// degenerate vertex; not chased again in this solve.
-    ignored: Vec<bool>,
+    /// Per side: FREE, ACTIVE or IGNORED (found, within round-off, satisfied but linearly
+    /// dependent on the active set at a degenerate vertex; not chased again in this solve).
+    side_state: Vec<u8>,
+}
+
+const FREE: u8 = 0;
+const ACTIVE: u8 = 1;
+const IGNORED: u8 = 2;
+
+/// ±1: the sign of side `v`'s normal relative to its row.
+#[inline]
+fn side_sign(v: usize) -> f64 {
+    if v & 1 == 0 {
+        1.0
+    } else {
+        -1.0
+    }
 }
 
 #[inline]
@@ -98,7 +119,7 @@ fn rotate_columns(mat: &mut [f64], n: usize, a: usize, b: usize, c: f64, s: f64)
 
 impl DenseQp {
     /// Sets up the solver for Hessian `h` (n×n, row-major, symmetric positive definite) and
-    /// constraint normals `c` (m×n, row-major). Allocates all workspace.
+    /// constraint rows `c` (m×n, row-major). Allocates all workspace.
     pub fn new(n: usize, h: &[f64], m: usize, c: &[f64]) -> Result<Self, QpSetupError> {
         if n == 0 || h.len() != n * n || c.len() != m * n {
             return Err(QpSetupError::Dimension);
@@ -135,11 +156,26 @@ impl DenseQp {
             }
         }
         let max_iter = 4 * (n + m) + 16;
+        let (mut c_ptr, mut c_idx, mut c_val, mut c_l1) = (vec![0], Vec::new(), Vec::new(), Vec::with_capacity(m));
+        for i in 0..m {
+            let row = &c[i * n..(i + 1) * n];
+            for (j, &v) in row.iter().enumerate() {
+                if v != 0.0 {
+                    c_idx.push(j);
+                    c_val.push(v);
+                }
+            }
+            c_ptr.push(c_idx.len());
+            c_l1.push(row.iter().map(|v| libm::fabs(*v)).sum());
+        }
         Ok(Self {
             n,
             m,
             j0: j0.clone(),
-            c: c.to_vec(),
+            c_ptr,
+            c_idx,
+            c_val,
+            c_l1,
             max_iter,
             j: j0,
             r: vec![0.0; n * n],
@@ -148,8 +184,7 @@ impl DenseQp {
             rdir: vec![0.0; n],
             u: vec![0.0; n],
             act: vec![0; n],
-            is_active: vec![false; m],
-            ignored: vec![false; m],
+            side_state: vec![FREE; 2 * m],
         })
     }
 
@@ -163,9 +198,11 @@ impl DenseQp {
         self.m
     }
 
-    /// Row `i` of the constraint matrix.
-    pub fn row(&self, i: usize) -> &[f64] {
-        &self.c[i * self.n..(i + 1) * self.n]
+    /// aᵢᵀ v for row `i` of the constraint matrix.
+    #[inline(always)]
+    pub fn row_dot(&self, i: usize, v: &[f64]) -> f64 {
+        let (a, b) = (self.c_ptr[i], self.c_ptr[i + 1]);
+        self.c_idx[a..b].iter().zip(&self.c_val[a..b]).map(|(&j, &c)| c * v[j]).sum()
     }
 
     /// Writes the unconstrained minimiser −H⁻¹f into `x` (= −J₀ J₀ᵀ f).
@@ -183,35 +220,48 @@ impl DenseQp {
         }
     }
 
-    /// Solves the QP for linear term `f` (length n) and lower bounds `b` (length m; −∞ disables a
-    /// row), writing the minimiser into `x` (length n). Never allocates. On `Infeasible` or
-    /// `IterationLimit`, `x` holds the last iterate (not feasible).
-    pub fn solve(&mut self, f: &[f64], b: &[f64], x: &mut [f64]) -> QpStatus {
+    /// Solves the QP for linear term `f` (length n) and row bounds `lo`, `hi` (length m each; an
+    /// infinite bound disables that side), writing the minimiser into `x` (length n). Never
+    /// allocates. On `Infeasible` or `IterationLimit`, `x` holds the last iterate (not feasible).
+    pub fn solve(&mut self, f: &[f64], lo: &[f64], hi: &[f64], x: &mut [f64]) -> QpStatus {
         let n = self.n;
-        debug_assert!(f.len() == n && b.len() == self.m && x.len() == n);
+        debug_assert!(f.len() == n && lo.len() == self.m && hi.len() == self.m && x.len() == n);
         self.unconstrained(f, x);
         self.j.copy_from_slice(&self.j0);
-        self.is_active.fill(false);
-        self.ignored.fill(false);
-        let mut q = 0usize; // number of active constraints
+        self.side_state.fill(FREE);
+        let mut q = 0usize; // number of active sides
         let mut iterations = 0usize;
+        // bound of side v in the "normalᵀx ≥ b" convention
+        let side_bound = |v: usize| if v & 1 == 0 { lo[v >> 1] } else { -hi[v >> 1] };
 
         loop {
-            // Step 1: the most violated inactive constraint (violation scaled by the row norm
-            // tolerance so that nearly-satisfied rows are not chased forever).
+            // Step 1: the most violated free side (tolerance scaled to the row and the iterate).
             let mut p = usize::MAX;
             let mut worst = 0.0;
+            let x_inf = x.iter().fold(0.0f64, |a, v| a.max(libm::fabs(*v)));
             for i in 0..self.m {
-                if self.is_active[i] || self.ignored[i] || b[i] == f64::NEG_INFINITY {
+                let (sl, sh) = (self.side_state[2 * i], self.side_state[2 * i + 1]);
+                let (l, h) = (lo[i], hi[i]);
+                let check_lo = sl == FREE && l != f64::NEG_INFINITY;
+                let check_hi = sh == FREE && h != f64::INFINITY;
+                if !(check_lo || check_hi) {
                     continue;
                 }
-                let row = self.row(i);
-                let s = dot(row, x) - b[i];
-                let scale: f64 = row.iter().zip(x.iter()).map(|(c, v)| libm::fabs(c * v)).sum();
-                let tol = 1e-11 * (1.0 + libm::fabs(b[i]) + scale);
-                if s < -tol && s < worst {
-                    worst = s;
-                    p = i;
+                let ax = self.row_dot(i, x);
+                let scale = 1e-11 * (1.0 + self.c_l1[i] * x_inf);
+                if check_lo {
+                    let s = ax - l;
+                    if s < -(scale + 1e-11 * libm::fabs(l)) && s < worst {
+                        worst = s;
+                        p = 2 * i;
+                    }
+                }
+                if check_hi {
+                    let s = h - ax;
+                    if s < -(scale + 1e-11 * libm::fabs(h)) && s < worst {
+                        worst = s;
+                        p = 2 * i + 1;
+                    }
                 }
             }
             if p == usize::MAX {
@@ -219,26 +269,27 @@ impl DenseQp {
             }
             let mut s_p = worst;
             let mut u_plus = 0.0;
+            let (pa, pb) = (self.c_ptr[p >> 1], self.c_ptr[(p >> 1) + 1]);
+            let sigma = side_sign(p);
 
-            // Step 2: move towards satisfying constraint p.
+            // Step 2: move towards satisfying side p.
             loop {
                 iterations += 1;
                 if iterations > self.max_iter {
                     return QpStatus::IterationLimit;
                 }
-                // d = Jᵀ n⁺
+                // d = Jᵀ n⁺ (n⁺ = σ a_p, sparse)
                 for k in 0..n {
-                    self.d[k] = dot(col(&self.j, n, k), &self.c[p * n..(p + 1) * n]);
+                    let jk = col(&self.j, n, k);
+                    let dk: f64 = self.c_idx[pa..pb].iter().zip(&self.c_val[pa..pb]).map(|(&j, &c)| c * jk[j]).sum();
+                    self.d[k] = sigma * dk;
                 }
                 // primal direction z = J₂ d₂ and its curvature zᵀn⁺ = |d₂|²
-                let mut d2_sq = 0.0;
-                for k in q..n {
-                    d2_sq += self.d[k] * self.d[k];
-                }
-                let d_sq: f64 = self.d.iter().map(|v| v * v).sum();
+                let d2_sq: f64 = self.d[q..].iter().map(|v| v * v).sum();
+                let d_sq: f64 = d2_sq + self.d[..q].iter().map(|v| v * v).sum::<f64>();
                 let full_step_possible = d2_sq > 1e-14 * d_sq;
-                self.z.fill(0.0);
                 if full_step_possible {
+                    self.z.fill(0.0);
                     for k in q..n {
                         let dk = self.d[k];
                         for (zi, jik) in self.z.iter_mut().zip(col(&self.j, n, k)) {
@@ -271,9 +322,9 @@ impl DenseQp {
                 if t == f64::INFINITY {
                     // n⁺ depends on the active normals and no multiplier limits the dual step:
                     // infeasible — unless the violation is round-off at a degenerate vertex
-                    let scale: f64 = self.c[p * n..(p + 1) * n].iter().zip(x.iter()).map(|(c, v)| libm::fabs(c * v)).sum();
-                    if -s_p <= 1e-8 * (1.0 + libm::fabs(b[p]) + scale) {
-                        self.ignored[p] = true;
+                    let x_inf = x.iter().fold(0.0f64, |a, v| a.max(libm::fabs(*v)));
+                    if -s_p <= 1e-8 * (1.0 + libm::fabs(side_bound(p)) + self.c_l1[p >> 1] * x_inf) {
+                        self.side_state[p] = IGNORED;
                         break;
                     }
                     return QpStatus::Infeasible;
@@ -289,18 +340,18 @@ impl DenseQp {
                     }
                 }
                 if t == t2 {
-                    // full step: constraint p becomes active
+                    // full step: side p becomes active
                     self.add_constraint(q);
                     self.act[q] = p;
                     self.u[q] = u_plus;
-                    self.is_active[p] = true;
+                    self.side_state[p] = ACTIVE;
                     q += 1;
                     break;
                 }
                 // partial step: drop constraint l, then continue with p
                 self.drop_constraint(l, q);
                 q -= 1;
-                s_p = dot(&self.c[p * n..(p + 1) * n], x) - b[p];
+                s_p = sigma * self.row_dot(p >> 1, x) - side_bound(p);
                 if s_p >= 0.0 {
                     // p became satisfied while dropping (degenerate); rescan
                     break;
@@ -318,7 +369,7 @@ impl DenseQp {
             if bv == 0.0 {
                 continue;
             }
-            let h = libm::hypot(a, bv);
+            let h = libm::sqrt(a * a + bv * bv); // a, bv are O(1): no overflow, and hypot is 5x slower
             let (c, s) = (a / h, bv / h);
             self.d[k - 1] = h;
             self.d[k] = 0.0;
@@ -329,18 +380,19 @@ impl DenseQp {
         }
     }
 
-    /// Writes the Lagrange multiplier of every row (0 for inactive rows) after a successful
-    /// [`solve`](Self::solve): H x + f = Σ λᵢ cᵢ with λ ≥ 0 at the optimum.
+    /// Writes the signed Lagrange multiplier of every row after a successful
+    /// [`solve`](Self::solve): λᵢ > 0 when the lower bound is active, λᵢ < 0 when the upper bound is,
+    /// 0 when neither; at the optimum H x + f = Σ λᵢ aᵢ.
     pub fn multipliers(&self, lambda: &mut [f64]) {
         lambda.fill(0.0);
-        for (k, &i) in self.act.iter().enumerate().take(self.active_count()) {
-            lambda[i] = self.u[k];
+        for (k, &v) in self.act.iter().enumerate().take(self.active_count()) {
+            lambda[v >> 1] += side_sign(v) * self.u[k];
         }
     }
 
-    /// Number of constraints active after the last solve.
+    /// Number of constraint sides active after the last solve.
     pub fn active_count(&self) -> usize {
-        self.is_active.iter().filter(|&&a| a).count()
+        self.side_state.iter().filter(|&&a| a == ACTIVE).count()
     }
 
     /// Removes active constraint at position `l` (of `q`): deletes column l of R and restores its
@@ -348,7 +400,7 @@ impl DenseQp {
     fn drop_constraint(&mut self, l: usize, q: usize) {
         let n = self.n;
         let removed = self.act[l];
-        self.is_active[removed] = false;
+        self.side_state[removed] = FREE;
         for k in l..q - 1 {
             self.act[k] = self.act[k + 1];
             self.u[k] = self.u[k + 1];
@@ -362,7 +414,7 @@ impl DenseQp {
             if bv == 0.0 {
                 continue;
             }
-            let h = libm::hypot(a, bv);
+            let h = libm::sqrt(a * a + bv * bv); // a, bv are O(1): no overflow, and hypot is 5x slower
             let (c, s) = (a / h, bv / h);
             for jc in k..q - 1 {
                 let (x0, x1) = (self.r[jc * n + k], self.r[jc * n + k + 1]);

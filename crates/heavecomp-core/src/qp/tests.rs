@@ -3,10 +3,11 @@
 use super::*;
 use proptest::prelude::*;
 
+/// Solves with one-sided rows cᵢᵀx ≥ bᵢ.
 fn solve(n: usize, h: &[f64], m: usize, c: &[f64], f: &[f64], b: &[f64]) -> (QpStatus, Vec<f64>, Vec<f64>) {
     let mut qp = DenseQp::new(n, h, m, c).unwrap();
     let mut x = vec![0.0; n];
-    let st = qp.solve(f, b, &mut x);
+    let st = qp.solve(f, b, &vec![f64::INFINITY; m], &mut x);
     let mut lam = vec![0.0; m];
     qp.multipliers(&mut lam);
     (st, x, lam)
@@ -55,6 +56,20 @@ fn parallel_and_duplicate_constraints() {
     let (st, x, _) = solve(1, &[1.0], 3, &[1.0, 1.0, 2.0], &[0.0], &[1.0, 1.0, 1.5]);
     assert!(matches!(st, QpStatus::Optimal { .. }), "{st:?}");
     assert!((x[0] - 1.0).abs() < 1e-12);
+}
+
+#[test]
+fn two_sided_rows_by_hand() {
+    // min (x-2)² + (y+3)²  s.t.  0 ≤ x ≤ 1, -1 ≤ y ≤ 1 as two two-sided rows → (1, -1)
+    let mut qp = DenseQp::new(2, &[2.0, 0.0, 0.0, 2.0], 2, &[1.0, 0.0, 0.0, 1.0]).unwrap();
+    let mut x = [0.0; 2];
+    let st = qp.solve(&[-4.0, 6.0], &[0.0, -1.0], &[1.0, 1.0], &mut x);
+    assert!(matches!(st, QpStatus::Optimal { active: 2, .. }), "{st:?}");
+    assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] + 1.0).abs() < 1e-12, "{x:?}");
+    let mut lam = [0.0; 2];
+    qp.multipliers(&mut lam);
+    // upper side of row 0 active (λ < 0), lower side of row 1 active (λ > 0): ∇ = (−2, 4) = Σ λᵢ aᵢ
+    assert!((lam[0] + 2.0).abs() < 1e-12 && (lam[1] - 4.0).abs() < 1e-12, "{lam:?}");
 }
 
 #[test]
