@@ -21,6 +21,16 @@
 //! solver at default tolerance (OSQP) returns inputs off by 0.1–0.3 V on these problems
 //! (`shared/reference/numbers.md`).
 //!
+//! **Warm start.** J and R depend only on H and on which constraints are active, not on f or the
+//! bounds, so the factorisation left by one solve is the factorisation of the next solve's start if
+//! it begins from the same active set. [`DenseQp::solve`] therefore starts from the previous active
+//! set when that is dual feasible: it computes the minimiser on that set's equality constraints,
+//! x = J₁ R⁻ᵀ b_A − J₂ J₂ᵀ f, with multipliers λ = R⁻¹ (R⁻ᵀ b_A + J₁ᵀ f), drops sides whose λ < 0 until
+//! all are ≥ 0 (the empty set is always dual feasible), and continues with the ordinary iteration.
+//! That is still the exact method (any dual-feasible start is valid); between consecutive MPC steps
+//! the active set rarely changes, so most solves need one scan. Every 64 warm solves the
+//! factorisation is rebuilt from J₀ to stop rounding drift.
+//!
 //! Each two-sided row is one linear form with two "sides" (aᵢᵀx ≥ loᵢ with normal +aᵢ, and
 //! −aᵢᵀx ≥ −hiᵢ with normal −aᵢ): the scan for the most violated side evaluates aᵢᵀx once per row,
 //! and rows are stored sparse (MPC input and rate rows have one or two non-zeros).
@@ -80,6 +90,10 @@ pub struct DenseQp {
     u: Vec<f64>,
     /// Active sides: side v = 2i (lower bound of row i) or 2i + 1 (upper bound).
     act: Vec<usize>,
+    /// Number of active sides (J and R hold their factorisation between solves).
+    q: usize,
+    /// Warm solves since the factorisation was last rebuilt from J₀.
+    warm_solves: usize,
     /// Per side: FREE, ACTIVE or IGNORED (found, within round-off, satisfied but linearly
     /// dependent on the active set at a degenerate vertex; not chased again in this solve).
     side_state: Vec<u8>,
@@ -97,11 +111,6 @@ fn side_sign(v: usize) -> f64 {
     } else {
         -1.0
     }
-}
-
-#[inline]
-fn col(v: &[f64], n: usize, k: usize) -> &[f64] {
-    &v[k * n..(k + 1) * n]
 }
 
 /// Applies the rotation [c s; −s c] to columns `a` and `b` (a < b) of a column-major matrix.
@@ -184,6 +193,8 @@ impl DenseQp {
             rdir: vec![0.0; n],
             u: vec![0.0; n],
             act: vec![0; n],
+            q: 0,
+            warm_solves: 0,
             side_state: vec![FREE; 2 * m],
         })
     }
@@ -205,16 +216,13 @@ impl DenseQp {
         self.c_idx[a..b].iter().zip(&self.c_val[a..b]).map(|(&j, &c)| c * v[j]).sum()
     }
 
-    /// Writes the unconstrained minimiser −H⁻¹f into `x` (= −J₀ J₀ᵀ f).
+    /// Writes the unconstrained minimiser −H⁻¹f into `x` (= −J₀ J₀ᵀ f; J₀ is upper triangular).
     pub fn unconstrained(&mut self, f: &[f64], x: &mut [f64]) {
         let n = self.n;
-        for k in 0..n {
-            self.d[k] = dot(col(&self.j0, n, k), f);
-        }
         x.fill(0.0);
-        for k in 0..n {
-            let dk = self.d[k];
-            for (xi, jik) in x.iter_mut().zip(col(&self.j0, n, k)) {
+        for (k, jk) in self.j0.chunks_exact(n).enumerate() {
+            let dk = dot(&jk[..=k], &f[..=k]);
+            for (xi, jik) in x[..=k].iter_mut().zip(&jk[..=k]) {
                 *xi -= jik * dk;
             }
         }
@@ -226,10 +234,7 @@ impl DenseQp {
     pub fn solve(&mut self, f: &[f64], lo: &[f64], hi: &[f64], x: &mut [f64]) -> QpStatus {
         let n = self.n;
         debug_assert!(f.len() == n && lo.len() == self.m && hi.len() == self.m && x.len() == n);
-        self.unconstrained(f, x);
-        self.j.copy_from_slice(&self.j0);
-        self.side_state.fill(FREE);
-        let mut q = 0usize; // number of active sides
+        let mut q = self.warm_start(f, lo, hi, x);
         let mut iterations = 0usize;
         // bound of side v in the "normalᵀx ≥ b" convention
         let side_bound = |v: usize| if v & 1 == 0 { lo[v >> 1] } else { -hi[v >> 1] };
@@ -239,71 +244,67 @@ impl DenseQp {
             let mut p = usize::MAX;
             let mut worst = 0.0;
             let x_inf = x.iter().fold(0.0f64, |a, v| a.max(libm::fabs(*v)));
-            for i in 0..self.m {
-                let (sl, sh) = (self.side_state[2 * i], self.side_state[2 * i + 1]);
-                let (l, h) = (lo[i], hi[i]);
-                let check_lo = sl == FREE && l != f64::NEG_INFINITY;
-                let check_hi = sh == FREE && h != f64::INFINITY;
+            let rows = self.c_ptr.windows(2).zip(self.side_state.chunks_exact(2)).zip(lo.iter().zip(hi)).zip(&self.c_l1);
+            for (i, (((ptr, st), (&l, &h)), &l1)) in rows.enumerate() {
+                let check_lo = st[0] == FREE && l != f64::NEG_INFINITY;
+                let check_hi = st[1] == FREE && h != f64::INFINITY;
                 if !(check_lo || check_hi) {
                     continue;
                 }
-                let ax = self.row_dot(i, x);
-                let scale = 1e-11 * (1.0 + self.c_l1[i] * x_inf);
+                let ax: f64 = self.c_idx[ptr[0]..ptr[1]].iter().zip(&self.c_val[ptr[0]..ptr[1]]).map(|(&j, &c)| c * x[j]).sum();
+                let scale = 1e-11 * (1.0 + l1 * x_inf);
                 if check_lo {
                     let s = ax - l;
-                    if s < -(scale + 1e-11 * libm::fabs(l)) && s < worst {
+                    if s < worst && s < -(scale + 1e-11 * libm::fabs(l)) {
                         worst = s;
                         p = 2 * i;
                     }
                 }
                 if check_hi {
                     let s = h - ax;
-                    if s < -(scale + 1e-11 * libm::fabs(h)) && s < worst {
+                    if s < worst && s < -(scale + 1e-11 * libm::fabs(h)) {
                         worst = s;
                         p = 2 * i + 1;
                     }
                 }
             }
             if p == usize::MAX {
+                self.q = q;
                 return QpStatus::Optimal { active: q, iterations };
             }
             let mut s_p = worst;
             let mut u_plus = 0.0;
-            let (pa, pb) = (self.c_ptr[p >> 1], self.c_ptr[(p >> 1) + 1]);
             let sigma = side_sign(p);
 
             // Step 2: move towards satisfying side p.
             loop {
                 iterations += 1;
                 if iterations > self.max_iter {
+                    self.forget();
                     return QpStatus::IterationLimit;
                 }
-                // d = Jᵀ n⁺ (n⁺ = σ a_p, sparse)
-                for k in 0..n {
-                    let jk = col(&self.j, n, k);
-                    let dk: f64 = self.c_idx[pa..pb].iter().zip(&self.c_val[pa..pb]).map(|(&j, &c)| c * jk[j]).sum();
-                    self.d[k] = sigma * dk;
-                }
+                self.load_d(p);
                 // primal direction z = J₂ d₂ and its curvature zᵀn⁺ = |d₂|²
                 let d2_sq: f64 = self.d[q..].iter().map(|v| v * v).sum();
                 let d_sq: f64 = d2_sq + self.d[..q].iter().map(|v| v * v).sum::<f64>();
                 let full_step_possible = d2_sq > 1e-14 * d_sq;
                 if full_step_possible {
                     self.z.fill(0.0);
-                    for k in q..n {
-                        let dk = self.d[k];
-                        for (zi, jik) in self.z.iter_mut().zip(col(&self.j, n, k)) {
+                    for (&dk, jk) in self.d[q..].iter().zip(self.j.chunks_exact(n).skip(q)) {
+                        for (zi, jik) in self.z.iter_mut().zip(jk) {
                             *zi += jik * dk;
                         }
                     }
                 }
-                // dual direction r = R⁻¹ d₁ (back substitution, R upper triangular q×q)
-                for i in (0..q).rev() {
-                    let mut s = self.d[i];
-                    for k in i + 1..q {
-                        s -= self.r[k * n + i] * self.rdir[k];
+                // dual direction r = R⁻¹ d₁ (column-oriented back substitution, R upper triangular q×q)
+                self.rdir[..q].copy_from_slice(&self.d[..q]);
+                for k in (0..q).rev() {
+                    let rk = &self.r[k * n..k * n + k + 1];
+                    let v = self.rdir[k] / rk[k];
+                    self.rdir[k] = v;
+                    for (ri, rik) in self.rdir[..k].iter_mut().zip(rk) {
+                        *ri -= rik * v;
                     }
-                    self.rdir[i] = s / self.r[i * n + i];
                 }
                 // partial step t1 (largest dual step keeping multipliers ≥ 0), full step t2
                 let mut t1 = f64::INFINITY;
@@ -327,6 +328,7 @@ impl DenseQp {
                         self.side_state[p] = IGNORED;
                         break;
                     }
+                    self.forget();
                     return QpStatus::Infeasible;
                 }
                 // take the step
@@ -356,6 +358,118 @@ impl DenseQp {
                     // p became satisfied while dropping (degenerate); rescan
                     break;
                 }
+            }
+        }
+    }
+
+    /// d = Jᵀ n for the normal n = σ a_i of side `v` (sparse).
+    #[inline]
+    fn load_d(&mut self, v: usize) {
+        let (a, b) = (self.c_ptr[v >> 1], self.c_ptr[(v >> 1) + 1]);
+        let (idx, val, sigma) = (&self.c_idx[a..b], &self.c_val[a..b], side_sign(v));
+        for (dk, jk) in self.d.iter_mut().zip(self.j.chunks_exact(self.n)) {
+            *dk = sigma * idx.iter().zip(val).map(|(&j, &c)| c * jk[j]).sum::<f64>();
+        }
+    }
+
+    /// Forgets the active set: the next solve starts cold.
+    fn forget(&mut self) {
+        self.q = 0;
+        self.j.copy_from_slice(&self.j0);
+        self.side_state.fill(FREE);
+    }
+
+    /// Rebuilds J and R for the current active set from J₀ (removes rounding drift).
+    fn refactor(&mut self) {
+        self.j.copy_from_slice(&self.j0);
+        for k in 0..self.q {
+            self.load_d(self.act[k]);
+            self.add_constraint(k);
+        }
+        self.warm_solves = 0;
+    }
+
+    /// Sets up the starting point of a solve from the previous active set (module docs): writes
+    /// x, the multipliers `u`, and returns the number of active sides. Falls back to the
+    /// unconstrained minimum (empty set) by dropping sides.
+    fn warm_start(&mut self, f: &[f64], lo: &[f64], hi: &[f64], x: &mut [f64]) -> usize {
+        let n = self.n;
+        for st in self.side_state.iter_mut() {
+            if *st == IGNORED {
+                *st = FREE;
+            }
+        }
+        // sides whose bound is now open cannot stay active
+        let mut k = 0;
+        while k < self.q {
+            let v = self.act[k];
+            let open = if v & 1 == 0 { lo[v >> 1] == f64::NEG_INFINITY } else { hi[v >> 1] == f64::INFINITY };
+            if open {
+                self.drop_constraint(k, self.q);
+                self.q -= 1;
+            } else {
+                k += 1;
+            }
+        }
+        if self.q == 0 {
+            self.j.copy_from_slice(&self.j0);
+            self.warm_solves = 0;
+            self.unconstrained(f, x);
+            return 0;
+        }
+        self.warm_solves += 1;
+        if self.warm_solves >= 64 {
+            self.refactor();
+        }
+        loop {
+            let q = self.q;
+            // g = Jᵀ f (into z), w = R⁻ᵀ b_A (forward substitution, into rdir)
+            for (gk, jk) in self.z.iter_mut().zip(self.j.chunks_exact(n)) {
+                *gk = dot(jk, f);
+            }
+            for i in 0..q {
+                let v = self.act[i];
+                let b = if v & 1 == 0 { lo[v >> 1] } else { -hi[v >> 1] };
+                let ri = &self.r[i * n..i * n + i + 1];
+                let s: f64 = ri[..i].iter().zip(&self.rdir[..i]).map(|(r, w)| r * w).sum();
+                self.rdir[i] = (b - s) / ri[i];
+            }
+            // λ = R⁻¹ (w + g₁) (back substitution, into u)
+            for i in 0..q {
+                self.u[i] = self.rdir[i] + self.z[i];
+            }
+            for k in (0..q).rev() {
+                let rk = &self.r[k * n..k * n + k + 1];
+                let v = self.u[k] / rk[k];
+                self.u[k] = v;
+                for (ui, rik) in self.u[..k].iter_mut().zip(rk) {
+                    *ui -= rik * v;
+                }
+            }
+            // the most negative multiplier, if any, leaves the set
+            let (mut worst, mut l) = (0.0, usize::MAX);
+            for (k, &lam) in self.u[..q].iter().enumerate() {
+                if lam < worst {
+                    worst = lam;
+                    l = k;
+                }
+            }
+            if l == usize::MAX {
+                // x = J₁ w − J₂ g₂
+                x.fill(0.0);
+                for (k, jk) in self.j.chunks_exact(n).enumerate() {
+                    let c = if k < q { self.rdir[k] } else { -self.z[k] };
+                    for (xi, jik) in x.iter_mut().zip(jk) {
+                        *xi += jik * c;
+                    }
+                }
+                return q;
+            }
+            self.drop_constraint(l, q);
+            self.q -= 1;
+            if self.q == 0 {
+                self.unconstrained(f, x);
+                return 0;
             }
         }
     }

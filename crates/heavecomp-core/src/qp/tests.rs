@@ -167,3 +167,33 @@ fn agrees_with_clarabel_on_random_problems() {
     }
 }
 
+
+/// One solver instance reused over a sequence of problems (warm starts from the previous active
+/// set) gives the same minimisers as a fresh instance per problem (cold start).
+#[test]
+fn warm_starts_equal_cold_starts() {
+    use proptest::strategy::ValueTree;
+    use proptest::test_runner::TestRunner;
+    let mut runner = TestRunner::deterministic();
+    let strategy = random_qp();
+    for _ in 0..100 {
+        let (n, h, m, c, _, _) = strategy.new_tree(&mut runner).unwrap().current();
+        let mut warm = DenseQp::new(n, &h, m, &c).unwrap();
+        let seq = proptest::collection::vec((proptest::collection::vec(-3.0f64..3.0, n), proptest::collection::vec(-1.0f64..1.0, n)), 40);
+        for (k, (f, x0)) in seq.new_tree(&mut runner).unwrap().current().into_iter().enumerate() {
+            // bounds around a random feasible point, two-sided, some rows open on one side
+            let ax: Vec<f64> = (0..m).map(|i| (0..n).map(|j| c[i * n + j] * x0[j]).sum()).collect();
+            let lo: Vec<f64> = ax.iter().enumerate().map(|(i, a)| if (i + k) % 5 == 0 { f64::NEG_INFINITY } else { a - 0.05 * (i % 3) as f64 }).collect();
+            let hi: Vec<f64> = ax.iter().enumerate().map(|(i, a)| if (i + k) % 4 == 0 { f64::INFINITY } else { a + 0.1 }).collect();
+            let mut xw = vec![0.0; n];
+            let sw = warm.solve(&f, &lo, &hi, &mut xw);
+            let mut cold = DenseQp::new(n, &h, m, &c).unwrap();
+            let mut xc = vec![0.0; n];
+            let sc = cold.solve(&f, &lo, &hi, &mut xc);
+            assert!(matches!(sw, QpStatus::Optimal { .. }) && matches!(sc, QpStatus::Optimal { .. }), "{sw:?} {sc:?}");
+            for j in 0..n {
+                assert!((xw[j] - xc[j]).abs() < 1e-7 * (1.0 + xc[j].abs()), "problem {k}: {xw:?} vs {xc:?}");
+            }
+        }
+    }
+}
