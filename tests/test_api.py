@@ -2,10 +2,9 @@
 
 import math
 
+import heavecomp
 import numpy as np
 import pytest
-
-import heavecomp
 from heavecomp import ConfigError, DataError, HeavecompError
 
 

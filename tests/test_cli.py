@@ -15,9 +15,32 @@ def cli(*args: str) -> subprocess.CompletedProcess:
 
 
 def test_run_json_contract():
-    p = cli("run", "--controller", "mpc", "--plant", "identified", "--reference", "sine", "--freq-hz", "0.1",
-            "--amplitude-rev", "2", "--duration-s", "20", "--score-from-s", "2", "--np", "5", "--nc", "1",
-            "--q", "10", "--r", "0.5", "--json")
+    p = cli(
+        "run",
+        "--controller",
+        "mpc",
+        "--plant",
+        "identified",
+        "--reference",
+        "sine",
+        "--freq-hz",
+        "0.1",
+        "--amplitude-rev",
+        "2",
+        "--duration-s",
+        "20",
+        "--score-from-s",
+        "2",
+        "--np",
+        "5",
+        "--nc",
+        "1",
+        "--q",
+        "10",
+        "--r",
+        "0.5",
+        "--json",
+    )
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert JSON_KEYS <= out.keys()
@@ -28,8 +51,16 @@ def test_run_json_contract():
 
 def test_run_heave_file(heave_csv):
     rows = "\n".join(f"{0.1 * k:.1f},{0.5 * __import__('math').sin(0.1 * k):.6f}" for k in range(600))
-    p = cli("run", "--controller", "pid", "--reference", "heave-file", "--heave-file",
-            str(heave_csv("time_s,heave_m\n" + rows + "\n")), "--json")
+    p = cli(
+        "run",
+        "--controller",
+        "pid",
+        "--reference",
+        "heave-file",
+        "--heave-file",
+        str(heave_csv("time_s,heave_m\n" + rows + "\n")),
+        "--json",
+    )
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
     assert out["reference"] == "heave" and out["score_to_s"] == pytest.approx(59.9)
@@ -89,7 +120,9 @@ def test_version_and_help():
 
 def test_scenario_file_with_overrides(tmp_path):
     f = tmp_path / "s.toml"
-    f.write_text('duration_s = 8.0\n[controller]\nkind = "mpc"\nnp = 8\n[reference]\nkind = "step"\namplitude_rev = 0.3\n')
+    f.write_text(
+        'duration_s = 8.0\n[controller]\nkind = "mpc"\nnp = 8\n[reference]\nkind = "step"\namplitude_rev = 0.3\n'
+    )
     p = cli("run", "--scenario", str(f), "--r", "1.0", "--json")
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["score_to_s"] == 8.0

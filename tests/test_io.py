@@ -2,7 +2,6 @@
 
 import numpy as np
 import pytest
-
 from heavecomp import DataError, read_heave_csv
 
 

@@ -3,9 +3,8 @@ exponential of the augmented system [[A, B], [0, 0]]·T."""
 
 import numpy as np
 import pytest
-from scipy.linalg import expm
-
 from heavecomp import _core
+from scipy.linalg import expm
 
 
 @pytest.mark.parametrize("corner", [23.78 * k for k in (0.1, 0.6, 1.0, 1.4, 10.0)])

@@ -5,9 +5,8 @@
   the PID/MPC ratio grows with frequency (the Table 4.4 trend).
 """
 
-import pytest
-
 import heavecomp
+import pytest
 
 # frequency [Hz] -> (thesis testbed MPC, thesis testbed PID) error std [rev], Table 4.4
 TABLE_4_4 = {0.1: (0.0279, 0.0298), 0.125: (0.0242, 0.0457), 0.15: (0.0270, 0.0651), 0.2: (0.0360, 0.1076)}

@@ -61,7 +61,9 @@ def scenario(
     if mpc_set:
         ctrl = s.setdefault("controller", {"kind": "mpc"})
         if ctrl.get("kind", "mpc") != "mpc":
-            raise ConfigError(f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {ctrl['kind']})")
+            raise ConfigError(
+                f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {ctrl['kind']})"
+            )
         ctrl.setdefault("kind", "mpc")
         for k, v in mpc_set.items():
             ctrl[_MPC_OPTIONS[k]] = v
@@ -74,7 +76,12 @@ def scenario(
         s["reference"] = _reference(reference, freq_hz, amplitude_rev, step_at_s, heave_file, fill_gaps)
     elif any(v is not None for v in (freq_hz, amplitude_rev, step_at_s, heave_file)):
         raise ConfigError("freq_hz / amplitude_rev / step_at_s / heave_file need a reference kind")
-    for key, val in (("duration_s", duration_s), ("score_from_s", score_from_s), ("score_to_s", score_to_s), ("dt_s", dt_s)):
+    for key, val in (
+        ("duration_s", duration_s),
+        ("score_from_s", score_from_s),
+        ("score_to_s", score_to_s),
+        ("dt_s", dt_s),
+    ):
         if val is not None:
             s[key] = val
     if preview is not None:

@@ -12,11 +12,11 @@ import json
 import math
 import re
 import sys
-import tomllib
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Any, Optional
+from typing import Annotated, Any
 
+import tomllib
 import typer
 
 app = typer.Typer(
@@ -70,7 +70,7 @@ _FIELD_TO_OPTION = {
 def _option_names(msg: str) -> str:
     m = re.match(r"([a-z_.]+)\b", msg)
     if m and m.group(1) in _FIELD_TO_OPTION:
-        return f"{_FIELD_TO_OPTION[m.group(1)]} ({m.group(1)}){msg[m.end():]}"
+        return f"{_FIELD_TO_OPTION[m.group(1)]} ({m.group(1)}){msg[m.end() :]}"
     return msg
 
 
@@ -113,33 +113,40 @@ def _root(
 
 @app.command()
 def run(
-    controller: Annotated[Optional[Controller], typer.Option(help="Controller: the thesis MPC or PID. [default: mpc]")] = None,
-    plant: Annotated[Optional[PlantName], typer.Option(help="Plant model. [default: identified]")] = None,
-    reference: Annotated[
-        Optional[Reference], typer.Option(help="Set-point: sine, step, a heave record, or an open-loop 3-9-3 V ramp. [default: sine]")
+    controller: Annotated[
+        Controller | None, typer.Option(help="Controller: the thesis MPC or PID. [default: mpc]")
     ] = None,
-    freq_hz: Annotated[Optional[float], typer.Option(help="Sine frequency [Hz]. [default: 0.1, as thesis Table 4.1]")] = None,
-    amplitude_rev: Annotated[Optional[float], typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")] = None,
-    step_at_s: Annotated[Optional[float], typer.Option(help="Step time [s].")] = None,
-    heave_file: Annotated[Optional[Path], typer.Option(help="CSV with time_s, heave_m (heave positive up).")] = None,
+    plant: Annotated[PlantName | None, typer.Option(help="Plant model. [default: identified]")] = None,
+    reference: Annotated[
+        Reference | None,
+        typer.Option(help="Set-point: sine, step, a heave record, or an open-loop 3-9-3 V ramp. [default: sine]"),
+    ] = None,
+    freq_hz: Annotated[
+        float | None, typer.Option(help="Sine frequency [Hz]. [default: 0.1, as thesis Table 4.1]")
+    ] = None,
+    amplitude_rev: Annotated[float | None, typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")] = None,
+    step_at_s: Annotated[float | None, typer.Option(help="Step time [s].")] = None,
+    heave_file: Annotated[Path | None, typer.Option(help="CSV with time_s, heave_m (heave positive up).")] = None,
     fill_gaps: Annotated[
         bool, typer.Option("--fill-gaps", help="Interpolate across missing samples and gaps in --heave-file.")
     ] = False,
-    duration_s: Annotated[Optional[float], typer.Option(help="Run length [s]. [default: the record's length, else 20]")] = None,
-    score_from_s: Annotated[Optional[float], typer.Option(help="Start of the scoring window [s]. [default: 0]")] = None,
-    score_to_s: Annotated[Optional[float], typer.Option(help="End of the scoring window [s]. [default: end]")] = None,
-    np_: Annotated[Optional[int], typer.Option("--np", help="MPC prediction horizon [samples]. [default: 5]")] = None,
-    nc: Annotated[Optional[int], typer.Option(help="MPC control horizon [samples]. [default: 1]")] = None,
-    q: Annotated[Optional[float], typer.Option(help="MPC tracking weight Q. [default: 10]")] = None,
-    r: Annotated[Optional[float], typer.Option(help="MPC input-rate weight R. [default: 0.5]")] = None,
-    preview: Annotated[Optional[Preview], typer.Option(help="Set-point preview for the MPC. [default: exact]")] = None,
-    dt_s: Annotated[Optional[float], typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
+    duration_s: Annotated[
+        float | None, typer.Option(help="Run length [s]. [default: the record's length, else 20]")
+    ] = None,
+    score_from_s: Annotated[float | None, typer.Option(help="Start of the scoring window [s]. [default: 0]")] = None,
+    score_to_s: Annotated[float | None, typer.Option(help="End of the scoring window [s]. [default: end]")] = None,
+    np_: Annotated[int | None, typer.Option("--np", help="MPC prediction horizon [samples]. [default: 5]")] = None,
+    nc: Annotated[int | None, typer.Option(help="MPC control horizon [samples]. [default: 1]")] = None,
+    q: Annotated[float | None, typer.Option(help="MPC tracking weight Q. [default: 10]")] = None,
+    r: Annotated[float | None, typer.Option(help="MPC input-rate weight R. [default: 0.5]")] = None,
+    preview: Annotated[Preview | None, typer.Option(help="Set-point preview for the MPC. [default: exact]")] = None,
+    dt_s: Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
     scenario_file: Annotated[
-        Optional[Path], typer.Option("--scenario", help="Scenario file (TOML or JSON); the options above override it.")
+        Path | None, typer.Option("--scenario", help="Scenario file (TOML or JSON); the options above override it.")
     ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
-    trace_csv: Annotated[Optional[Path], typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
-    plot: Annotated[Optional[Path], typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
+    trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
+    plot: Annotated[Path | None, typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
 ) -> None:
     """Run one closed-loop simulation and print its tracking metrics."""
     from heavecomp.api import run_scenario, scenario
@@ -184,7 +191,7 @@ def run(
         tracking_figure(res, title=_title(res)).savefig(plot, dpi=120)
     summary = res.summary()
     if json_out:
-        typer.echo(json.dumps(summary, allow_nan=False, default=_json_default, indent=None) if _finite(summary) else json.dumps(_nan_to_none(summary)))
+        typer.echo(json.dumps(_nan_to_none(summary)))
     else:
         _print_summary(res, summary)
 
@@ -192,23 +199,13 @@ def run(
 def _title(res) -> str:
     ref = res.scenario.get("reference", {})
     if ref.get("kind") == "sine":
-        return f"{res.controller.upper()} tracking a {ref['freq_hz']:g} Hz, {ref['amplitude_rev']:g} rev sine ({res.plant} plant)"
+        sine = f"{ref['freq_hz']:g} Hz, {ref['amplitude_rev']:g} rev sine"
+        return f"{res.controller.upper()} tracking a {sine} ({res.plant} plant)"
     return f"{res.controller.upper()} on the {res.plant} plant ({ref.get('kind', '?')})"
 
 
-def _json_default(o):
-    raise TypeError(f"not JSON serialisable: {o!r}")
-
-
-def _finite(o) -> bool:
-    if isinstance(o, float):
-        return math.isfinite(o)
-    if isinstance(o, dict):
-        return all(_finite(v) for v in o.values())
-    return True
-
-
 def _nan_to_none(o):
+    """NaN (e.g. the metrics of an open-loop run) → null, so the output is strict JSON."""
     if isinstance(o, float) and not math.isfinite(o):
         return None
     if isinstance(o, dict):

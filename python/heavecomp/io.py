@@ -50,8 +50,7 @@ def read_heave_csv(path: str | Path, gaps: str = "error") -> tuple[np.ndarray, n
     missing = [c for c in REQUIRED if c not in header]
     if missing:
         raise DataError(
-            f"{p}: missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} "
-            f"(found: {', '.join(header)})"
+            f"{p}: missing column{'s' if len(missing) > 1 else ''} {', '.join(missing)} (found: {', '.join(header)})"
         )
     it, ih = header.index("time_s"), header.index("heave_m")
     iflag = header.index("flag_primary") if "flag_primary" in header else None
@@ -69,13 +68,15 @@ def read_heave_csv(path: str | Path, gaps: str = "error") -> tuple[np.ndarray, n
                 raise DataError(f"{p} line {line_no}: {name} is {v}")
             vals.append(v)
         if t and vals[0] <= t[-1]:
-            raise DataError(
-                f"{p} line {line_no}: time_s = {vals[0]} does not increase (previous {t[-1]})"
-            )
+            raise DataError(f"{p} line {line_no}: time_s = {vals[0]} does not increase (previous {t[-1]})")
         flagged = iflag is not None and iflag < len(row) and row[iflag].strip() == str(MISSING_FLAG)
         if flagged or vals[1] <= SENTINEL_M:
             if gaps == "error":
-                why = f"flag_primary = {MISSING_FLAG}" if flagged else f"heave_m = {vals[1]} is the missing-value sentinel"
+                why = (
+                    f"flag_primary = {MISSING_FLAG}"
+                    if flagged
+                    else f"heave_m = {vals[1]} is the missing-value sentinel"
+                )
                 raise DataError(f"{p} line {line_no}: missing sample ({why}); use gaps='interpolate' (--fill-gaps)")
             continue
         t.append(vals[0])

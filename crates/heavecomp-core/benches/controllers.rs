@@ -19,7 +19,14 @@ fn reference(k: usize) -> f64 {
 fn bench_mpc(c: &mut Criterion) {
     let mut g = c.benchmark_group("mpc_step");
     for (np, nc) in [(5usize, 1usize), (20, 5), (50, 10)] {
-        let cfg = MpcConfig { np, nc, u_min_v: -2.34, u_max_v: 1.86, du_max_v: Some(0.5), ..Default::default() };
+        let cfg = MpcConfig {
+            np,
+            nc,
+            u_min_v: -2.34,
+            u_max_v: 1.86,
+            du_max_v: Some(0.5),
+            ..Default::default()
+        };
         let mut mpc = Mpc::new(cfg).unwrap();
         let d = mpc.discrete_model();
         // a reference table long enough for one period plus the horizon, indexed cyclically
@@ -30,8 +37,14 @@ fn bench_mpc(c: &mut Criterion) {
         g.bench_function(format!("np{np}_nc{nc}"), |b| {
             b.iter(|| {
                 let r = &table[k % period..k % period + np + 1];
-                let (u, st) = mpc.step(black_box(&Observation { position_rev: x[0], reference_rev: r }));
-                x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+                let (u, st) = mpc.step(black_box(&Observation {
+                    position_rev: x[0],
+                    reference_rev: r,
+                }));
+                x = [
+                    d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u,
+                    d.phi[1][1] * x[1] + d.gamma[1] * u,
+                ];
                 k += 1;
                 black_box(st)
             })
@@ -47,17 +60,27 @@ fn bench_pid_and_loop(c: &mut Criterion) {
         b.iter(|| {
             k += 1;
             let r = [reference(k)];
-            black_box(pid.step(black_box(&Observation { position_rev: 0.9 * r[0], reference_rev: &r })))
+            black_box(pid.step(black_box(&Observation {
+                position_rev: 0.9 * r[0],
+                reference_rev: &r,
+            })))
         })
     });
-    let mut lp = ControlLoop::new(&LoopConfig { controller: ControllerConfig::Mpc(MpcConfig::default()), ..Default::default() }).unwrap();
+    let mut lp = ControlLoop::new(&LoopConfig {
+        controller: ControllerConfig::Mpc(MpcConfig::default()),
+        ..Default::default()
+    })
+    .unwrap();
     let table: Vec<f64> = (0..86).map(reference).collect();
     let mut k = 0usize;
     c.bench_function("control_loop_step_thesis_mpc", |b| {
         b.iter(|| {
             k += 1;
             let r = &table[k % 80..k % 80 + 6];
-            black_box(lp.step(black_box(&Observation { position_rev: 0.95 * r[0], reference_rev: r })))
+            black_box(lp.step(black_box(&Observation {
+                position_rev: 0.95 * r[0],
+                reference_rev: r,
+            })))
         })
     });
 }

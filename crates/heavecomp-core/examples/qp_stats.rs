@@ -8,20 +8,35 @@ use std::time::Instant;
 
 fn main() {
     for (np, nc) in [(5usize, 1usize), (20, 5), (50, 10)] {
-        let cfg = MpcConfig { np, nc, u_min_v: -2.34, u_max_v: 1.86, du_max_v: Some(0.5), ..Default::default() };
+        let cfg = MpcConfig {
+            np,
+            nc,
+            u_min_v: -2.34,
+            u_max_v: 1.86,
+            du_max_v: Some(0.5),
+            ..Default::default()
+        };
         let mut mpc = Mpc::new(cfg).unwrap();
         let d = mpc.discrete_model();
         let period = 80;
-        let table: Vec<f64> = (0..period + np + 1).map(|k| 3.0 * (std::f64::consts::TAU * 0.25 * 0.05 * k as f64).sin()).collect();
+        let table: Vec<f64> = (0..period + np + 1)
+            .map(|k| 3.0 * (std::f64::consts::TAU * 0.25 * 0.05 * k as f64).sin())
+            .collect();
         let (mut x, mut it, mut act, mut it_max) = ([0.0f64, 0.0], 0usize, 0usize, 0usize);
         let steps = 200_000;
         let mut ns = Vec::with_capacity(steps);
         for k in 0..steps {
             let r = &table[k % period..k % period + np + 1];
             let t0 = Instant::now();
-            let (u, _) = mpc.step(&Observation { position_rev: x[0], reference_rev: r });
+            let (u, _) = mpc.step(&Observation {
+                position_rev: x[0],
+                reference_rev: r,
+            });
             ns.push(t0.elapsed().as_nanos() as f64);
-            x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+            x = [
+                d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u,
+                d.phi[1][1] * x[1] + d.gamma[1] * u,
+            ];
             it += mpc.qp_iterations();
             it_max = it_max.max(mpc.qp_iterations());
             act += mpc.active_constraints();

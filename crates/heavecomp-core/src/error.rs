@@ -49,7 +49,11 @@ pub(crate) fn positive(field: &'static str, value: f64) -> Result<f64, ConfigErr
     if value > 0.0 {
         Ok(value)
     } else {
-        Err(ConfigError::OutOfRange { field, value, bound: "> 0" })
+        Err(ConfigError::OutOfRange {
+            field,
+            value,
+            bound: "> 0",
+        })
     }
 }
 
@@ -59,6 +63,10 @@ pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<f64, Confi
     if value >= 0.0 {
         Ok(value)
     } else {
-        Err(ConfigError::OutOfRange { field, value, bound: ">= 0" })
+        Err(ConfigError::OutOfRange {
+            field,
+            value,
+            bound: ">= 0",
+        })
     }
 }

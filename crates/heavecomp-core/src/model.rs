@@ -39,7 +39,10 @@ pub struct PositionModel {
 
 impl Default for PositionModel {
     fn default() -> Self {
-        Self { gain_rps_per_v: THESIS_GAIN_RPS_PER_V, corner_rad_s: THESIS_CORNER_RAD_S }
+        Self {
+            gain_rps_per_v: THESIS_GAIN_RPS_PER_V,
+            corner_rad_s: THESIS_CORNER_RAD_S,
+        }
     }
 }
 

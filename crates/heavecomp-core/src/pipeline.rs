@@ -76,6 +76,7 @@ impl Default for ControllerConfig {
 
 /// A controller chosen at run time (static dispatch over the known kinds).
 #[derive(Debug, Clone)]
+#[allow(clippy::large_enum_variant)] // one per control loop, built once, never moved in `step`
 pub enum AnyController {
     /// The thesis MPC.
     Mpc(Mpc),
@@ -157,21 +158,34 @@ pub struct ControlLoop<C: Controller = AnyController> {
 impl ControlLoop<AnyController> {
     /// Builds the loop from its configuration.
     pub fn new(cfg: &LoopConfig) -> Result<Self, ConfigError> {
-        Ok(Self { controller: AnyController::new(&cfg.controller)?, valve: ValveCorrection::new(&cfg.valve)? })
+        Ok(Self {
+            controller: AnyController::new(&cfg.controller)?,
+            valve: ValveCorrection::new(&cfg.valve)?,
+        })
     }
 }
 
 impl<C: Controller> ControlLoop<C> {
     /// Builds a loop around an already constructed controller.
-    pub fn with_controller(controller: C, valve: &ValveCorrectionConfig) -> Result<Self, ConfigError> {
-        Ok(Self { controller, valve: ValveCorrection::new(valve)? })
+    pub fn with_controller(
+        controller: C,
+        valve: &ValveCorrectionConfig,
+    ) -> Result<Self, ConfigError> {
+        Ok(Self {
+            controller,
+            valve: ValveCorrection::new(valve)?,
+        })
     }
 
     /// One controller sample. Allocation-free.
     #[inline]
     pub fn step(&mut self, obs: &Observation<'_>) -> LoopOutput {
         let (model_v, status) = self.controller.step(obs);
-        LoopOutput { model_v, valve_v: self.valve.valve_signal(model_v), status }
+        LoopOutput {
+            model_v,
+            valve_v: self.valve.valve_signal(model_v),
+            status,
+        }
     }
 
     /// The valve signal at time `t_s` for a controller-rate signal `valve_v`: adds dither, clamps.
@@ -206,9 +220,14 @@ mod tests {
         let s = serde_json::to_string(&cfg).unwrap();
         let back: LoopConfig = serde_json::from_str(&s).unwrap();
         assert_eq!(back, cfg);
-        let pid: LoopConfig = serde_json::from_str(r#"{"controller": {"kind": "pid", "kp_v_per_rev": 5}}"#).unwrap();
-        assert!(matches!(pid.controller, ControllerConfig::Pid(p) if p.kp_v_per_rev == 5.0 && p.ti_min == Some(0.005)));
-        let err = serde_json::from_str::<LoopConfig>(r#"{"controller": {"kind": "mpc", "horizon": 5}}"#).unwrap_err();
+        let pid: LoopConfig =
+            serde_json::from_str(r#"{"controller": {"kind": "pid", "kp_v_per_rev": 5}}"#).unwrap();
+        assert!(
+            matches!(pid.controller, ControllerConfig::Pid(p) if p.kp_v_per_rev == 5.0 && p.ti_min == Some(0.005))
+        );
+        let err =
+            serde_json::from_str::<LoopConfig>(r#"{"controller": {"kind": "mpc", "horizon": 5}}"#)
+                .unwrap_err();
         assert!(err.to_string().contains("horizon"), "{err}");
     }
 
@@ -224,7 +243,10 @@ mod tests {
     #[test]
     fn zero_error_gives_a_neutral_valve() {
         let mut lp = ControlLoop::new(&LoopConfig::default()).unwrap();
-        let out = lp.step(&Observation { position_rev: 0.0, reference_rev: &[0.0; 6] });
+        let out = lp.step(&Observation {
+            position_rev: 0.0,
+            reference_rev: &[0.0; 6],
+        });
         assert_eq!(out.model_v, 0.0);
         assert_eq!(out.valve_v, 6.0);
         assert_eq!(lp.controller().preview_len(), 6);

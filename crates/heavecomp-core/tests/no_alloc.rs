@@ -28,7 +28,12 @@ static GLOBAL: Counting = Counting;
 fn control_loop_step_does_not_allocate() {
     let configs = [
         ControllerConfig::Mpc(MpcConfig::default()),
-        ControllerConfig::Mpc(MpcConfig { np: 20, nc: 5, du_max_v: Some(0.5), ..Default::default() }),
+        ControllerConfig::Mpc(MpcConfig {
+            np: 20,
+            nc: 5,
+            du_max_v: Some(0.5),
+            ..Default::default()
+        }),
         ControllerConfig::Mpc(MpcConfig {
             np: 50,
             nc: 10,
@@ -40,7 +45,11 @@ fn control_loop_step_does_not_allocate() {
         ControllerConfig::Pid(PidConfig::default()),
     ];
     for controller in configs {
-        let mut lp = ControlLoop::new(&LoopConfig { controller, ..Default::default() }).unwrap();
+        let mut lp = ControlLoop::new(&LoopConfig {
+            controller,
+            ..Default::default()
+        })
+        .unwrap();
         let preview = vec![0.0; 64];
         let mut preview = preview;
         let mut theta = 0.0;
@@ -49,7 +58,10 @@ fn control_loop_step_does_not_allocate() {
             for (i, r) in preview.iter_mut().enumerate() {
                 *r = 3.0 * ((k + i) as f64 * 0.05 * 0.25 * std::f64::consts::TAU).sin();
             }
-            let out = lp.step(&Observation { position_rev: theta, reference_rev: &preview });
+            let out = lp.step(&Observation {
+                position_rev: theta,
+                reference_rev: &preview,
+            });
             theta += 0.05 * 1.12 * out.model_v;
             std::hint::black_box(lp.valve_output(out.valve_v, k as f64 * 0.05));
         }

@@ -12,14 +12,24 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
-create_exception!(_core, HeavecompError, pyo3::exceptions::PyException, "Base class of every heavecomp error.");
+create_exception!(
+    _core,
+    HeavecompError,
+    pyo3::exceptions::PyException,
+    "Base class of every heavecomp error."
+);
 create_exception!(
     _core,
     ConfigError,
     HeavecompError,
     "A configuration value is out of range, inconsistent or unknown; the message names the field."
 );
-create_exception!(_core, DataError, HeavecompError, "Input data (a heave record, ...) is unusable; the message says where.");
+create_exception!(
+    _core,
+    DataError,
+    HeavecompError,
+    "Input data (a heave record, ...) is unusable; the message says where."
+);
 
 fn to_py_err(e: SimError) -> PyErr {
     match e {
@@ -58,7 +68,10 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
 /// defaults) and returns a dict with `trace` (NumPy arrays), `metrics`, `solve_time`, `wall_time_s`,
 /// `controller` and `plant`. Releases the GIL while simulating.
 #[pyfunction]
-fn run_scenario<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+fn run_scenario<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+) -> PyResult<Bound<'py, PyDict>> {
     let sc: Scenario = parse("scenario", scenario)?;
     let r = py.detach(|| heavecomp_sim::run(&sc)).map_err(to_py_err)?;
     result_to_py(py, r)
@@ -67,7 +80,10 @@ fn run_scenario<'py>(py: Python<'py>, scenario: &Bound<'py, PyAny>) -> PyResult<
 /// The scenario with every default filled in (after merging `scenario`), as a dict.
 #[pyfunction]
 #[pyo3(signature = (scenario=None))]
-fn resolve_scenario<'py>(py: Python<'py>, scenario: Option<&Bound<'py, PyAny>>) -> PyResult<Bound<'py, PyAny>> {
+fn resolve_scenario<'py>(
+    py: Python<'py>,
+    scenario: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
     let sc: Scenario = match scenario {
         Some(s) => parse("scenario", s)?,
         None => Scenario::default(),
@@ -79,12 +95,16 @@ fn resolve_scenario<'py>(py: Python<'py>, scenario: Option<&Bound<'py, PyAny>>) 
 /// returns `(phi, gamma)` as nested lists.
 #[pyfunction]
 #[pyo3(signature = (ts_s, model=None))]
-fn discretize_model(ts_s: f64, model: Option<&Bound<'_, PyAny>>) -> PyResult<(Vec<Vec<f64>>, Vec<f64>)> {
+fn discretize_model(
+    ts_s: f64,
+    model: Option<&Bound<'_, PyAny>>,
+) -> PyResult<(Vec<Vec<f64>>, Vec<f64>)> {
     let m: PositionModel = match model {
         Some(m) => parse("model", m)?,
         None => PositionModel::default(),
     };
-    m.validate().map_err(|e| ConfigError::new_err(e.to_string()))?;
+    m.validate()
+        .map_err(|e| ConfigError::new_err(e.to_string()))?;
     if !(ts_s.is_finite() && ts_s > 0.0) {
         return Err(PyValueError::new_err(format!("ts_s = {ts_s} must be > 0")));
     }

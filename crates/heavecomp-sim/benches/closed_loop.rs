@@ -13,7 +13,10 @@ fn heave_like() -> ReferenceConfig {
     let t: Vec<f64> = (0..=9000).map(|k| k as f64 * 0.05).collect();
     let h = t
         .iter()
-        .map(|t| 1.2 * (std::f64::consts::TAU * t / 7.5).sin() + 0.4 * (std::f64::consts::TAU * t / 4.3 + 1.0).sin())
+        .map(|t| {
+            1.2 * (std::f64::consts::TAU * t / 7.5).sin()
+                + 0.4 * (std::f64::consts::TAU * t / 4.3 + 1.0).sin()
+        })
         .collect();
     ReferenceConfig::Heave { t_s: t, heave_m: h }
 }
@@ -21,9 +24,19 @@ fn heave_like() -> ReferenceConfig {
 fn bench_runs(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_loop_450s");
     g.sample_size(20);
-    for (name, controller) in [("mpc", ControllerConfig::default()), ("pid", ControllerConfig::Pid(PidConfig::default()))] {
-        let s = Scenario { controller, reference: heave_like(), duration_s: Some(450.0), ..Default::default() };
-        g.bench_function(name, |b| b.iter(|| black_box(run(black_box(&s)).unwrap().metrics)));
+    for (name, controller) in [
+        ("mpc", ControllerConfig::default()),
+        ("pid", ControllerConfig::Pid(PidConfig::default())),
+    ] {
+        let s = Scenario {
+            controller,
+            reference: heave_like(),
+            duration_s: Some(450.0),
+            ..Default::default()
+        };
+        g.bench_function(name, |b| {
+            b.iter(|| black_box(run(black_box(&s)).unwrap().metrics))
+        });
     }
     g.finish();
 }

@@ -46,8 +46,16 @@ pub fn tracking(trace: &Trace, from_s: f64, to_s: f64) -> Metrics {
         m2 += d * (e - mean);
         max_abs = max_abs.max(e.abs());
     }
-    let std = if n > 1 { (m2 / (n - 1) as f64).sqrt() } else { f64::NAN };
-    let (mean, max_abs) = if n > 0 { (mean, max_abs) } else { (f64::NAN, f64::NAN) };
+    let std = if n > 1 {
+        (m2 / (n - 1) as f64).sqrt()
+    } else {
+        f64::NAN
+    };
+    let (mean, max_abs) = if n > 0 {
+        (mean, max_abs)
+    } else {
+        (f64::NAN, f64::NAN)
+    };
     Metrics {
         error_std_rev: std,
         error_std_m: rev_to_m(std),
@@ -73,13 +81,26 @@ pub struct SolveTime {
 
 /// Solve-time statistics of a trace (NaN for an open-loop run).
 pub fn solve_time(trace: &Trace) -> SolveTime {
-    let mut v: Vec<f64> = trace.solve_ns.iter().copied().filter(|x| x.is_finite()).collect();
+    let mut v: Vec<f64> = trace
+        .solve_ns
+        .iter()
+        .copied()
+        .filter(|x| x.is_finite())
+        .collect();
     if v.is_empty() {
-        return SolveTime { median_us: f64::NAN, p99_us: f64::NAN, max_us: f64::NAN };
+        return SolveTime {
+            median_us: f64::NAN,
+            p99_us: f64::NAN,
+            max_us: f64::NAN,
+        };
     }
     v.sort_by(f64::total_cmp);
     let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize] * 1e-3;
-    SolveTime { median_us: q(0.5), p99_us: q(0.99), max_us: q(1.0) }
+    SolveTime {
+        median_us: q(0.5),
+        p99_us: q(0.99),
+        max_us: q(1.0),
+    }
 }
 
 #[cfg(test)]
@@ -90,7 +111,11 @@ mod tests {
     fn std_matches_the_two_pass_formula_and_the_window_is_inclusive() {
         let t: Vec<f64> = (0..11).map(|k| k as f64).collect();
         let e = vec![9.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 9.0];
-        let tr = Trace { time_s: t, error_rev: e, ..Default::default() };
+        let tr = Trace {
+            time_s: t,
+            error_rev: e,
+            ..Default::default()
+        };
         let m = tracking(&tr, 1.0, 9.0);
         assert_eq!(m.n_scored, 9);
         // 1..9: mean 5, sample variance 7.5

@@ -75,7 +75,11 @@ fn sixty() -> f64 {
 
 impl Default for ReferenceConfig {
     fn default() -> Self {
-        ReferenceConfig::Sine { freq_hz: 0.1, amplitude_rev: 2.0, offset_rev: 0.0 }
+        ReferenceConfig::Sine {
+            freq_hz: 0.1,
+            amplitude_rev: 2.0,
+            offset_rev: 0.0,
+        }
     }
 }
 
@@ -138,9 +142,20 @@ impl ReferenceConfig {
                 (Some(a), Some(b)) => Some(b - a),
                 _ => None,
             },
-            ReferenceConfig::VoltageRamp { low_v, high_v, ramp_s, hold_s } => {
-                Some(ValveProfile { low_v: *low_v, high_v: *high_v, ramp_s: *ramp_s, hold_s: *hold_s }.length_s())
-            }
+            ReferenceConfig::VoltageRamp {
+                low_v,
+                high_v,
+                ramp_s,
+                hold_s,
+            } => Some(
+                ValveProfile {
+                    low_v: *low_v,
+                    high_v: *high_v,
+                    ramp_s: *ramp_s,
+                    hold_s: *hold_s,
+                }
+                .length_s(),
+            ),
             _ => None,
         }
     }
@@ -148,7 +163,11 @@ impl ReferenceConfig {
     /// Validates and samples the reference at `n` controller instants k·ts (k = 0 … n−1).
     pub fn build(&self, ts_s: f64, n: usize) -> Result<Drive, SimError> {
         match self {
-            ReferenceConfig::Sine { freq_hz, amplitude_rev, offset_rev } => {
+            ReferenceConfig::Sine {
+                freq_hz,
+                amplitude_rev,
+                offset_rev,
+            } => {
                 let nyquist = 0.5 / ts_s;
                 if !(freq_hz.is_finite() && *freq_hz > 0.0 && *freq_hz < nyquist) {
                     return Err(ConfigError::Inconsistent {
@@ -162,20 +181,54 @@ impl ReferenceConfig {
                 finite("reference.amplitude_rev", *amplitude_rev)?;
                 finite("reference.offset_rev", *offset_rev)?;
                 let w = std::f64::consts::TAU * freq_hz * ts_s;
-                Ok(Drive::SetPoint((0..n).map(|k| offset_rev + amplitude_rev * (w * k as f64).sin()).collect()))
+                Ok(Drive::SetPoint(
+                    (0..n)
+                        .map(|k| offset_rev + amplitude_rev * (w * k as f64).sin())
+                        .collect(),
+                ))
             }
-            ReferenceConfig::Step { amplitude_rev, at_s } => {
+            ReferenceConfig::Step {
+                amplitude_rev,
+                at_s,
+            } => {
                 finite("reference.amplitude_rev", *amplitude_rev)?;
                 if !(at_s.is_finite() && *at_s >= 0.0) {
-                    return Err(ConfigError::OutOfRange { field: "reference.at_s", value: *at_s, bound: ">= 0" }.into());
+                    return Err(ConfigError::OutOfRange {
+                        field: "reference.at_s",
+                        value: *at_s,
+                        bound: ">= 0",
+                    }
+                    .into());
                 }
-                Ok(Drive::SetPoint((0..n).map(|k| if k as f64 * ts_s >= *at_s { *amplitude_rev } else { 0.0 }).collect()))
+                Ok(Drive::SetPoint(
+                    (0..n)
+                        .map(|k| {
+                            if k as f64 * ts_s >= *at_s {
+                                *amplitude_rev
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect(),
+                ))
             }
-            ReferenceConfig::Heave { t_s, heave_m } => Ok(Drive::SetPoint(resample_heave(t_s, heave_m, ts_s, n)?)),
-            ReferenceConfig::VoltageRamp { low_v, high_v, ramp_s, hold_s } => {
+            ReferenceConfig::Heave { t_s, heave_m } => {
+                Ok(Drive::SetPoint(resample_heave(t_s, heave_m, ts_s, n)?))
+            }
+            ReferenceConfig::VoltageRamp {
+                low_v,
+                high_v,
+                ramp_s,
+                hold_s,
+            } => {
                 for (field, v) in [("reference.low_v", *low_v), ("reference.high_v", *high_v)] {
                     if !(v.is_finite() && (VALVE_MIN_V..=VALVE_MAX_V).contains(&v)) {
-                        return Err(ConfigError::OutOfRange { field, value: v, bound: "in [3, 9] V" }.into());
+                        return Err(ConfigError::OutOfRange {
+                            field,
+                            value: v,
+                            bound: "in [3, 9] V",
+                        }
+                        .into());
                     }
                 }
                 if low_v >= high_v {
@@ -186,12 +239,27 @@ impl ReferenceConfig {
                     .into());
                 }
                 if !(ramp_s.is_finite() && *ramp_s > 0.0) {
-                    return Err(ConfigError::OutOfRange { field: "reference.ramp_s", value: *ramp_s, bound: "> 0" }.into());
+                    return Err(ConfigError::OutOfRange {
+                        field: "reference.ramp_s",
+                        value: *ramp_s,
+                        bound: "> 0",
+                    }
+                    .into());
                 }
                 if !(hold_s.is_finite() && *hold_s >= 0.0) {
-                    return Err(ConfigError::OutOfRange { field: "reference.hold_s", value: *hold_s, bound: ">= 0" }.into());
+                    return Err(ConfigError::OutOfRange {
+                        field: "reference.hold_s",
+                        value: *hold_s,
+                        bound: ">= 0",
+                    }
+                    .into());
                 }
-                Ok(Drive::Valve(ValveProfile { low_v: *low_v, high_v: *high_v, ramp_s: *ramp_s, hold_s: *hold_s }))
+                Ok(Drive::Valve(ValveProfile {
+                    low_v: *low_v,
+                    high_v: *high_v,
+                    ramp_s: *ramp_s,
+                    hold_s: *hold_s,
+                }))
             }
         }
     }
@@ -207,23 +275,43 @@ fn finite(field: &'static str, v: f64) -> Result<(), SimError> {
 
 /// Checks a heave record and resamples it, through the drum, to `n` instants k·ts measured from the
 /// record's first sample (linear interpolation; the last value is held past the end).
-pub fn resample_heave(t_s: &[f64], heave_m: &[f64], ts_s: f64, n: usize) -> Result<Vec<f64>, SimError> {
+pub fn resample_heave(
+    t_s: &[f64],
+    heave_m: &[f64],
+    ts_s: f64,
+    n: usize,
+) -> Result<Vec<f64>, SimError> {
     let data = |field, reason: String| SimError::Data { field, reason };
     if t_s.len() != heave_m.len() {
-        return Err(data("reference.heave_m", format!("has {} samples but t_s has {}", heave_m.len(), t_s.len())));
+        return Err(data(
+            "reference.heave_m",
+            format!("has {} samples but t_s has {}", heave_m.len(), t_s.len()),
+        ));
     }
     if t_s.len() < 2 {
-        return Err(data("reference.t_s", format!("needs at least 2 samples, got {}", t_s.len())));
+        return Err(data(
+            "reference.t_s",
+            format!("needs at least 2 samples, got {}", t_s.len()),
+        ));
     }
     for (i, (&t, &h)) in t_s.iter().zip(heave_m).enumerate() {
         if !t.is_finite() {
             return Err(data("reference.t_s", format!("sample {i} is {t}")));
         }
         if !h.is_finite() {
-            return Err(data("reference.heave_m", format!("sample {i} (t = {t} s) is {h}")));
+            return Err(data(
+                "reference.heave_m",
+                format!("sample {i} (t = {t} s) is {h}"),
+            ));
         }
         if i > 0 && t <= t_s[i - 1] {
-            return Err(data("reference.t_s", format!("time must increase: sample {i} has t = {t} s after {} s", t_s[i - 1])));
+            return Err(data(
+                "reference.t_s",
+                format!(
+                    "time must increase: sample {i} has t = {t} s after {} s",
+                    t_s[i - 1]
+                ),
+            ));
         }
     }
     let t0 = t_s[0];
@@ -260,7 +348,10 @@ mod tests {
     #[test]
     fn bad_heave_records_say_what_and_where() {
         let e = resample_heave(&[0.0, 1.0, 1.0], &[0.0, 0.1, 0.2], 0.05, 5).unwrap_err();
-        assert_eq!(e.to_string(), "reference.t_s: time must increase: sample 2 has t = 1 s after 1 s");
+        assert_eq!(
+            e.to_string(),
+            "reference.t_s: time must increase: sample 2 has t = 1 s after 1 s"
+        );
         let e = resample_heave(&[0.0, 1.0], &[0.0, f64::NAN], 0.05, 5).unwrap_err();
         assert!(e.to_string().contains("sample 1 (t = 1 s) is NaN"), "{e}");
         assert!(resample_heave(&[0.0], &[0.0], 0.05, 5).is_err());
@@ -269,14 +360,37 @@ mod tests {
 
     #[test]
     fn sine_above_nyquist_is_rejected() {
-        let e = ReferenceConfig::Sine { freq_hz: 12.0, amplitude_rev: 1.0, offset_rev: 0.0 }.build(0.05, 10).unwrap_err();
-        assert!(e.to_string().starts_with("reference.freq_hz: 12 Hz is out of range"), "{e}");
-        assert!(ReferenceConfig::Sine { freq_hz: -0.1, amplitude_rev: 1.0, offset_rev: 0.0 }.build(0.05, 10).is_err());
+        let e = ReferenceConfig::Sine {
+            freq_hz: 12.0,
+            amplitude_rev: 1.0,
+            offset_rev: 0.0,
+        }
+        .build(0.05, 10)
+        .unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("reference.freq_hz: 12 Hz is out of range"),
+            "{e}"
+        );
+        assert!(ReferenceConfig::Sine {
+            freq_hz: -0.1,
+            amplitude_rev: 1.0,
+            offset_rev: 0.0
+        }
+        .build(0.05, 10)
+        .is_err());
     }
 
     #[test]
     fn voltage_ramp_is_3_9_3() {
-        let Drive::Valve(p) = ReferenceConfig::VoltageRamp { low_v: 3.0, high_v: 9.0, ramp_s: 60.0, hold_s: 0.0 }.build(0.05, 1).unwrap() else {
+        let Drive::Valve(p) = ReferenceConfig::VoltageRamp {
+            low_v: 3.0,
+            high_v: 9.0,
+            ramp_s: 60.0,
+            hold_s: 0.0,
+        }
+        .build(0.05, 1)
+        .unwrap() else {
             panic!()
         };
         assert_eq!(p.at(0.0), 3.0);

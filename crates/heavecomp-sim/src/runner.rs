@@ -89,20 +89,29 @@ fn simulate<P: Plant, C: Controller>(
     for k in 0..n {
         let t_k = k as f64 * ts;
         let theta = plant.measured_position_rev(&x);
-        let (r0, model_v, valve_v, status, solve_ns, profile): (f64, f64, f64, u8, f64, Option<&ValveProfile>) =
-            match drive {
-                Drive::SetPoint(r) => {
-                    let window = match preview {
-                        PreviewMode::Exact => &r[k..k + preview_len],
-                        PreviewMode::Hold => &r[k..k + 1],
-                    };
-                    let t0 = Instant::now();
-                    let out = lp.step(&Observation { position_rev: theta, reference_rev: window });
-                    let ns = t0.elapsed().as_nanos() as f64;
-                    (r[k], out.model_v, out.valve_v, out.status.code(), ns, None)
-                }
-                Drive::Valve(p) => (f64::NAN, f64::NAN, p.at(t_k), 0, f64::NAN, Some(p)),
-            };
+        let (r0, model_v, valve_v, status, solve_ns, profile): (
+            f64,
+            f64,
+            f64,
+            u8,
+            f64,
+            Option<&ValveProfile>,
+        ) = match drive {
+            Drive::SetPoint(r) => {
+                let window = match preview {
+                    PreviewMode::Exact => &r[k..k + preview_len],
+                    PreviewMode::Hold => &r[k..k + 1],
+                };
+                let t0 = Instant::now();
+                let out = lp.step(&Observation {
+                    position_rev: theta,
+                    reference_rev: window,
+                });
+                let ns = t0.elapsed().as_nanos() as f64;
+                (r[k], out.model_v, out.valve_v, out.status.code(), ns, None)
+            }
+            Drive::Valve(p) => (f64::NAN, f64::NAN, p.at(t_k), 0, f64::NAN, Some(p)),
+        };
         tr.time_s.push(t_k);
         tr.reference_rev.push(r0);
         tr.position_rev.push(theta);
@@ -134,7 +143,11 @@ mod tests {
     fn sine(controller: ControllerConfig, f: f64) -> RunResult {
         run(&Scenario {
             controller,
-            reference: ReferenceConfig::Sine { freq_hz: f, amplitude_rev: 2.0, offset_rev: 0.0 },
+            reference: ReferenceConfig::Sine {
+                freq_hz: f,
+                amplitude_rev: 2.0,
+                offset_rev: 0.0,
+            },
             duration_s: Some(20.0),
             score_from_s: 2.0,
             ..Default::default()
@@ -154,7 +167,10 @@ mod tests {
     #[test]
     fn zero_reference_holds_the_load_still() {
         let r = run(&Scenario {
-            reference: ReferenceConfig::Step { amplitude_rev: 0.0, at_s: 0.0 },
+            reference: ReferenceConfig::Step {
+                amplitude_rev: 0.0,
+                at_s: 0.0,
+            },
             ..Default::default()
         })
         .unwrap();
@@ -166,7 +182,10 @@ mod tests {
     fn the_loop_tracks_a_step() {
         let r = run(&Scenario {
             controller: ControllerConfig::Pid(PidConfig::default()),
-            reference: ReferenceConfig::Step { amplitude_rev: 1.0, at_s: 1.0 },
+            reference: ReferenceConfig::Step {
+                amplitude_rev: 1.0,
+                at_s: 1.0,
+            },
             duration_s: Some(6.0),
             score_from_s: 4.0,
             ..Default::default()
@@ -191,11 +210,23 @@ mod tests {
 
     #[test]
     fn bad_rates_are_rejected_by_field() {
-        let e = run(&Scenario { dt_s: 0.003, ..Default::default() }).unwrap_err();
+        let e = run(&Scenario {
+            dt_s: 0.003,
+            ..Default::default()
+        })
+        .unwrap_err();
         assert!(e.to_string().starts_with("dt_s = 0.003"), "{e}");
-        let e = run(&Scenario { dt_s: 0.0007, ..Default::default() }).unwrap_err();
+        let e = run(&Scenario {
+            dt_s: 0.0007,
+            ..Default::default()
+        })
+        .unwrap_err();
         assert!(e.to_string().contains("must divide"), "{e}");
-        let e = run(&Scenario { duration_s: Some(-1.0), ..Default::default() }).unwrap_err();
+        let e = run(&Scenario {
+            duration_s: Some(-1.0),
+            ..Default::default()
+        })
+        .unwrap_err();
         assert!(e.to_string().starts_with("duration_s = -1"), "{e}");
     }
 }

@@ -70,14 +70,25 @@ impl Default for Scenario {
 impl Scenario {
     /// The control-loop part of the scenario.
     pub fn loop_config(&self) -> LoopConfig {
-        LoopConfig { controller: self.controller.clone(), valve: self.valve.clone() }
+        LoopConfig {
+            controller: self.controller.clone(),
+            valve: self.valve.clone(),
+        }
     }
 
     /// The run length [s] after defaults, validated.
     pub fn duration(&self) -> Result<f64, SimError> {
-        let d = self.duration_s.or_else(|| self.reference.natural_duration_s()).unwrap_or(20.0);
+        let d = self
+            .duration_s
+            .or_else(|| self.reference.natural_duration_s())
+            .unwrap_or(20.0);
         if !(d.is_finite() && d > 0.0 && d <= MAX_DURATION_S) {
-            return Err(ConfigError::OutOfRange { field: "duration_s", value: d, bound: "in (0, 86400] s" }.into());
+            return Err(ConfigError::OutOfRange {
+                field: "duration_s",
+                value: d,
+                bound: "in (0, 86400] s",
+            }
+            .into());
         }
         Ok(d)
     }
@@ -86,7 +97,12 @@ impl Scenario {
     pub fn substeps(&self, ts_s: f64) -> Result<usize, SimError> {
         let dt = self.dt_s;
         if !(dt.is_finite() && dt > 0.0 && dt <= MAX_DT_S) {
-            return Err(ConfigError::OutOfRange { field: "dt_s", value: dt, bound: "in (0, 0.001] s" }.into());
+            return Err(ConfigError::OutOfRange {
+                field: "dt_s",
+                value: dt,
+                bound: "in (0, 0.001] s",
+            }
+            .into());
         }
         let n = (ts_s / dt).round();
         if (n * dt - ts_s).abs() > 1e-9 * ts_s {
@@ -106,7 +122,9 @@ impl Scenario {
         if !(from.is_finite() && from >= 0.0 && from < duration_s) {
             return Err(ConfigError::Inconsistent {
                 field: "score_from_s",
-                reason: format!("{from} s must be >= 0 and before the end of the run ({duration_s} s)"),
+                reason: format!(
+                    "{from} s must be >= 0 and before the end of the run ({duration_s} s)"
+                ),
             }
             .into());
         }

@@ -104,10 +104,18 @@ impl MpcConfig {
     /// Checks every field (paths `mpc.*`).
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.np < 1 || self.np > NP_MAX {
-            return Err(ConfigError::OutOfRange { field: "mpc.np", value: self.np as f64, bound: "in [1, 400]" });
+            return Err(ConfigError::OutOfRange {
+                field: "mpc.np",
+                value: self.np as f64,
+                bound: "in [1, 400]",
+            });
         }
         if self.nc < 1 || self.nc > self.np || self.nc > NC_MAX {
-            return Err(ConfigError::OutOfRange { field: "mpc.nc", value: self.nc as f64, bound: "in [1, min(np, 60)]" });
+            return Err(ConfigError::OutOfRange {
+                field: "mpc.nc",
+                value: self.nc as f64,
+                bound: "in [1, min(np, 60)]",
+            });
         }
         positive("mpc.q", self.q)?;
         non_negative("mpc.r", self.r)?;
@@ -117,10 +125,18 @@ impl MpcConfig {
         finite("mpc.u_min_v", self.u_min_v)?;
         finite("mpc.u_max_v", self.u_max_v)?;
         if self.u_min_v > 0.0 {
-            return Err(ConfigError::OutOfRange { field: "mpc.u_min_v", value: self.u_min_v, bound: "<= 0 (0 V must be admissible)" });
+            return Err(ConfigError::OutOfRange {
+                field: "mpc.u_min_v",
+                value: self.u_min_v,
+                bound: "<= 0 (0 V must be admissible)",
+            });
         }
         if self.u_max_v < 0.0 || self.u_max_v <= self.u_min_v {
-            return Err(ConfigError::OutOfRange { field: "mpc.u_max_v", value: self.u_max_v, bound: ">= 0 and > u_min_v" });
+            return Err(ConfigError::OutOfRange {
+                field: "mpc.u_max_v",
+                value: self.u_max_v,
+                bound: ">= 0 and > u_min_v",
+            });
         }
         if let Some(du) = self.du_max_v {
             positive("mpc.du_max_v", du)?;
@@ -135,7 +151,9 @@ impl MpcConfig {
             if lo >= hi {
                 return Err(ConfigError::Inconsistent {
                     field: "mpc.position_min_rev",
-                    reason: format!("position_min_rev = {lo} must be below position_max_rev = {hi}"),
+                    reason: format!(
+                        "position_min_rev = {lo} must be below position_max_rev = {hi}"
+                    ),
                 });
             }
         }
@@ -200,7 +218,11 @@ impl Mpc {
         for i in 0..np {
             for j in 0..nc {
                 g[i * nc + j] = if j < nc - 1 {
-                    if i >= j { impulse[i - j] } else { 0.0 }
+                    if i >= j {
+                        impulse[i - j]
+                    } else {
+                        0.0
+                    }
                 } else {
                     (j..=i).map(|s| impulse[i - s]).sum()
                 };
@@ -258,10 +280,12 @@ impl Mpc {
             if let Some(at) = pos {
                 c[at * nc..(at + np) * nc].copy_from_slice(&g);
             }
-            Some(DenseQp::new(nc, &h, m, &c).map_err(|e| ConfigError::Inconsistent {
-                field: "mpc",
-                reason: format!("the condensed Hessian is not positive definite ({e:?})"),
-            })?)
+            Some(
+                DenseQp::new(nc, &h, m, &c).map_err(|e| ConfigError::Inconsistent {
+                    field: "mpc",
+                    reason: format!("the condensed Hessian is not positive definite ({e:?})"),
+                })?,
+            )
         } else {
             None
         };
@@ -339,7 +363,9 @@ impl Mpc {
             self.started = true;
         } else {
             self.omega = match self.cfg.velocity_estimate {
-                VelocityEstimate::Model => self.disc.phi[1][1] * self.omega + self.disc.gamma[1] * self.u_prev,
+                VelocityEstimate::Model => {
+                    self.disc.phi[1][1] * self.omega + self.disc.gamma[1] * self.u_prev
+                }
                 VelocityEstimate::Difference => (theta - self.theta_prev) / self.cfg.ts_s,
             };
         }
@@ -359,7 +385,11 @@ impl Mpc {
         }
         self.f[0] -= self.cfg.r * self.u_prev;
 
-        let (u0, status) = if nc == 1 { self.solve_scalar() } else { self.solve_qp() };
+        let (u0, status) = if nc == 1 {
+            self.solve_scalar()
+        } else {
+            self.solve_qp()
+        };
         self.u_prev = u0;
         (u0, status)
     }
@@ -390,12 +420,30 @@ impl Mpc {
         let u = u_star.clamp(lo, hi);
         self.u[0] = u;
         self.last_active = usize::from(u != u_star);
-        (u, if u != u_star { StepStatus::Constrained } else { StepStatus::Ok })
+        (
+            u,
+            if u != u_star {
+                StepStatus::Constrained
+            } else {
+                StepStatus::Ok
+            },
+        )
     }
 
     /// Nc > 1: the dense active-set QP.
     fn solve_qp(&mut self) -> (f64, StepStatus) {
-        let Self { qp, layout, lo, hi, f, u, cfg, fx, u_prev, .. } = self;
+        let Self {
+            qp,
+            layout,
+            lo,
+            hi,
+            f,
+            u,
+            cfg,
+            fx,
+            u_prev,
+            ..
+        } = self;
         let qp = qp.as_mut().expect("nc > 1 has a QP");
         // all non-box bounds are written every step (a fallback below opens them)
         if let (Some(at), Some(du)) = (layout.du, cfg.du_max_v) {
@@ -406,7 +454,9 @@ impl Mpc {
         }
         if let Some(at) = layout.pos {
             for i in 0..cfg.np {
-                lo[at + i] = cfg.position_min_rev.map_or(f64::NEG_INFINITY, |y| y - fx[i]);
+                lo[at + i] = cfg
+                    .position_min_rev
+                    .map_or(f64::NEG_INFINITY, |y| y - fx[i]);
                 hi[at + i] = cfg.position_max_rev.map_or(f64::INFINITY, |y| y - fx[i]);
             }
         }
@@ -414,7 +464,11 @@ impl Mpc {
             QpStatus::Optimal { active, iterations } => {
                 self.last_active = active;
                 self.last_iterations = iterations;
-                if active > 0 { StepStatus::Constrained } else { StepStatus::Ok }
+                if active > 0 {
+                    StepStatus::Constrained
+                } else {
+                    StepStatus::Ok
+                }
             }
             QpStatus::Infeasible | QpStatus::IterationLimit => StepStatus::SolverFallback,
         };
@@ -441,13 +495,23 @@ impl Mpc {
         self.started = false;
         self.u.fill(0.0);
         self.last_active = 0;
+        self.last_iterations = 0;
+        if let Some(qp) = self.qp.as_mut() {
+            qp.forget();
+        }
     }
 }
 
 fn mat2_mul(a: [[f64; 2]; 2], b: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
     [
-        [a[0][0] * b[0][0] + a[0][1] * b[1][0], a[0][0] * b[0][1] + a[0][1] * b[1][1]],
-        [a[1][0] * b[0][0] + a[1][1] * b[1][0], a[1][0] * b[0][1] + a[1][1] * b[1][1]],
+        [
+            a[0][0] * b[0][0] + a[0][1] * b[1][0],
+            a[0][0] * b[0][1] + a[0][1] * b[1][1],
+        ],
+        [
+            a[1][0] * b[0][0] + a[1][1] * b[1][0],
+            a[1][0] * b[0][1] + a[1][1] * b[1][1],
+        ],
     ]
 }
 

@@ -16,14 +16,25 @@ fn clarabel_u0(cfg: &MpcConfig, x: [f64; 2], u_prev: f64, r: &[f64]) -> f64 {
         (0..np)
             .map(|i| {
                 let u = us(i);
-                x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+                x = [
+                    d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u,
+                    d.phi[1][1] * x[1] + d.gamma[1] * u,
+                ];
                 x[0]
             })
             .collect()
     };
     let free = sim(x, &|_| 0.0);
     let cols: Vec<Vec<f64>> = (0..nc)
-        .map(|j| sim([0.0, 0.0], &|i| if i == j || (j == nc - 1 && i >= j) { 1.0 } else { 0.0 }))
+        .map(|j| {
+            sim([0.0, 0.0], &|i| {
+                if i == j || (j == nc - 1 && i >= j) {
+                    1.0
+                } else {
+                    0.0
+                }
+            })
+        })
         .collect();
     // J = Q|free + G U − r|² + P|U|² + R|D U − e0 u_prev|², as ½UᵀHU + fᵀU
     let mut h = vec![vec![0.0; nc]; nc];
@@ -87,7 +98,13 @@ fn clarabel_u0(cfg: &MpcConfig, x: [f64; 2], u_prev: f64, r: &[f64]) -> f64 {
             b.push(free[i] - lo);
         }
     }
-    let upper: Vec<Vec<f64>> = (0..nc).map(|a| (0..nc).map(|c| if c >= a { h[a][c] } else { 0.0 }).collect()).collect();
+    let upper: Vec<Vec<f64>> = (0..nc)
+        .map(|a| {
+            (0..nc)
+                .map(|c| if c >= a { h[a][c] } else { 0.0 })
+                .collect()
+        })
+        .collect();
     let settings = DefaultSettingsBuilder::default()
         .verbose(false)
         .tol_gap_abs(1e-12)
@@ -109,11 +126,14 @@ fn clarabel_u0(cfg: &MpcConfig, x: [f64; 2], u_prev: f64, r: &[f64]) -> f64 {
     s.solution.x[0]
 }
 
-
 /// The QP shape of `shared/reference/numbers.md`: u ∈ [−2.34, 1.86] V (the signal range less the
 /// deadband edges, without gain correction).
 fn thesis_shaped() -> MpcConfig {
-    MpcConfig { u_min_v: -2.34, u_max_v: 1.86, ..Default::default() }
+    MpcConfig {
+        u_min_v: -2.34,
+        u_max_v: 1.86,
+        ..Default::default()
+    }
 }
 
 /// Runs the MPC on its own model against a saturating 0.25 Hz sine (the thesis-shaped QP of
@@ -127,15 +147,24 @@ fn compare_with_clarabel(cfg: MpcConfig, steps: usize) -> usize {
     let reference = |k: usize| 3.0 * libm::sin(core::f64::consts::TAU * 0.25 * k as f64 * cfg.ts_s);
     for k in 0..steps {
         let r: Vec<f64> = (0..=cfg.np).map(|i| reference(k + i)).collect();
-        let (u, st) = mpc.step(&Observation { position_rev: x[0], reference_rev: &r });
+        let (u, st) = mpc.step(&Observation {
+            position_rev: x[0],
+            reference_rev: &r,
+        });
         assert!(st.is_nominal(), "step {k}: {st:?}");
         if st == StepStatus::Constrained {
             constrained += 1;
         }
         let (xs, _) = mpc.state();
         let u_ref = clarabel_u0(&cfg, xs, u_prev, &r[1..]);
-        assert!((u - u_ref).abs() < 1e-6, "step {k}: u = {u}, Clarabel {u_ref}, status {st:?}");
-        x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+        assert!(
+            (u - u_ref).abs() < 1e-6,
+            "step {k}: u = {u}, Clarabel {u_ref}, status {st:?}"
+        );
+        x = [
+            d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u,
+            d.phi[1][1] * x[1] + d.gamma[1] * u,
+        ];
         u_prev = u;
     }
     constrained
@@ -144,22 +173,39 @@ fn compare_with_clarabel(cfg: MpcConfig, steps: usize) -> usize {
 #[test]
 fn thesis_mpc_matches_clarabel() {
     let n = compare_with_clarabel(thesis_shaped(), 200);
-    assert!(n > 10, "the saturating reference should hit the input bounds ({n} steps)");
+    assert!(
+        n > 10,
+        "the saturating reference should hit the input bounds ({n} steps)"
+    );
 }
 
 #[test]
 fn long_horizons_with_rate_bounds_match_clarabel() {
     for (np, nc) in [(20, 5), (50, 10), (10, 10)] {
-        let cfg = MpcConfig { np, nc, du_max_v: Some(0.5), ..thesis_shaped() };
+        let cfg = MpcConfig {
+            np,
+            nc,
+            du_max_v: Some(0.5),
+            ..thesis_shaped()
+        };
         let n = compare_with_clarabel(cfg, 160);
-        assert!(n > 10, "(np, nc) = ({np}, {nc}): constraints active in only {n} steps");
+        assert!(
+            n > 10,
+            "(np, nc) = ({np}, {nc}): constraints active in only {n} steps"
+        );
     }
 }
 
 #[test]
 fn position_bounds_match_clarabel() {
     for nc in [1, 4] {
-        let cfg = MpcConfig { np: 12, nc, position_min_rev: Some(-2.0), position_max_rev: Some(2.2), ..thesis_shaped() };
+        let cfg = MpcConfig {
+            np: 12,
+            nc,
+            position_min_rev: Some(-2.0),
+            position_max_rev: Some(2.2),
+            ..thesis_shaped()
+        };
         compare_with_clarabel(cfg, 160);
     }
 }
@@ -172,12 +218,20 @@ fn tracks_a_previewed_sine_on_its_own_model() {
     let mut x = [0.0, 0.0];
     let mut worst: f64 = 0.0;
     for k in 0..400 {
-        let r: Vec<f64> = (0..=cfg.np).map(|i| 2.0 * libm::sin(core::f64::consts::TAU * 0.1 * (k + i) as f64 * 0.05)).collect();
+        let r: Vec<f64> = (0..=cfg.np)
+            .map(|i| 2.0 * libm::sin(core::f64::consts::TAU * 0.1 * (k + i) as f64 * 0.05))
+            .collect();
         if k > 40 {
             worst = worst.max((x[0] - r[0]).abs());
         }
-        let (u, _) = mpc.step(&Observation { position_rev: x[0], reference_rev: &r });
-        x = [d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u, d.phi[1][1] * x[1] + d.gamma[1] * u];
+        let (u, _) = mpc.step(&Observation {
+            position_rev: x[0],
+            reference_rev: &r,
+        });
+        x = [
+            d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u,
+            d.phi[1][1] * x[1] + d.gamma[1] * u,
+        ];
     }
     assert!(worst < 0.01, "max tracking error {worst} rev");
 }
@@ -185,13 +239,25 @@ fn tracks_a_previewed_sine_on_its_own_model() {
 #[test]
 fn infeasible_position_bounds_fall_back_to_the_input_box() {
     // the motor is far outside a narrow position window it cannot reach within the horizon
-    let cfg = MpcConfig { np: 5, nc: 2, position_min_rev: Some(9.0), position_max_rev: Some(9.1), ..Default::default() };
+    let cfg = MpcConfig {
+        np: 5,
+        nc: 2,
+        position_min_rev: Some(9.0),
+        position_max_rev: Some(9.1),
+        ..Default::default()
+    };
     let mut mpc = Mpc::new(cfg).unwrap();
-    let (u, st) = mpc.step(&Observation { position_rev: 0.0, reference_rev: &[9.05] });
+    let (u, st) = mpc.step(&Observation {
+        position_rev: 0.0,
+        reference_rev: &[9.05],
+    });
     assert_eq!(st, StepStatus::SolverFallback);
     assert!(u <= cfg.u_max_v && u >= cfg.u_min_v);
     let mut mpc1 = Mpc::new(MpcConfig { nc: 1, ..cfg }).unwrap();
-    let (u1, st1) = mpc1.step(&Observation { position_rev: 0.0, reference_rev: &[9.05] });
+    let (u1, st1) = mpc1.step(&Observation {
+        position_rev: 0.0,
+        reference_rev: &[9.05],
+    });
     assert_eq!(st1, StepStatus::SolverFallback);
     assert_eq!(u1, cfg.u_max_v);
 }
@@ -199,14 +265,34 @@ fn infeasible_position_bounds_fall_back_to_the_input_box() {
 #[test]
 fn rate_bounds_hold_again_after_a_fallback() {
     // a window [5, 100] rev that the motor at 0 cannot reach within the horizon
-    let cfg = MpcConfig { np: 8, nc: 3, du_max_v: Some(0.2), position_min_rev: Some(5.0), position_max_rev: Some(100.0), ..Default::default() };
+    let cfg = MpcConfig {
+        np: 8,
+        nc: 3,
+        du_max_v: Some(0.2),
+        position_min_rev: Some(5.0),
+        position_max_rev: Some(100.0),
+        ..Default::default()
+    };
     let mut mpc = Mpc::new(cfg).unwrap();
-    assert_eq!(mpc.step(&Observation { position_rev: 0.0, reference_rev: &[50.0] }).1, StepStatus::SolverFallback);
+    assert_eq!(
+        mpc.step(&Observation {
+            position_rev: 0.0,
+            reference_rev: &[50.0]
+        })
+        .1,
+        StepStatus::SolverFallback
+    );
     let u0 = mpc.input_sequence().to_vec();
     // the fallback dropped the rate rows for that solve only
-    assert!((u0[1] - u0[0]).abs() > 0.2 || (u0[2] - u0[1]).abs() > 0.2 || u0[0].abs() > 0.2, "{u0:?}");
+    assert!(
+        (u0[1] - u0[0]).abs() > 0.2 || (u0[2] - u0[1]).abs() > 0.2 || u0[0].abs() > 0.2,
+        "{u0:?}"
+    );
     // once the window is reachable, the rate bounds hold over the whole planned sequence
-    let (u1, st) = mpc.step(&Observation { position_rev: 50.0, reference_rev: &[50.0] });
+    let (u1, st) = mpc.step(&Observation {
+        position_rev: 50.0,
+        reference_rev: &[50.0],
+    });
     assert!(st.is_nominal(), "{st:?}");
     let seq = mpc.input_sequence();
     assert!((u1 - u0[0].clamp(cfg.u_min_v, cfg.u_max_v)).abs() <= 0.2 + 1e-9);
@@ -218,20 +304,60 @@ fn rate_bounds_hold_again_after_a_fallback() {
 #[test]
 fn bad_observations_give_a_neutral_command() {
     let mut mpc = Mpc::new(MpcConfig::default()).unwrap();
-    assert_eq!(mpc.step(&Observation { position_rev: f64::NAN, reference_rev: &[0.0] }), (0.0, StepStatus::InvalidMeasurement));
-    assert_eq!(mpc.step(&Observation { position_rev: 0.0, reference_rev: &[0.0, f64::INFINITY] }), (0.0, StepStatus::InvalidReference));
-    assert_eq!(mpc.step(&Observation { position_rev: 0.0, reference_rev: &[] }), (0.0, StepStatus::InvalidReference));
+    assert_eq!(
+        mpc.step(&Observation {
+            position_rev: f64::NAN,
+            reference_rev: &[0.0]
+        }),
+        (0.0, StepStatus::InvalidMeasurement)
+    );
+    assert_eq!(
+        mpc.step(&Observation {
+            position_rev: 0.0,
+            reference_rev: &[0.0, f64::INFINITY]
+        }),
+        (0.0, StepStatus::InvalidReference)
+    );
+    assert_eq!(
+        mpc.step(&Observation {
+            position_rev: 0.0,
+            reference_rev: &[]
+        }),
+        (0.0, StepStatus::InvalidReference)
+    );
 }
 
 #[test]
 fn configuration_errors_name_field_and_bound() {
-    let e = Mpc::new(MpcConfig { nc: 6, ..Default::default() }).unwrap_err();
-    assert_eq!(e.to_string(), "mpc.nc = 6 is out of range: must be in [1, min(np, 60)]");
-    let e = Mpc::new(MpcConfig { q: 0.0, ..Default::default() }).unwrap_err();
+    let e = Mpc::new(MpcConfig {
+        nc: 6,
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "mpc.nc = 6 is out of range: must be in [1, min(np, 60)]"
+    );
+    let e = Mpc::new(MpcConfig {
+        q: 0.0,
+        ..Default::default()
+    })
+    .unwrap_err();
     assert!(e.to_string().starts_with("mpc.q = 0"), "{e}");
-    let e = Mpc::new(MpcConfig { model: PositionModel { corner_rad_s: -1.0, ..Default::default() }, ..Default::default() }).unwrap_err();
+    let e = Mpc::new(MpcConfig {
+        model: PositionModel {
+            corner_rad_s: -1.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    })
+    .unwrap_err();
     assert!(e.to_string().starts_with("model.corner_rad_s"), "{e}");
-    let e = Mpc::new(MpcConfig { u_min_v: 0.5, ..Default::default() }).unwrap_err();
+    let e = Mpc::new(MpcConfig {
+        u_min_v: 0.5,
+        ..Default::default()
+    })
+    .unwrap_err();
     assert!(e.to_string().contains("mpc.u_min_v"), "{e}");
 }
 

@@ -34,7 +34,13 @@ pub struct PidConfig {
 
 impl Default for PidConfig {
     fn default() -> Self {
-        Self { kp_v_per_rev: 8.0, ti_min: Some(0.005), td_min: 0.0005, integral_limit_v: 3.0, ts_s: 0.05 }
+        Self {
+            kp_v_per_rev: 8.0,
+            ti_min: Some(0.005),
+            td_min: 0.0005,
+            integral_limit_v: 3.0,
+            ts_s: 0.05,
+        }
     }
 }
 
@@ -68,7 +74,14 @@ impl Pid {
     /// Validates `cfg` and builds the controller.
     pub fn new(cfg: PidConfig) -> Result<Self, ConfigError> {
         cfg.validate()?;
-        Ok(Self { cfg, dt_min: cfg.ts_s / 60.0, ui: 0.0, e_prev: 0.0, pv_prev: 0.0, started: false })
+        Ok(Self {
+            cfg,
+            dt_min: cfg.ts_s / 60.0,
+            ui: 0.0,
+            e_prev: 0.0,
+            pv_prev: 0.0,
+            started: false,
+        })
     }
 
     /// The configuration.
@@ -126,7 +139,10 @@ mod tests {
     use super::*;
 
     fn obs(pv: f64, sp: &[f64]) -> Observation<'_> {
-        Observation { position_rev: pv, reference_rev: sp }
+        Observation {
+            position_rev: pv,
+            reference_rev: sp,
+        }
     }
 
     #[test]
@@ -157,16 +173,34 @@ mod tests {
 
     #[test]
     fn ti_none_disables_the_integral_and_nan_is_safe() {
-        let mut pid = Pid::new(PidConfig { ti_min: None, td_min: 0.0, ..Default::default() }).unwrap();
+        let mut pid = Pid::new(PidConfig {
+            ti_min: None,
+            td_min: 0.0,
+            ..Default::default()
+        })
+        .unwrap();
         let (u, _) = pid.step(&obs(0.0, &[0.5]));
         assert_eq!(u, 4.0);
-        assert_eq!(pid.step(&obs(f64::NAN, &[0.5])), (0.0, StepStatus::InvalidMeasurement));
-        assert_eq!(pid.step(&obs(0.0, &[])), (0.0, StepStatus::InvalidReference));
+        assert_eq!(
+            pid.step(&obs(f64::NAN, &[0.5])),
+            (0.0, StepStatus::InvalidMeasurement)
+        );
+        assert_eq!(
+            pid.step(&obs(0.0, &[])),
+            (0.0, StepStatus::InvalidReference)
+        );
     }
 
     #[test]
     fn bad_gains_are_rejected_by_name() {
-        let e = Pid::new(PidConfig { kp_v_per_rev: -1.0, ..Default::default() }).unwrap_err();
-        assert_eq!(e.to_string(), "pid.kp_v_per_rev = -1 is out of range: must be > 0");
+        let e = Pid::new(PidConfig {
+            kp_v_per_rev: -1.0,
+            ..Default::default()
+        })
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "pid.kp_v_per_rev = -1 is out of range: must be > 0"
+        );
     }
 }

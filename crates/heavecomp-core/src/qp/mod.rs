@@ -142,7 +142,7 @@ impl DenseQp {
                     s -= l[i * n + p] * l[k * n + p];
                 }
                 if i == k {
-                    if !(s > 0.0) || !s.is_finite() {
+                    if s.is_nan() || s <= 0.0 || !s.is_finite() {
                         return Err(QpSetupError::NotPositiveDefinite { pivot: i });
                     }
                     l[i * n + i] = libm::sqrt(s);
@@ -165,7 +165,8 @@ impl DenseQp {
             }
         }
         let max_iter = 4 * (n + m) + 16;
-        let (mut c_ptr, mut c_idx, mut c_val, mut c_l1) = (vec![0], Vec::new(), Vec::new(), Vec::with_capacity(m));
+        let (mut c_ptr, mut c_idx, mut c_val, mut c_l1) =
+            (vec![0], Vec::new(), Vec::new(), Vec::with_capacity(m));
         for i in 0..m {
             let row = &c[i * n..(i + 1) * n];
             for (j, &v) in row.iter().enumerate() {
@@ -213,7 +214,11 @@ impl DenseQp {
     #[inline(always)]
     pub fn row_dot(&self, i: usize, v: &[f64]) -> f64 {
         let (a, b) = (self.c_ptr[i], self.c_ptr[i + 1]);
-        self.c_idx[a..b].iter().zip(&self.c_val[a..b]).map(|(&j, &c)| c * v[j]).sum()
+        self.c_idx[a..b]
+            .iter()
+            .zip(&self.c_val[a..b])
+            .map(|(&j, &c)| c * v[j])
+            .sum()
     }
 
     /// Writes the unconstrained minimiser −H⁻¹f into `x` (= −J₀ J₀ᵀ f; J₀ is upper triangular).
@@ -244,14 +249,23 @@ impl DenseQp {
             let mut p = usize::MAX;
             let mut worst = 0.0;
             let x_inf = x.iter().fold(0.0f64, |a, v| a.max(libm::fabs(*v)));
-            let rows = self.c_ptr.windows(2).zip(self.side_state.chunks_exact(2)).zip(lo.iter().zip(hi)).zip(&self.c_l1);
+            let rows = self
+                .c_ptr
+                .windows(2)
+                .zip(self.side_state.chunks_exact(2))
+                .zip(lo.iter().zip(hi))
+                .zip(&self.c_l1);
             for (i, (((ptr, st), (&l, &h)), &l1)) in rows.enumerate() {
                 let check_lo = st[0] == FREE && l != f64::NEG_INFINITY;
                 let check_hi = st[1] == FREE && h != f64::INFINITY;
                 if !(check_lo || check_hi) {
                     continue;
                 }
-                let ax: f64 = self.c_idx[ptr[0]..ptr[1]].iter().zip(&self.c_val[ptr[0]..ptr[1]]).map(|(&j, &c)| c * x[j]).sum();
+                let ax: f64 = self.c_idx[ptr[0]..ptr[1]]
+                    .iter()
+                    .zip(&self.c_val[ptr[0]..ptr[1]])
+                    .map(|(&j, &c)| c * x[j])
+                    .sum();
                 let scale = 1e-11 * (1.0 + l1 * x_inf);
                 if check_lo {
                     let s = ax - l;
@@ -270,7 +284,10 @@ impl DenseQp {
             }
             if p == usize::MAX {
                 self.q = q;
-                return QpStatus::Optimal { active: q, iterations };
+                return QpStatus::Optimal {
+                    active: q,
+                    iterations,
+                };
             }
             let mut s_p = worst;
             let mut u_plus = 0.0;
@@ -318,13 +335,18 @@ impl DenseQp {
                         }
                     }
                 }
-                let t2 = if full_step_possible { -s_p / d2_sq } else { f64::INFINITY };
+                let t2 = if full_step_possible {
+                    -s_p / d2_sq
+                } else {
+                    f64::INFINITY
+                };
                 let t = if t1 < t2 { t1 } else { t2 };
                 if t == f64::INFINITY {
                     // n⁺ depends on the active normals and no multiplier limits the dual step:
                     // infeasible — unless the violation is round-off at a degenerate vertex
                     let x_inf = x.iter().fold(0.0f64, |a, v| a.max(libm::fabs(*v)));
-                    if -s_p <= 1e-8 * (1.0 + libm::fabs(side_bound(p)) + self.c_l1[p >> 1] * x_inf) {
+                    if -s_p <= 1e-8 * (1.0 + libm::fabs(side_bound(p)) + self.c_l1[p >> 1] * x_inf)
+                    {
                         self.side_state[p] = IGNORED;
                         break;
                     }
@@ -372,8 +394,8 @@ impl DenseQp {
         }
     }
 
-    /// Forgets the active set: the next solve starts cold.
-    fn forget(&mut self) {
+    /// Forgets the active set: the next solve starts cold (from the unconstrained minimum).
+    pub fn forget(&mut self) {
         self.q = 0;
         self.j.copy_from_slice(&self.j0);
         self.side_state.fill(FREE);
@@ -403,7 +425,11 @@ impl DenseQp {
         let mut k = 0;
         while k < self.q {
             let v = self.act[k];
-            let open = if v & 1 == 0 { lo[v >> 1] == f64::NEG_INFINITY } else { hi[v >> 1] == f64::INFINITY };
+            let open = if v & 1 == 0 {
+                lo[v >> 1] == f64::NEG_INFINITY
+            } else {
+                hi[v >> 1] == f64::INFINITY
+            };
             if open {
                 self.drop_constraint(k, self.q);
                 self.q -= 1;
@@ -431,7 +457,11 @@ impl DenseQp {
                 let v = self.act[i];
                 let b = if v & 1 == 0 { lo[v >> 1] } else { -hi[v >> 1] };
                 let ri = &self.r[i * n..i * n + i + 1];
-                let s: f64 = ri[..i].iter().zip(&self.rdir[..i]).map(|(r, w)| r * w).sum();
+                let s: f64 = ri[..i]
+                    .iter()
+                    .zip(&self.rdir[..i])
+                    .map(|(r, w)| r * w)
+                    .sum();
                 self.rdir[i] = (b - s) / ri[i];
             }
             // λ = R⁻¹ (w + g₁) (back substitution, into u)

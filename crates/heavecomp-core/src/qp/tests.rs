@@ -4,7 +4,14 @@ use super::*;
 use proptest::prelude::*;
 
 /// Solves with one-sided rows cᵢᵀx ≥ bᵢ.
-fn solve(n: usize, h: &[f64], m: usize, c: &[f64], f: &[f64], b: &[f64]) -> (QpStatus, Vec<f64>, Vec<f64>) {
+fn solve(
+    n: usize,
+    h: &[f64],
+    m: usize,
+    c: &[f64],
+    f: &[f64],
+    b: &[f64],
+) -> (QpStatus, Vec<f64>, Vec<f64>) {
     let mut qp = DenseQp::new(n, h, m, c).unwrap();
     let mut x = vec![0.0; n];
     let st = qp.solve(f, b, &vec![f64::INFINITY; m], &mut x);
@@ -22,15 +29,28 @@ fn box_constrained_2d_by_hand() {
     let b = [0.0, -1.0, -1.0, -1.0];
     let (st, x, lam) = solve(2, &h, 4, &c, &f, &b);
     assert!(matches!(st, QpStatus::Optimal { active: 2, .. }), "{st:?}");
-    assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] + 1.0).abs() < 1e-12, "{x:?}");
+    assert!(
+        (x[0] - 1.0).abs() < 1e-12 && (x[1] + 1.0).abs() < 1e-12,
+        "{x:?}"
+    );
     // multipliers: ∇ = (2·1−4, 2·(−1)+6) = (−2, 4) = λ₁(−1,0) + λ₂(0,1)
-    assert!((lam[1] - 2.0).abs() < 1e-12 && (lam[2] - 4.0).abs() < 1e-12, "{lam:?}");
+    assert!(
+        (lam[1] - 2.0).abs() < 1e-12 && (lam[2] - 4.0).abs() < 1e-12,
+        "{lam:?}"
+    );
 }
 
 #[test]
 fn general_constraint_by_hand() {
     // min x² + y²  s.t.  x + y ≥ 2  → (1, 1), λ = 2
-    let (st, x, lam) = solve(2, &[2.0, 0.0, 0.0, 2.0], 1, &[1.0, 1.0], &[0.0, 0.0], &[2.0]);
+    let (st, x, lam) = solve(
+        2,
+        &[2.0, 0.0, 0.0, 2.0],
+        1,
+        &[1.0, 1.0],
+        &[0.0, 0.0],
+        &[2.0],
+    );
     assert!(matches!(st, QpStatus::Optimal { active: 1, .. }));
     assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] - 1.0).abs() < 1e-12);
     assert!((lam[0] - 2.0).abs() < 1e-12);
@@ -38,7 +58,14 @@ fn general_constraint_by_hand() {
 
 #[test]
 fn open_rows_are_ignored() {
-    let (st, x, _) = solve(1, &[1.0], 2, &[1.0, -1.0], &[-5.0], &[f64::NEG_INFINITY, -3.0]);
+    let (st, x, _) = solve(
+        1,
+        &[1.0],
+        2,
+        &[1.0, -1.0],
+        &[-5.0],
+        &[f64::NEG_INFINITY, -3.0],
+    );
     assert!(matches!(st, QpStatus::Optimal { active: 1, .. }));
     assert!((x[0] - 3.0).abs() < 1e-12);
 }
@@ -65,11 +92,17 @@ fn two_sided_rows_by_hand() {
     let mut x = [0.0; 2];
     let st = qp.solve(&[-4.0, 6.0], &[0.0, -1.0], &[1.0, 1.0], &mut x);
     assert!(matches!(st, QpStatus::Optimal { active: 2, .. }), "{st:?}");
-    assert!((x[0] - 1.0).abs() < 1e-12 && (x[1] + 1.0).abs() < 1e-12, "{x:?}");
+    assert!(
+        (x[0] - 1.0).abs() < 1e-12 && (x[1] + 1.0).abs() < 1e-12,
+        "{x:?}"
+    );
     let mut lam = [0.0; 2];
     qp.multipliers(&mut lam);
     // upper side of row 0 active (λ < 0), lower side of row 1 active (λ > 0): ∇ = (−2, 4) = Σ λᵢ aᵢ
-    assert!((lam[0] + 2.0).abs() < 1e-12 && (lam[1] - 4.0).abs() < 1e-12, "{lam:?}");
+    assert!(
+        (lam[0] + 2.0).abs() < 1e-12 && (lam[1] - 4.0).abs() < 1e-12,
+        "{lam:?}"
+    );
 }
 
 #[test]
@@ -133,7 +166,9 @@ proptest! {
 #[test]
 fn agrees_with_clarabel_on_random_problems() {
     use clarabel::algebra::CscMatrix;
-    use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus};
+    use clarabel::solver::{
+        DefaultSettingsBuilder, DefaultSolver, IPSolver, NonnegativeConeT, SolverStatus,
+    };
     use proptest::strategy::ValueTree;
     use proptest::test_runner::TestRunner;
 
@@ -144,13 +179,28 @@ fn agrees_with_clarabel_on_random_problems() {
         let (st, x, _) = solve(n, &h, m, &c, &f, &b);
         assert!(matches!(st, QpStatus::Optimal { .. }));
         // Clarabel: min ½xᵀPx + qᵀx, Ax + s = b_c, s ≥ 0  with A = −C, b_c = −b
-        let upper: Vec<Vec<f64>> =
-            (0..n).map(|i| (0..n).map(|j| if j >= i { h[i * n + j] } else { 0.0 }).collect()).collect();
+        let upper: Vec<Vec<f64>> = (0..n)
+            .map(|i| {
+                (0..n)
+                    .map(|j| if j >= i { h[i * n + j] } else { 0.0 })
+                    .collect()
+            })
+            .collect();
         let p = CscMatrix::from(&upper);
-        let a_rows: Vec<Vec<f64>> = (0..m).map(|i| (0..n).map(|j| -c[i * n + j]).collect()).collect();
-        let a = if m > 0 { CscMatrix::from(&a_rows) } else { CscMatrix::zeros((0, n)) };
+        let a_rows: Vec<Vec<f64>> = (0..m)
+            .map(|i| (0..n).map(|j| -c[i * n + j]).collect())
+            .collect();
+        let a = if m > 0 {
+            CscMatrix::from(&a_rows)
+        } else {
+            CscMatrix::zeros((0, n))
+        };
         let bc: Vec<f64> = b.iter().map(|v| -v).collect();
-        let cones = if m > 0 { vec![NonnegativeConeT(m)] } else { vec![] };
+        let cones = if m > 0 {
+            vec![NonnegativeConeT(m)]
+        } else {
+            vec![]
+        };
         let settings = DefaultSettingsBuilder::default()
             .verbose(false)
             .tol_gap_abs(1e-11)
@@ -160,13 +210,20 @@ fn agrees_with_clarabel_on_random_problems() {
             .unwrap();
         let mut cl = DefaultSolver::new(&p, &f, &a, &bc, &cones, settings).unwrap();
         cl.solve();
-        assert!(matches!(cl.solution.status, SolverStatus::Solved | SolverStatus::AlmostSolved));
+        assert!(matches!(
+            cl.solution.status,
+            SolverStatus::Solved | SolverStatus::AlmostSolved
+        ));
         for j in 0..n {
-            assert!((x[j] - cl.solution.x[j]).abs() < 1e-5 * (1.0 + x[j].abs()), "x[{j}] {} vs {}", x[j], cl.solution.x[j]);
+            assert!(
+                (x[j] - cl.solution.x[j]).abs() < 1e-5 * (1.0 + x[j].abs()),
+                "x[{j}] {} vs {}",
+                x[j],
+                cl.solution.x[j]
+            );
         }
     }
 }
-
 
 /// One solver instance reused over a sequence of problems (warm starts from the previous active
 /// set) gives the same minimisers as a fresh instance per problem (cold start).
@@ -179,20 +236,60 @@ fn warm_starts_equal_cold_starts() {
     for _ in 0..100 {
         let (n, h, m, c, _, _) = strategy.new_tree(&mut runner).unwrap().current();
         let mut warm = DenseQp::new(n, &h, m, &c).unwrap();
-        let seq = proptest::collection::vec((proptest::collection::vec(-3.0f64..3.0, n), proptest::collection::vec(-1.0f64..1.0, n)), 40);
-        for (k, (f, x0)) in seq.new_tree(&mut runner).unwrap().current().into_iter().enumerate() {
+        let seq = proptest::collection::vec(
+            (
+                proptest::collection::vec(-3.0f64..3.0, n),
+                proptest::collection::vec(-1.0f64..1.0, n),
+            ),
+            40,
+        );
+        for (k, (f, x0)) in seq
+            .new_tree(&mut runner)
+            .unwrap()
+            .current()
+            .into_iter()
+            .enumerate()
+        {
             // bounds around a random feasible point, two-sided, some rows open on one side
-            let ax: Vec<f64> = (0..m).map(|i| (0..n).map(|j| c[i * n + j] * x0[j]).sum()).collect();
-            let lo: Vec<f64> = ax.iter().enumerate().map(|(i, a)| if (i + k) % 5 == 0 { f64::NEG_INFINITY } else { a - 0.05 * (i % 3) as f64 }).collect();
-            let hi: Vec<f64> = ax.iter().enumerate().map(|(i, a)| if (i + k) % 4 == 0 { f64::INFINITY } else { a + 0.1 }).collect();
+            let ax: Vec<f64> = (0..m)
+                .map(|i| (0..n).map(|j| c[i * n + j] * x0[j]).sum())
+                .collect();
+            let lo: Vec<f64> = ax
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    if (i + k) % 5 == 0 {
+                        f64::NEG_INFINITY
+                    } else {
+                        a - 0.05 * (i % 3) as f64
+                    }
+                })
+                .collect();
+            let hi: Vec<f64> = ax
+                .iter()
+                .enumerate()
+                .map(|(i, a)| {
+                    if (i + k) % 4 == 0 {
+                        f64::INFINITY
+                    } else {
+                        a + 0.1
+                    }
+                })
+                .collect();
             let mut xw = vec![0.0; n];
             let sw = warm.solve(&f, &lo, &hi, &mut xw);
             let mut cold = DenseQp::new(n, &h, m, &c).unwrap();
             let mut xc = vec![0.0; n];
             let sc = cold.solve(&f, &lo, &hi, &mut xc);
-            assert!(matches!(sw, QpStatus::Optimal { .. }) && matches!(sc, QpStatus::Optimal { .. }), "{sw:?} {sc:?}");
+            assert!(
+                matches!(sw, QpStatus::Optimal { .. }) && matches!(sc, QpStatus::Optimal { .. }),
+                "{sw:?} {sc:?}"
+            );
             for j in 0..n {
-                assert!((xw[j] - xc[j]).abs() < 1e-7 * (1.0 + xc[j].abs()), "problem {k}: {xw:?} vs {xc:?}");
+                assert!(
+                    (xw[j] - xc[j]).abs() < 1e-7 * (1.0 + xc[j].abs()),
+                    "problem {k}: {xw:?} vs {xc:?}"
+                );
             }
         }
     }

@@ -32,7 +32,11 @@ pub struct DeadbandCorrection {
 
 impl Default for DeadbandCorrection {
     fn default() -> Self {
-        Self { upper_edge_v: 7.14, lower_edge_v: 5.34, zero_band_v: 0.005 }
+        Self {
+            upper_edge_v: 7.14,
+            lower_edge_v: 5.34,
+            zero_band_v: 0.005,
+        }
     }
 }
 
@@ -124,7 +128,11 @@ impl ValveCorrection {
         } else {
             None
         };
-        Ok(Self { gain, deadband: cfg.deadband, dither: cfg.dither })
+        Ok(Self {
+            gain,
+            deadband: cfg.deadband,
+            dither: cfg.dither,
+        })
     }
 
     /// Non-linear gain correction: model volts → volts past the deadband edge.
@@ -196,19 +204,32 @@ mod tests {
         // 2 rps demanded → 1 V past the edge → 8.14 V (Fig. 4.5)
         let u = 2.0 / crate::model::THESIS_GAIN_RPS_PER_V;
         assert!((v.valve_signal(u) - 8.14).abs() < 1e-12);
-        let off = ValveCorrection::new(&ValveCorrectionConfig { gain_correction: false, ..Default::default() }).unwrap();
+        let off = ValveCorrection::new(&ValveCorrectionConfig {
+            gain_correction: false,
+            ..Default::default()
+        })
+        .unwrap();
         assert!((off.valve_signal(u) - (u + 7.14)).abs() < 1e-12);
     }
 
     #[test]
     fn bad_config_names_the_field() {
         let cfg = ValveCorrectionConfig {
-            deadband: DeadbandCorrection { upper_edge_v: 9.5, ..Default::default() },
+            deadband: DeadbandCorrection {
+                upper_edge_v: 9.5,
+                ..Default::default()
+            },
             ..Default::default()
         };
         let e = ValveCorrection::new(&cfg).unwrap_err();
         assert!(e.to_string().contains("valve.deadband.upper_edge_v"), "{e}");
-        let cfg = ValveCorrectionConfig { gain_table: alloc::vec![[-1.0, -0.5], [1.0, 1.5]], ..Default::default() };
-        assert!(ValveCorrection::new(&cfg).unwrap_err().to_string().contains("0 model volts"));
+        let cfg = ValveCorrectionConfig {
+            gain_table: alloc::vec![[-1.0, -0.5], [1.0, 1.5]],
+            ..Default::default()
+        };
+        assert!(ValveCorrection::new(&cfg)
+            .unwrap_err()
+            .to_string()
+            .contains("0 model volts"));
     }
 }

@@ -62,7 +62,10 @@ mod tests {
     #[test]
     fn curve_meets_the_thesis_anchors() {
         let c = thesis_positive_curve();
-        assert!((c.eval(0.35) / 0.35 - 1.1193).abs() < 1e-3, "TF gain in the linear region");
+        assert!(
+            (c.eval(0.35) / 0.35 - 1.1193).abs() < 1e-3,
+            "TF gain in the linear region"
+        );
         assert_eq!(c.eval(1.0), 2.0);
         let full = c.eval(9.0 - 7.125);
         assert!((4.0..=4.5).contains(&full), "{full}");

@@ -23,13 +23,19 @@ pub struct Dither {
 
 impl Default for Dither {
     fn default() -> Self {
-        Self { freq_hz: 50.0, amplitude_v: 0.3 }
+        Self {
+            freq_hz: 50.0,
+            amplitude_v: 0.3,
+        }
     }
 }
 
 impl Dither {
     /// No dither.
-    pub const OFF: Dither = Dither { freq_hz: 0.0, amplitude_v: 0.0 };
+    pub const OFF: Dither = Dither {
+        freq_hz: 0.0,
+        amplitude_v: 0.0,
+    };
 
     /// Checks the fields (paths `valve.dither.*`).
     pub fn validate(&self) -> Result<(), ConfigError> {

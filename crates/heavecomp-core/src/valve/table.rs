@@ -18,29 +18,44 @@ impl Table {
     /// field in errors.
     pub fn new(field: &'static str, points: &[[f64; 2]]) -> Result<Self, ConfigError> {
         if points.len() < 2 {
-            return Err(ConfigError::Inconsistent { field, reason: format!("needs at least 2 points, got {}", points.len()) });
+            return Err(ConfigError::Inconsistent {
+                field,
+                reason: format!("needs at least 2 points, got {}", points.len()),
+            });
         }
         for (i, p) in points.iter().enumerate() {
             if !p[0].is_finite() || !p[1].is_finite() {
-                return Err(ConfigError::Inconsistent { field, reason: format!("point {i} = {p:?} is not finite") });
+                return Err(ConfigError::Inconsistent {
+                    field,
+                    reason: format!("point {i} = {p:?} is not finite"),
+                });
             }
             if i > 0 {
                 let q = points[i - 1];
                 if p[0] <= q[0] {
                     return Err(ConfigError::Inconsistent {
                         field,
-                        reason: format!("x must strictly increase: point {i} has x = {} after {}", p[0], q[0]),
+                        reason: format!(
+                            "x must strictly increase: point {i} has x = {} after {}",
+                            p[0], q[0]
+                        ),
                     });
                 }
                 if p[1] < q[1] {
                     return Err(ConfigError::Inconsistent {
                         field,
-                        reason: format!("y must not decrease: point {i} has y = {} after {}", p[1], q[1]),
+                        reason: format!(
+                            "y must not decrease: point {i} has y = {} after {}",
+                            p[1], q[1]
+                        ),
                     });
                 }
             }
         }
-        Ok(Self { x: points.iter().map(|p| p[0]).collect(), y: points.iter().map(|p| p[1]).collect() })
+        Ok(Self {
+            x: points.iter().map(|p| p[0]).collect(),
+            y: points.iter().map(|p| p[1]).collect(),
+        })
     }
 
     /// The points as `[x, y]` pairs.
@@ -89,7 +104,11 @@ mod tests {
     #[test]
     fn rejects_bad_tables_naming_the_field() {
         let e = Table::new("valve.gain_table", &[[0.0, 0.0], [0.0, 1.0]]).unwrap_err();
-        assert!(e.to_string().starts_with("valve.gain_table: x must strictly increase"), "{e}");
+        assert!(
+            e.to_string()
+                .starts_with("valve.gain_table: x must strictly increase"),
+            "{e}"
+        );
         assert!(Table::new("t", &[[0.0, 1.0], [1.0, 0.0]]).is_err());
         assert!(Table::new("t", &[[0.0, 1.0]]).is_err());
         assert!(Table::new("t", &[[0.0, f64::NAN], [1.0, 0.0]]).is_err());

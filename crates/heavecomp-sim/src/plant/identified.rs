@@ -88,28 +88,74 @@ pub struct IdentifiedState {
 }
 
 fn out_of_range(field: &'static str, value: f64, bound: &'static str) -> ConfigError {
-    ConfigError::OutOfRange { field, value, bound }
+    ConfigError::OutOfRange {
+        field,
+        value,
+        bound,
+    }
 }
 
 impl IdentifiedPlant {
     /// Validates the parameters (paths `plant.*`).
     pub fn new(p: &IdentifiedParams) -> Result<Self, ConfigError> {
-        let check = |field, v: f64, ok: bool, bound| if ok && v.is_finite() { Ok(()) } else { Err(out_of_range(field, v, bound)) };
-        check("plant.deadband_low_v", p.deadband_low_v, p.deadband_low_v > 3.0 && p.deadband_low_v < 6.0, "in (3, 6) V")?;
-        check("plant.deadband_high_v", p.deadband_high_v, p.deadband_high_v > 6.0 && p.deadband_high_v < 9.0, "in (6, 9) V")?;
-        check("plant.negative_speed_ratio", p.negative_speed_ratio, p.negative_speed_ratio > 0.0 && p.negative_speed_ratio <= 2.0, "in (0, 2]")?;
+        let check = |field, v: f64, ok: bool, bound| {
+            if ok && v.is_finite() {
+                Ok(())
+            } else {
+                Err(out_of_range(field, v, bound))
+            }
+        };
+        check(
+            "plant.deadband_low_v",
+            p.deadband_low_v,
+            p.deadband_low_v > 3.0 && p.deadband_low_v < 6.0,
+            "in (3, 6) V",
+        )?;
+        check(
+            "plant.deadband_high_v",
+            p.deadband_high_v,
+            p.deadband_high_v > 6.0 && p.deadband_high_v < 9.0,
+            "in (6, 9) V",
+        )?;
+        check(
+            "plant.negative_speed_ratio",
+            p.negative_speed_ratio,
+            p.negative_speed_ratio > 0.0 && p.negative_speed_ratio <= 2.0,
+            "in (0, 2]",
+        )?;
         check("plant.pole_rad_s", p.pole_rad_s, p.pole_rad_s > 0.0, "> 0")?;
-        check("plant.hysteresis_v", p.hysteresis_v, p.hysteresis_v >= 0.0 && p.hysteresis_v < 1.0, "in [0, 1) V")?;
-        check("plant.encoder_counts_per_rev", p.encoder_counts_per_rev, p.encoder_counts_per_rev == 0.0 || p.encoder_counts_per_rev >= 1.0, "0 (off) or >= 1")?;
-        check("plant.initial_position_rev", p.initial_position_rev, true, "finite")?;
+        check(
+            "plant.hysteresis_v",
+            p.hysteresis_v,
+            p.hysteresis_v >= 0.0 && p.hysteresis_v < 1.0,
+            "in [0, 1) V",
+        )?;
+        check(
+            "plant.encoder_counts_per_rev",
+            p.encoder_counts_per_rev,
+            p.encoder_counts_per_rev == 0.0 || p.encoder_counts_per_rev >= 1.0,
+            "0 (off) or >= 1",
+        )?;
+        check(
+            "plant.initial_position_rev",
+            p.initial_position_rev,
+            true,
+            "finite",
+        )?;
         let curve = Table::new("plant.positive_curve", &p.positive_curve)?;
         if curve.eval(0.0).abs() > 1e-12 {
             return Err(ConfigError::Inconsistent {
                 field: "plant.positive_curve",
-                reason: format!("must give 0 rps at the deadband edge, gives {}", curve.eval(0.0)),
+                reason: format!(
+                    "must give 0 rps at the deadband edge, gives {}",
+                    curve.eval(0.0)
+                ),
             });
         }
-        Ok(Self { p: p.clone(), curve })
+        Ok(Self {
+            p: p.clone(),
+            curve,
+        })
     }
 
     /// The parameters.
@@ -134,7 +180,11 @@ impl Plant for IdentifiedPlant {
     type State = IdentifiedState;
 
     fn initial_state(&self) -> IdentifiedState {
-        IdentifiedState { theta_rev: self.p.initial_position_rev, omega_rps: 0.0, spool_v: heavecomp_core::units::VALVE_NEUTRAL_V }
+        IdentifiedState {
+            theta_rev: self.p.initial_position_rev,
+            omega_rps: 0.0,
+            spool_v: heavecomp_core::units::VALVE_NEUTRAL_V,
+        }
     }
 
     #[inline]
@@ -206,7 +256,11 @@ mod tests {
         assert!((x.omega_rps - 0.5 * 1.1193).abs() < 1e-3, "{}", x.omega_rps);
         // negative side is slower by the ratio
         let x = settle(&p, 5.37 - 0.5 - 0.33);
-        assert!((x.omega_rps + 0.85 * 0.5 * 1.1193).abs() < 1e-3, "{}", x.omega_rps);
+        assert!(
+            (x.omega_rps + 0.85 * 0.5 * 1.1193).abs() < 1e-3,
+            "{}",
+            x.omega_rps
+        );
     }
 
     #[test]
@@ -232,7 +286,9 @@ mod tests {
         for _ in 0..10 {
             p.step(&mut b, 8.5, 1e-3);
         }
-        assert!((a.theta_rev - b.theta_rev).abs() < 1e-12 && (a.omega_rps - b.omega_rps).abs() < 1e-12);
+        assert!(
+            (a.theta_rev - b.theta_rev).abs() < 1e-12 && (a.omega_rps - b.omega_rps).abs() < 1e-12
+        );
     }
 
     #[test]
@@ -248,15 +304,30 @@ mod tests {
     #[test]
     fn encoder_quantises_to_57600_counts() {
         let p = plant();
-        let x = IdentifiedState { theta_rev: 1.0 / 57600.0 * 10.7, omega_rps: 0.0, spool_v: 6.0 };
+        let x = IdentifiedState {
+            theta_rev: 1.0 / 57600.0 * 10.7,
+            omega_rps: 0.0,
+            spool_v: 6.0,
+        };
         assert_eq!(p.measured_position_rev(&x), 10.0 / 57600.0);
     }
 
     #[test]
     fn bad_parameters_name_the_field() {
-        let e = IdentifiedPlant::new(&IdentifiedParams { pole_rad_s: -3.0, ..Default::default() }).unwrap_err();
-        assert_eq!(e.to_string(), "plant.pole_rad_s = -3 is out of range: must be > 0");
-        let e = IdentifiedPlant::new(&IdentifiedParams { deadband_high_v: 5.9, ..Default::default() }).unwrap_err();
+        let e = IdentifiedPlant::new(&IdentifiedParams {
+            pole_rad_s: -3.0,
+            ..Default::default()
+        })
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "plant.pole_rad_s = -3 is out of range: must be > 0"
+        );
+        let e = IdentifiedPlant::new(&IdentifiedParams {
+            deadband_high_v: 5.9,
+            ..Default::default()
+        })
+        .unwrap_err();
         assert!(e.to_string().starts_with("plant.deadband_high_v"));
     }
 }
