@@ -9,9 +9,9 @@ from __future__ import annotations
 from heavecomp.units import M_PER_REV
 
 
-def _metres_axis(ax):
+def _metres_axis(ax, label: str):
     sec = ax.secondary_yaxis("right", functions=(lambda r: r * M_PER_REV, lambda m: m / M_PER_REV))
-    sec.set_ylabel("heave [m]")
+    sec.set_ylabel(label)
     return sec
 
 
@@ -28,14 +28,14 @@ def tracking_figure(res, title: str | None = None):
     top.plot(tr.time_s, tr.position_rev, color="tab:blue", lw=1.0, label="motor position")
     top.set_ylabel("motor rotation [rev]")
     top.legend(loc="upper right")
-    _metres_axis(top)
+    _metres_axis(top, "heave [m]")
     bot.plot(tr.time_s, tr.error_rev, color="tab:red", lw=0.9)
     m = res.metrics
     bot.axvspan(m.score_from_s, m.score_to_s, color="0.92", zorder=0, label="scored")
     bot.set_ylabel("error [rev]")
     bot.set_xlabel("time [s]")
     bot.set_title(f"error std {m.error_std_rev:.4f} rev ({m.error_std_m:.4f} m)", fontsize=10)
-    _metres_axis(bot)
+    _metres_axis(bot, "error [m]")
     if title:
         fig.suptitle(title)
     return fig

@@ -1,0 +1,35 @@
+# heavecomp — one command each for a fresh machine (Rust toolchain and Python ≥ 3.10 present):
+#   make run     set up a virtualenv with heavecomp and run the main job (a thesis scenario)
+#   make test    set up and run every test (Rust and Python)
+#   make bench   the benchmarks (criterion, plus the per-solve QP statistics)
+PY ?= python3
+VENV ?= .venv
+BIN := $(VENV)/bin
+
+.PHONY: setup run test bench lint clean
+
+setup:
+	test -x $(BIN)/python || $(PY) -m venv $(VENV)
+	$(BIN)/python -m pip install -q --upgrade pip
+	$(BIN)/python -m pip install -q -e ".[test]"
+
+run: setup
+	$(BIN)/heavecomp run --controller mpc --plant identified --reference sine --freq-hz 0.1 \
+		--amplitude-rev 2 --duration-s 20 --score-from-s 2
+
+test: setup
+	cargo test --workspace --exclude heavecomp-py
+	$(BIN)/python -m pytest
+
+bench:
+	cargo bench -p heavecomp-core --bench controllers
+	cargo bench -p heavecomp-sim --bench closed_loop
+	cargo run --release -q -p heavecomp-core --example qp_stats
+
+lint:
+	cargo fmt --all -- --check
+	cargo clippy --workspace --all-targets -- -D warnings
+	$(BIN)/python -m ruff check python tests
+
+clean:
+	rm -rf $(VENV) target
