@@ -29,6 +29,7 @@ bench:
 lint:
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
+	$(BIN)/python -m pip install -q ruff
 	$(BIN)/python -m ruff check python tests
 
 clean:
