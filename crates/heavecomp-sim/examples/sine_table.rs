@@ -22,7 +22,7 @@ fn main() {
                 offset_rev: 0.0,
             },
             duration_s: Some(20.0),
-            score_from_s: 2.0,
+            score_from_s: Some(2.0),
             ..Default::default()
         };
         let m = run(&sc(ControllerConfig::default()))

@@ -11,12 +11,14 @@
 //! * [`runner`] — fixed-step plant integration with the controller at its sample time (ZOH);
 //! * [`trace`], [`metrics`] — columnar output and the thesis's error statistics.
 
+pub mod cases;
 pub mod error;
 pub mod metrics;
 pub mod plant;
 pub mod reference;
 pub mod runner;
 pub mod scenario;
+pub mod sea;
 pub mod trace;
 
 pub use error::SimError;

@@ -7,7 +7,9 @@
 //! amount, and positive motor rotation pays out (lowers the load relative to the winch; the thesis's
 //! §5.5.2 calls positive angular position slope "lowering the load"). So r = +heave / (π D).
 
+use crate::cases::ThesisCase;
 use crate::error::SimError;
+use crate::sea::SeaState;
 use heavecomp_core::units::{m_to_rev, VALVE_MAX_V, VALVE_MIN_V};
 use heavecomp_core::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -42,6 +44,16 @@ pub enum ReferenceConfig {
         /// Heave [m], positive up.
         heave_m: Vec<f64>,
     },
+    /// A reconstructed thesis test case ([`crate::cases`]), as heave through the drum.
+    Case {
+        /// Which case.
+        case: ThesisCase,
+        /// The noisy variant (20 Hz, 0.05 m peak). Default false.
+        #[serde(default)]
+        noise: bool,
+    },
+    /// The winch's vertical motion in a sea state ([`crate::sea`]), through the drum.
+    Sea(SeaState),
     /// Open loop (no controller): the valve signal holds `low_v` for `hold_s`, ramps to `high_v`
     /// over `ramp_s` and back over `ramp_s` (thesis §3.4, Fig. 3.8: 3 → 9 → 3 V, 60 s each way).
     VoltageRamp {
@@ -131,6 +143,8 @@ impl ReferenceConfig {
             ReferenceConfig::Sine { .. } => "sine",
             ReferenceConfig::Step { .. } => "step",
             ReferenceConfig::Heave { .. } => "heave",
+            ReferenceConfig::Case { .. } => "case",
+            ReferenceConfig::Sea(_) => "sea",
             ReferenceConfig::VoltageRamp { .. } => "voltage-ramp",
         }
     }
@@ -138,6 +152,7 @@ impl ReferenceConfig {
     /// Natural duration of the reference, if it has one (a record's length, a ramp's length).
     pub fn natural_duration_s(&self) -> Option<f64> {
         match self {
+            ReferenceConfig::Case { case, .. } => Some(case.duration_s()),
             ReferenceConfig::Heave { t_s, .. } => match (t_s.first(), t_s.last()) {
                 (Some(a), Some(b)) => Some(b - a),
                 _ => None,
@@ -156,6 +171,14 @@ impl ReferenceConfig {
                 }
                 .length_s(),
             ),
+            _ => None,
+        }
+    }
+
+    /// The reference's own scoring window, if it has one (the thesis cases, §4.3.2).
+    pub fn natural_score_window_s(&self) -> Option<(f64, f64)> {
+        match self {
+            ReferenceConfig::Case { case, .. } => Some(case.score_window_s()),
             _ => None,
         }
     }
@@ -215,6 +238,18 @@ impl ReferenceConfig {
             ReferenceConfig::Heave { t_s, heave_m } => {
                 Ok(Drive::SetPoint(resample_heave(t_s, heave_m, ts_s, n)?))
             }
+            ReferenceConfig::Case { case, noise } => Ok(Drive::SetPoint(
+                case.heave_m(*noise, ts_s, n)?
+                    .into_iter()
+                    .map(m_to_rev)
+                    .collect(),
+            )),
+            ReferenceConfig::Sea(sea) => Ok(Drive::SetPoint(
+                sea.winch_motion_m(ts_s, n)?
+                    .into_iter()
+                    .map(m_to_rev)
+                    .collect(),
+            )),
             ReferenceConfig::VoltageRamp {
                 low_v,
                 high_v,
@@ -399,4 +434,17 @@ mod tests {
         assert_eq!(p.at(90.0), 6.0);
         assert_eq!(p.length_s(), 120.0);
     }
+}
+
+/// The set-point of a reference as time series at the controller rate: (t [s], set-point [rev]) at
+/// t = k·ts for k = 0…n−1 (`heavecomp scenario export`). `None` for an open-loop valve profile.
+pub fn set_point_series(
+    r: &ReferenceConfig,
+    ts_s: f64,
+    n: usize,
+) -> Result<Option<(Vec<f64>, Vec<f64>)>, SimError> {
+    Ok(match r.build(ts_s, n)? {
+        Drive::SetPoint(rev) => Some(((0..n).map(|k| k as f64 * ts_s).collect(), rev)),
+        Drive::Valve(_) => None,
+    })
 }

@@ -149,7 +149,7 @@ mod tests {
                 offset_rev: 0.0,
             },
             duration_s: Some(20.0),
-            score_from_s: 2.0,
+            score_from_s: Some(2.0),
             ..Default::default()
         })
         .unwrap()
@@ -187,7 +187,7 @@ mod tests {
                 at_s: 1.0,
             },
             duration_s: Some(6.0),
-            score_from_s: 4.0,
+            score_from_s: Some(4.0),
             ..Default::default()
         })
         .unwrap();

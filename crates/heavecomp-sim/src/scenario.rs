@@ -45,9 +45,11 @@ pub struct Scenario {
     pub duration_s: Option<f64>,
     /// Plant integration step [s], in (0, 0.001], dividing the controller sample time. Default 0.001.
     pub dt_s: f64,
-    /// Start of the scoring window [s], ≥ 0. Default 0.
-    pub score_from_s: f64,
-    /// End of the scoring window [s]. Default: the end of the run.
+    /// Start of the scoring window [s], ≥ 0. Default: the reference's own window (a thesis case:
+    /// 120 s), else 0.
+    pub score_from_s: Option<f64>,
+    /// End of the scoring window [s]. Default: the reference's own window (a thesis case: 240 s, or
+    /// 215 s for the Benchmark), else the end of the run.
     pub score_to_s: Option<f64>,
 }
 
@@ -61,7 +63,7 @@ impl Default for Scenario {
             preview: PreviewMode::Exact,
             duration_s: None,
             dt_s: MAX_DT_S,
-            score_from_s: 0.0,
+            score_from_s: None,
             score_to_s: None,
         }
     }
@@ -117,8 +119,12 @@ impl Scenario {
 
     /// The scoring window [from, to] after defaults, validated against the run length.
     pub fn score_window(&self, duration_s: f64) -> Result<(f64, f64), SimError> {
-        let from = self.score_from_s;
-        let to = self.score_to_s.unwrap_or(duration_s);
+        let natural = self.reference.natural_score_window_s();
+        let from = self.score_from_s.or(natural.map(|w| w.0)).unwrap_or(0.0);
+        let to = self
+            .score_to_s
+            .or(natural.map(|w| w.1.min(duration_s)))
+            .unwrap_or(duration_s);
         if !(from.is_finite() && from >= 0.0 && from < duration_s) {
             return Err(ConfigError::Inconsistent {
                 field: "score_from_s",

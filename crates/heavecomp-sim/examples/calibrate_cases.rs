@@ -1,0 +1,91 @@
+//! Calibrates the free amplitudes of the reconstructed thesis cases ([`CaseParams`]) so that the
+//! thesis PID on the identified plant gives the testbed PID's tracking error (§4.4.2): Benchmark
+//! 0.01911, A 0.01704, B 0.07235, C 0.1528 rev. A first (B and C contain it), then the others; each
+//! amplitude by bisection (the error grows monotonically with it). It also prints what Table 3.1's
+//! full scale (2.5 m peak) would give.
+//! `cargo run --release -p heavecomp-sim --example calibrate_cases`
+use heavecomp_core::pid::PidConfig;
+use heavecomp_core::pipeline::ControllerConfig;
+use heavecomp_sim::cases::{CaseParams, ThesisCase};
+use heavecomp_sim::reference::ReferenceConfig;
+use heavecomp_sim::{run, Scenario};
+
+fn pid_error(case: ThesisCase, p: &CaseParams) -> f64 {
+    let n = (case.duration_s() / 0.05) as usize + 1;
+    let h = case.heave_m_with(p, false, 0.05, n).unwrap();
+    let (from, to) = case.score_window_s();
+    let s = Scenario {
+        controller: ControllerConfig::Pid(PidConfig::default()),
+        reference: ReferenceConfig::Heave {
+            t_s: (0..n).map(|k| k as f64 * 0.05).collect(),
+            heave_m: h,
+        },
+        score_from_s: Some(from),
+        score_to_s: Some(to),
+        ..Default::default()
+    };
+    run(&s).unwrap().metrics.error_std_rev
+}
+
+fn bisect(
+    base: CaseParams,
+    case: ThesisCase,
+    target: f64,
+    set: impl Fn(&mut CaseParams, f64),
+    lo: f64,
+    hi: f64,
+) -> f64 {
+    let (mut lo, mut hi) = (lo, hi);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        let mut p = base;
+        set(&mut p, mid);
+        if pid_error(case, &p) < target {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
+fn main() {
+    let full = CaseParams {
+        a_peak_m: heavecomp_sim::cases::TABLE_3_1_PEAK_M,
+        ..CaseParams::CALIBRATED
+    };
+    println!(
+        "A at Table 3.1 scale (2.5 m peak): PID {:.5} rev (testbed 0.01704)",
+        pid_error(ThesisCase::A, &full)
+    );
+    let mut p = CaseParams::CALIBRATED;
+    p.a_peak_m = bisect(p, ThesisCase::A, 0.01704, |p, v| p.a_peak_m = v, 0.1, 6.0);
+    p.benchmark_peak_m = bisect(
+        p,
+        ThesisCase::Benchmark,
+        0.01911,
+        |p, v| p.benchmark_peak_m = v,
+        0.1,
+        6.0,
+    );
+    p.b_amplitude_m = bisect(
+        p,
+        ThesisCase::B,
+        0.07235,
+        |p, v| p.b_amplitude_m = v,
+        0.0,
+        2.0,
+    );
+    p.c_amplitude_m = bisect(
+        p,
+        ThesisCase::C,
+        0.1528,
+        |p, v| p.c_amplitude_m = v,
+        0.0,
+        2.0,
+    );
+    println!(
+        "CaseParams {{ a_peak_m: {:.3}, benchmark_peak_m: {:.3}, b_amplitude_m: {:.3}, c_amplitude_m: {:.3} }}",
+        p.a_peak_m, p.benchmark_peak_m, p.b_amplitude_m, p.c_amplitude_m
+    );
+}
