@@ -2,12 +2,12 @@
 
 import numpy as np
 import pytest
-from heavecomp import DataError, read_heave_csv
+from heavecomp import DataError, read_heave
 
 
 def test_reads_columns_in_any_order_and_skips_comments(heave_csv):
     p = heave_csv("# a comment\nheave_m, time_s ,other\n0.1,0,x\n\n0.2,0.5,y\n0.3,1.0,z\n")
-    t, h = read_heave_csv(p)
+    t, h = read_heave(p)
     np.testing.assert_array_equal(t, [0.0, 0.5, 1.0])
     np.testing.assert_array_equal(h, [0.1, 0.2, 0.3])
 
@@ -27,22 +27,22 @@ def test_reads_columns_in_any_order_and_skips_comments(heave_csv):
 )
 def test_bad_files_are_named(heave_csv, text, message):
     with pytest.raises(DataError) as e:
-        read_heave_csv(heave_csv(text))
+        read_heave(heave_csv(text))
     assert message in str(e.value)
 
 
 def test_missing_file():
     with pytest.raises(DataError, match="no such file"):
-        read_heave_csv("/nonexistent/heave.csv")
+        read_heave("/nonexistent/heave.csv")
 
 
 def test_missing_samples_and_gaps_are_errors_unless_interpolation_is_asked(heave_csv):
     flagged = heave_csv("time_s,heave_m,flag_primary\n0,0.1,1\n1,-999.99,9\n2,0.3,1\n3,0.2,1\n")
     with pytest.raises(DataError, match="line 3: missing sample"):
-        read_heave_csv(flagged)
-    t, h = read_heave_csv(flagged, gaps="interpolate")
+        read_heave(flagged)
+    t, h = read_heave(flagged, gaps="interpolate")
     np.testing.assert_array_equal(t, [0, 2, 3])
     gap = heave_csv("time_s,heave_m\n0,0\n1,0\n2,0\n30,0\n31,0\n")
     with pytest.raises(DataError, match="line 5: gap of 28 s"):
-        read_heave_csv(gap)
-    assert len(read_heave_csv(gap, gaps="interpolate")[0]) == 5
+        read_heave(gap)
+    assert len(read_heave(gap, gaps="interpolate")[0]) == 5

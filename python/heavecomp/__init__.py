@@ -11,9 +11,9 @@ True
 """
 
 from heavecomp._core import __version__
-from heavecomp.api import run, run_scenario, scenario
+from heavecomp.api import reference_series, run, run_scenario, scenario
 from heavecomp.errors import ConfigError, DataError, HeavecompError
-from heavecomp.io import read_heave_csv
+from heavecomp.io import read_heave, read_rao
 from heavecomp.results import Metrics, RunResult, SolveTime, Trace
 from heavecomp.units import M_PER_REV, m_to_rev, rev_to_m
 
@@ -21,8 +21,10 @@ __all__ = [
     "__version__",
     "run",
     "run_scenario",
+    "reference_series",
     "scenario",
-    "read_heave_csv",
+    "read_heave",
+    "read_rao",
     "RunResult",
     "Trace",
     "Metrics",

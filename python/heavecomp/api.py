@@ -3,26 +3,51 @@
 Defaults, units and bounds are defined once, in the Rust configuration structs; this module only
 assembles the dict that Rust reads (missing fields take the Rust defaults) and never duplicates a
 default. ``scenario(**options)`` returns that dict; ``run(**options)`` runs it;
-``run_scenario(d)`` runs a dict you built (or loaded from TOML/JSON) yourself.
+``run_scenario(d)`` runs a dict you built (or loaded from TOML/JSON) yourself;
+``reference_series(**options)`` returns the set-point a reference produces (what
+``heavecomp scenario export`` writes).
 """
 
 from __future__ import annotations
 
 import copy
-from pathlib import Path
 from typing import Any
+
+import numpy as np
 
 from heavecomp import _core
 from heavecomp.errors import ConfigError
-from heavecomp.io import read_heave_csv
+from heavecomp.io import read_heave, read_rao
 from heavecomp.results import RunResult
 
 CONTROLLERS = ("mpc", "pid")
 PLANTS = ("identified",)
-REFERENCES = ("sine", "step", "heave-file", "voltage-ramp")
 PREVIEWS = ("exact", "hold")
+CASES = ("benchmark", "a", "b", "c")
+SPECTRA = {"jonswap": "jonswap", "pm": "pierson_moskowitz", "pierson-moskowitz": "pierson_moskowitz"}
 
-_MPC_OPTIONS = {"np": "np", "nc": "nc", "q": "q", "r": "r", "p": "p"}
+# reference kind → the options it takes
+REFERENCE_OPTIONS: dict[str, tuple[str, ...]] = {
+    "sine": ("freq_hz", "amplitude_rev"),
+    "step": ("amplitude_rev", "step_at_s"),
+    "heave-file": ("heave_file", "fill_gaps"),
+    "case": ("case", "noise"),
+    "sea": (
+        "hs_m",
+        "tp_s",
+        "gamma",
+        "spectrum",
+        "seed",
+        "rao",
+        "lever_arm_m",
+        "speed_mps",
+        "heading_deg",
+        "components",
+    ),
+    "voltage-ramp": (),
+}
+REFERENCES = tuple(REFERENCE_OPTIONS)
+MPC_OPTIONS = ("np", "nc", "q", "r", "p")
 
 
 def scenario(
@@ -31,26 +56,28 @@ def scenario(
     controller: str | None = None,
     plant: str | None = None,
     reference: str | None = None,
-    freq_hz: float | None = None,
-    amplitude_rev: float | None = None,
-    step_at_s: float | None = None,
-    heave_file: str | Path | None = None,
-    fill_gaps: bool = False,
     duration_s: float | None = None,
     score_from_s: float | None = None,
     score_to_s: float | None = None,
     dt_s: float | None = None,
     preview: str | None = None,
-    **mpc: float | int | None,
+    **options: Any,
 ) -> dict[str, Any]:
     """Builds a scenario dict (the layout of the Rust ``Scenario``) from options.
 
     ``base`` (e.g. a dict loaded from a TOML scenario file) is copied and the given options override
-    it. ``fill_gaps`` lets a heave file's missing samples and gaps be interpolated instead of being an
-    error. MPC weights and horizons (``np``, ``nc``, ``q``, ``r``, ``p``) apply to the MPC only.
+    it. MPC weights and horizons (``np``, ``nc``, ``q``, ``r``, ``p``) apply to the MPC only. The
+    reference options depend on the kind (``REFERENCE_OPTIONS``): ``sine`` takes ``freq_hz`` and
+    ``amplitude_rev``; ``heave-file`` takes ``heave_file`` (CSV/Parquet) and ``fill_gaps``; ``case``
+    takes ``case`` (benchmark, a, b, c) and ``noise``; ``sea`` takes ``hs_m``, ``tp_s``, ``gamma`` (a
+    number or ``"dnv"``), ``spectrum`` (jonswap, pm), ``seed``, ``rao`` (a CSV/Parquet file or a
+    dict), ``lever_arm_m`` (x, y, z), ``speed_mps``, ``heading_deg``, ``components``.
     """
     s: dict[str, Any] = copy.deepcopy(base) if base else {}
-    unknown = set(mpc) - set(_MPC_OPTIONS)
+    mpc = {k: options.pop(k) for k in MPC_OPTIONS if k in options}
+    ref_opts = {k: v for k, v in options.items() if v is not None}
+    known = {o for opts in REFERENCE_OPTIONS.values() for o in opts}
+    unknown = set(options) - known
     if unknown:
         raise ConfigError(f"unknown option(s): {', '.join(sorted(unknown))}")
     if controller is not None:
@@ -65,17 +92,19 @@ def scenario(
                 f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {ctrl['kind']})"
             )
         ctrl.setdefault("kind", "mpc")
-        for k, v in mpc_set.items():
-            ctrl[_MPC_OPTIONS[k]] = v
+        ctrl.update(mpc_set)
     if plant is not None:
         _choice("plant", plant, PLANTS)
         prev = s.get("plant", {})
         s["plant"] = prev if prev.get("kind") == plant else {"kind": plant}
     if reference is not None:
         _choice("reference", reference, REFERENCES)
-        s["reference"] = _reference(reference, freq_hz, amplitude_rev, step_at_s, heave_file, fill_gaps)
-    elif any(v is not None for v in (freq_hz, amplitude_rev, step_at_s, heave_file)):
-        raise ConfigError("freq_hz / amplitude_rev / step_at_s / heave_file need a reference kind")
+        extra = set(ref_opts) - set(REFERENCE_OPTIONS[reference])
+        if extra:
+            raise ConfigError(f"option(s) {', '.join(sorted(extra))} do not apply to reference {reference}")
+        s["reference"] = _reference(reference, ref_opts)
+    elif ref_opts:
+        raise ConfigError(f"option(s) {', '.join(sorted(ref_opts))} need a reference kind")
     for key, val in (
         ("duration_s", duration_s),
         ("score_from_s", score_from_s),
@@ -95,22 +124,59 @@ def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
         raise ConfigError(f"{name} = {value!r} is not one of {', '.join(allowed)}")
 
 
-def _reference(kind, freq_hz, amplitude_rev, step_at_s, heave_file, fill_gaps) -> dict[str, Any]:
+def _reference(kind: str, o: dict[str, Any]) -> dict[str, Any]:
     if kind == "sine":
-        if freq_hz is None or amplitude_rev is None:
+        if "freq_hz" not in o or "amplitude_rev" not in o:
             raise ConfigError("reference sine needs freq_hz and amplitude_rev")
-        return {"kind": "sine", "freq_hz": float(freq_hz), "amplitude_rev": float(amplitude_rev)}
+        return {"kind": "sine", "freq_hz": float(o["freq_hz"]), "amplitude_rev": float(o["amplitude_rev"])}
     if kind == "step":
-        ref: dict[str, Any] = {"kind": "step", "amplitude_rev": float(1.0 if amplitude_rev is None else amplitude_rev)}
-        if step_at_s is not None:
-            ref["at_s"] = float(step_at_s)
+        ref: dict[str, Any] = {"kind": "step", "amplitude_rev": float(o.get("amplitude_rev", 1.0))}
+        if "step_at_s" in o:
+            ref["at_s"] = float(o["step_at_s"])
         return ref
     if kind == "heave-file":
-        if heave_file is None:
-            raise ConfigError("reference heave-file needs heave_file (a CSV with time_s, heave_m)")
-        t, h = read_heave_csv(heave_file, gaps="interpolate" if fill_gaps else "error")
+        if "heave_file" not in o:
+            raise ConfigError("reference heave-file needs heave_file (a CSV or Parquet file with time_s, heave_m)")
+        t, h = read_heave(o["heave_file"], gaps="interpolate" if o.get("fill_gaps") else "error")
         return {"kind": "heave", "t_s": t.tolist(), "heave_m": h.tolist()}
+    if kind == "case":
+        if "case" not in o:
+            raise ConfigError(f"reference case needs case (one of {', '.join(CASES)})")
+        _choice("case", str(o["case"]).lower(), CASES)
+        return {"kind": "case", "case": str(o["case"]).lower(), "noise": bool(o.get("noise", False))}
+    if kind == "sea":
+        return _sea(o)
     return {"kind": "voltage_ramp"}
+
+
+def _sea(o: dict[str, Any]) -> dict[str, Any]:
+    if "hs_m" not in o or "tp_s" not in o:
+        raise ConfigError("reference sea needs hs_m and tp_s")
+    spectrum_name = str(o.get("spectrum", "jonswap")).lower()
+    if spectrum_name not in SPECTRA:
+        raise ConfigError(f"spectrum = {spectrum_name!r} is not one of jonswap, pm")
+    spectrum: dict[str, Any] = {"kind": SPECTRA[spectrum_name], "hs_m": float(o["hs_m"]), "tp_s": float(o["tp_s"])}
+    if "gamma" in o:
+        if spectrum["kind"] != "jonswap":
+            raise ConfigError("gamma applies to the JONSWAP spectrum only")
+        g = o["gamma"]
+        spectrum["gamma"] = "dnv" if str(g).lower() == "dnv" else float(g)
+    sea: dict[str, Any] = {"kind": "sea", "spectrum": spectrum}
+    for key in ("seed", "components"):
+        if key in o:
+            sea[key] = int(o[key])
+    for key in ("speed_mps", "heading_deg"):
+        if key in o:
+            sea[key] = float(o[key])
+    if "lever_arm_m" in o:
+        arm = [float(v) for v in o["lever_arm_m"]]
+        if len(arm) != 3:
+            raise ConfigError(f"lever_arm_m needs 3 values (x forward, y to port, z up), got {len(arm)}")
+        sea["lever_arm_m"] = arm
+    if "rao" in o:
+        rao = o["rao"]
+        sea["rao"] = rao if isinstance(rao, dict) else read_rao(rao)
+    return sea
 
 
 def run_scenario(s: dict[str, Any]) -> RunResult:
@@ -127,3 +193,14 @@ def run(base: dict[str, Any] | None = None, **options: Any) -> RunResult:
     361
     """
     return run_scenario(scenario(base, **options))
+
+
+def reference_series(
+    base: dict[str, Any] | None = None, *, ts_s: float = 0.05, duration_s: float | None = None, **options: Any
+) -> dict[str, np.ndarray]:
+    """The set-point a reference produces: ``time_s``, ``heave_m`` and ``reference_rev`` arrays at
+    ``ts_s`` over the duration (default: the reference's own length, else 20 s)."""
+    s = scenario(base, **options)
+    if "reference" not in s:
+        raise ConfigError("reference_series needs a reference")
+    return _core.reference_series(s["reference"], ts_s, duration_s if duration_s is not None else s.get("duration_s"))

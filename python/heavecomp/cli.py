@@ -42,12 +42,90 @@ class Reference(str, Enum):
     sine = "sine"
     step = "step"
     heave_file = "heave-file"
+    case = "case"
+    sea = "sea"
     voltage_ramp = "voltage-ramp"
+
+
+class Case(str, Enum):
+    benchmark = "benchmark"
+    a = "a"
+    b = "b"
+    c = "c"
+
+
+class SpectrumName(str, Enum):
+    jonswap = "jonswap"
+    pm = "pm"
 
 
 class Preview(str, Enum):
     exact = "exact"
     hold = "hold"
+
+
+# reference options, shared by `run` and `scenario export`
+RefKind = Annotated[
+    Reference | None,
+    typer.Option(
+        "--reference",
+        help="Set-point: sine, step, a heave record, a thesis test case, a sea state, or an open-loop "
+        "3-9-3 V ramp. [default: sine]",
+    ),
+]
+FreqHz = Annotated[float | None, typer.Option(help="Sine frequency [Hz]. [default: 0.1, as thesis Table 4.1]")]
+AmplitudeRev = Annotated[float | None, typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")]
+StepAtS = Annotated[float | None, typer.Option(help="Step time [s].")]
+HeaveFile = Annotated[Path | None, typer.Option(help="CSV or Parquet with time_s, heave_m (heave positive up).")]
+FillGaps = Annotated[
+    bool, typer.Option("--fill-gaps", help="Interpolate across missing samples and gaps in --heave-file.")
+]
+CaseOpt = Annotated[Case | None, typer.Option("--case", help="Thesis test case (with --reference case).")]
+Noise = Annotated[bool, typer.Option("--noise", help="The noisy variant of the case (20 Hz, 0.05 m peak).")]
+HsM = Annotated[float | None, typer.Option(help="Significant wave height Hs [m] (with --reference sea).")]
+TpS = Annotated[float | None, typer.Option(help="Peak period Tp [s], 2-30.")]
+GammaOpt = Annotated[str | None, typer.Option("--gamma", help="JONSWAP peak enhancement, or 'dnv'. [default: 3.3]")]
+SpectrumOpt = Annotated[SpectrumName | None, typer.Option("--spectrum", help="Wave spectrum. [default: jonswap]")]
+Seed = Annotated[int | None, typer.Option(help="Seed of the sea state's random phases. [default: 0]")]
+RaoFile = Annotated[Path | None, typer.Option("--rao", help="Heave RAO table: freq_hz, amplitude, phase_deg.")]
+LeverArm = Annotated[
+    str | None, typer.Option("--lever-arm-m", help="Winch position X,Y,Z [m] (forward, port, up) from the heave point.")
+]
+SpeedMps = Annotated[float | None, typer.Option(help="Forward speed [m/s] (encounter frequency). [default: 0]")]
+HeadingDeg = Annotated[float | None, typer.Option(help="Wave heading [deg], 180 = head seas. [default: 180]")]
+DurationS = Annotated[float | None, typer.Option(help="Run length [s]. [default: the reference's own length, else 20]")]
+ScenarioFile = Annotated[
+    Path | None, typer.Option("--scenario", help="Scenario file (TOML or JSON); the options given override it.")
+]
+
+
+def _reference_options(
+    reference: Reference | None,
+    base: dict[str, Any],
+    **given: Any,
+) -> tuple[str | None, dict[str, Any]]:
+    """The reference kind and its options from the CLI's (None = not given)."""
+    ref = reference.value if reference else None
+    if ref is None and "reference" not in base:
+        ref = "sine"
+    opts = {k: (v.value if isinstance(v, Enum) else v) for k, v in given.items() if v is not None and v is not False}
+    if "lever_arm_m" in opts:
+        try:
+            opts["lever_arm_m"] = [float(v) for v in opts["lever_arm_m"].split(",")]
+        except ValueError:
+            raise typer.BadParameter(f"--lever-arm-m {opts['lever_arm_m']!r}: expected three numbers X,Y,Z") from None
+    if ref == "sine":
+        opts.setdefault("freq_hz", 0.1)
+        opts.setdefault("amplitude_rev", 2.0)
+    if ref is None and opts:
+        raise typer.BadParameter(f"{', '.join('--' + k.replace('_', '-') for k in opts)} need --reference")
+    if ref == "heave-file" and "heave_file" not in opts:
+        raise typer.BadParameter("--reference heave-file needs --heave-file FILE.csv")
+    if ref == "case" and "case" not in opts:
+        raise typer.BadParameter("--reference case needs --case {benchmark,a,b,c}")
+    if ref == "sea" and ("hs_m" not in opts or "tp_s" not in opts):
+        raise typer.BadParameter("--reference sea needs --hs-m and --tp-s")
+    return ref, opts
 
 
 # scenario field → CLI option, so that errors from Rust name what the user typed
@@ -64,6 +142,13 @@ _FIELD_TO_OPTION = {
     "mpc.q": "--q",
     "mpc.r": "--r",
     "mpc.p": "--p",
+    "reference.hs_m": "--hs-m",
+    "reference.tp_s": "--tp-s",
+    "reference.gamma": "--gamma",
+    "reference.speed_mps": "--speed-mps",
+    "reference.heading_deg": "--heading-deg",
+    "reference.lever_arm_m": "--lever-arm-m",
+    "reference.rao": "--rao",
 }
 
 
@@ -117,33 +202,37 @@ def run(
         Controller | None, typer.Option(help="Controller: the thesis MPC or PID. [default: mpc]")
     ] = None,
     plant: Annotated[PlantName | None, typer.Option(help="Plant model. [default: identified]")] = None,
-    reference: Annotated[
-        Reference | None,
-        typer.Option(help="Set-point: sine, step, a heave record, or an open-loop 3-9-3 V ramp. [default: sine]"),
+    reference: RefKind = None,
+    freq_hz: FreqHz = None,
+    amplitude_rev: AmplitudeRev = None,
+    step_at_s: StepAtS = None,
+    heave_file: HeaveFile = None,
+    fill_gaps: FillGaps = False,
+    case: CaseOpt = None,
+    noise: Noise = False,
+    hs_m: HsM = None,
+    tp_s: TpS = None,
+    gamma: GammaOpt = None,
+    spectrum: SpectrumOpt = None,
+    seed: Seed = None,
+    rao: RaoFile = None,
+    lever_arm_m: LeverArm = None,
+    speed_mps: SpeedMps = None,
+    heading_deg: HeadingDeg = None,
+    duration_s: DurationS = None,
+    score_from_s: Annotated[
+        float | None, typer.Option(help="Start of the scoring window [s]. [default: the case's, else 0]")
     ] = None,
-    freq_hz: Annotated[
-        float | None, typer.Option(help="Sine frequency [Hz]. [default: 0.1, as thesis Table 4.1]")
+    score_to_s: Annotated[
+        float | None, typer.Option(help="End of the scoring window [s]. [default: the case's, else the end]")
     ] = None,
-    amplitude_rev: Annotated[float | None, typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")] = None,
-    step_at_s: Annotated[float | None, typer.Option(help="Step time [s].")] = None,
-    heave_file: Annotated[Path | None, typer.Option(help="CSV with time_s, heave_m (heave positive up).")] = None,
-    fill_gaps: Annotated[
-        bool, typer.Option("--fill-gaps", help="Interpolate across missing samples and gaps in --heave-file.")
-    ] = False,
-    duration_s: Annotated[
-        float | None, typer.Option(help="Run length [s]. [default: the record's length, else 20]")
-    ] = None,
-    score_from_s: Annotated[float | None, typer.Option(help="Start of the scoring window [s]. [default: 0]")] = None,
-    score_to_s: Annotated[float | None, typer.Option(help="End of the scoring window [s]. [default: end]")] = None,
     np_: Annotated[int | None, typer.Option("--np", help="MPC prediction horizon [samples]. [default: 5]")] = None,
     nc: Annotated[int | None, typer.Option(help="MPC control horizon [samples]. [default: 1]")] = None,
     q: Annotated[float | None, typer.Option(help="MPC tracking weight Q. [default: 10]")] = None,
     r: Annotated[float | None, typer.Option(help="MPC input-rate weight R. [default: 0.5]")] = None,
     preview: Annotated[Preview | None, typer.Option(help="Set-point preview for the MPC. [default: exact]")] = None,
     dt_s: Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
-    scenario_file: Annotated[
-        Path | None, typer.Option("--scenario", help="Scenario file (TOML or JSON); the options above override it.")
-    ] = None,
+    scenario_file: ScenarioFile = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
@@ -152,26 +241,16 @@ def run(
     from heavecomp.api import run_scenario, scenario
 
     base = _load_scenario_file(scenario_file) if scenario_file else {}
-    ref = reference.value if reference else None
-    if ref is None and "reference" not in base:
-        ref = "sine"
-    if ref == "sine":
-        freq_hz = 0.1 if freq_hz is None else freq_hz
-        amplitude_rev = 2.0 if amplitude_rev is None else amplitude_rev
-    if ref is None and any(v is not None for v in (freq_hz, amplitude_rev, step_at_s, heave_file)):
-        raise typer.BadParameter("--freq-hz/--amplitude-rev/--step-at-s/--heave-file need --reference")
-    if ref == "heave-file" and heave_file is None:
-        raise typer.BadParameter("--reference heave-file needs --heave-file FILE.csv")
+    ref, opts = _reference_options(
+        reference, base, freq_hz=freq_hz, amplitude_rev=amplitude_rev, step_at_s=step_at_s, heave_file=heave_file,
+        fill_gaps=fill_gaps, case=case, noise=noise, hs_m=hs_m, tp_s=tp_s, gamma=gamma, spectrum=spectrum,
+        seed=seed, rao=rao, lever_arm_m=lever_arm_m, speed_mps=speed_mps, heading_deg=heading_deg,
+    )  # fmt: skip
     s = scenario(
         base,
         controller=controller.value if controller else None,
         plant=plant.value if plant else None,
         reference=ref,
-        freq_hz=freq_hz,
-        amplitude_rev=amplitude_rev,
-        step_at_s=step_at_s,
-        heave_file=heave_file,
-        fill_gaps=fill_gaps,
         duration_s=duration_s,
         score_from_s=score_from_s,
         score_to_s=score_to_s,
@@ -181,6 +260,7 @@ def run(
         nc=nc,
         q=q,
         r=r,
+        **opts,
     )
     res = run_scenario(s)
     if trace_csv:
@@ -194,6 +274,51 @@ def run(
         typer.echo(json.dumps(_nan_to_none(summary)))
     else:
         _print_summary(res, summary)
+
+
+scenario_app = typer.Typer(help="Scenario tools: export what a reference produces.", no_args_is_help=True)
+app.add_typer(scenario_app, name="scenario")
+
+
+@scenario_app.command("export")
+def scenario_export(
+    out: Annotated[Path, typer.Option("--out", help="CSV file to write: time_s, heave_m, reference_rev.")],
+    reference: RefKind = None,
+    freq_hz: FreqHz = None,
+    amplitude_rev: AmplitudeRev = None,
+    step_at_s: StepAtS = None,
+    heave_file: HeaveFile = None,
+    fill_gaps: FillGaps = False,
+    case: CaseOpt = None,
+    noise: Noise = False,
+    hs_m: HsM = None,
+    tp_s: TpS = None,
+    gamma: GammaOpt = None,
+    spectrum: SpectrumOpt = None,
+    seed: Seed = None,
+    rao: RaoFile = None,
+    lever_arm_m: LeverArm = None,
+    speed_mps: SpeedMps = None,
+    heading_deg: HeadingDeg = None,
+    duration_s: DurationS = None,
+    ts_s: Annotated[float, typer.Option(help="Sample interval [s]. [default: 0.05, the controller's]")] = 0.05,
+    scenario_file: ScenarioFile = None,
+) -> None:
+    """Write the heave and motor set-point a reference produces, as CSV (heave positive up)."""
+    from heavecomp.api import reference_series
+    from heavecomp.ioutil import atomic_write_text
+
+    base = _load_scenario_file(scenario_file) if scenario_file else {}
+    ref, opts = _reference_options(
+        reference, base, freq_hz=freq_hz, amplitude_rev=amplitude_rev, step_at_s=step_at_s, heave_file=heave_file,
+        fill_gaps=fill_gaps, case=case, noise=noise, hs_m=hs_m, tp_s=tp_s, gamma=gamma, spectrum=spectrum,
+        seed=seed, rao=rao, lever_arm_m=lever_arm_m, speed_mps=speed_mps, heading_deg=heading_deg,
+    )  # fmt: skip
+    series = reference_series(base, ts_s=ts_s, duration_s=duration_s, reference=ref, **opts)
+    rows = zip(series["time_s"], series["heave_m"], series["reference_rev"])
+    text = "time_s,heave_m,reference_rev\n" + "".join(f"{t:.6f},{h:.9g},{r:.9g}\n" for t, h, r in rows)
+    atomic_write_text(out, text)
+    typer.echo(f"wrote {len(series['time_s'])} samples to {out}", err=True)
 
 
 def _title(res) -> str:

@@ -5,6 +5,8 @@
 //! exception class under one base, `HeavecompError`.
 
 use heavecomp_core::model::PositionModel;
+use heavecomp_core::units::M_PER_REV;
+use heavecomp_sim::reference::{set_point_series, ReferenceConfig};
 use heavecomp_sim::{RunResult, Scenario, SimError};
 use numpy::IntoPyArray;
 use pyo3::create_exception;
@@ -91,6 +93,51 @@ fn resolve_scenario<'py>(
     Ok(pythonize::pythonize(py, &sc)?)
 }
 
+/// The set-point of a reference (a dict in the layout of `ReferenceConfig`) at t = k·ts for the
+/// duration (default: the reference's own length, else 20 s): a dict of NumPy arrays `time_s`,
+/// `heave_m` (= set-point × π·0.4064 m) and `reference_rev`. Raises `ConfigError` for an open-loop
+/// reference.
+#[pyfunction]
+#[pyo3(signature = (reference, ts_s=0.05, duration_s=None))]
+fn reference_series<'py>(
+    py: Python<'py>,
+    reference: &Bound<'py, PyAny>,
+    ts_s: f64,
+    duration_s: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let r: ReferenceConfig = parse("reference", reference)?;
+    let sc = Scenario {
+        reference: r,
+        duration_s,
+        ..Default::default()
+    };
+    let duration = sc.duration().map_err(to_py_err)?;
+    if !(ts_s.is_finite() && ts_s > 0.0 && ts_s <= duration) {
+        return Err(ConfigError::new_err(format!(
+            "ts_s = {ts_s} must be > 0 and at most the duration {duration} s"
+        )));
+    }
+    let n = (duration / ts_s + 1e-9).floor() as usize + 1;
+    let series = py
+        .detach(|| set_point_series(&sc.reference, ts_s, n))
+        .map_err(to_py_err)?;
+    let Some(heavecomp_sim::reference::SetPointSeries {
+        time_s: t,
+        reference_rev: rev,
+    }) = series
+    else {
+        return Err(ConfigError::new_err(
+            "reference: an open-loop valve profile has no set-point to export",
+        ));
+    };
+    let out = PyDict::new(py);
+    let heave: Vec<f64> = rev.iter().map(|r| r * M_PER_REV).collect();
+    out.set_item("time_s", t.into_pyarray(py))?;
+    out.set_item("heave_m", heave.into_pyarray(py))?;
+    out.set_item("reference_rev", rev.into_pyarray(py))?;
+    Ok(out)
+}
+
 /// Exact zero-order-hold discretisation of the MPC model (thesis eq. 4.14) at `ts_s`:
 /// returns `(phi, gamma)` as nested lists.
 #[pyfunction]
@@ -122,6 +169,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(discretize_model, m)?)?;
+    m.add_function(wrap_pyfunction!(reference_series, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

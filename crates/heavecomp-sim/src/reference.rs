@@ -368,6 +368,30 @@ pub fn resample_heave(
         .collect())
 }
 
+/// A reference's set-point as a time series (`heavecomp scenario export`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SetPointSeries {
+    /// t = k·ts [s].
+    pub time_s: Vec<f64>,
+    /// Set-point [rev].
+    pub reference_rev: Vec<f64>,
+}
+
+/// The set-point of a reference at t = k·ts for k = 0…n−1; `None` for an open-loop valve profile.
+pub fn set_point_series(
+    r: &ReferenceConfig,
+    ts_s: f64,
+    n: usize,
+) -> Result<Option<SetPointSeries>, SimError> {
+    Ok(match r.build(ts_s, n)? {
+        Drive::SetPoint(rev) => Some(SetPointSeries {
+            time_s: (0..n).map(|k| k as f64 * ts_s).collect(),
+            reference_rev: rev,
+        }),
+        Drive::Valve(_) => None,
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -434,17 +458,4 @@ mod tests {
         assert_eq!(p.at(90.0), 6.0);
         assert_eq!(p.length_s(), 120.0);
     }
-}
-
-/// The set-point of a reference as time series at the controller rate: (t [s], set-point [rev]) at
-/// t = k·ts for k = 0…n−1 (`heavecomp scenario export`). `None` for an open-loop valve profile.
-pub fn set_point_series(
-    r: &ReferenceConfig,
-    ts_s: f64,
-    n: usize,
-) -> Result<Option<(Vec<f64>, Vec<f64>)>, SimError> {
-    Ok(match r.build(ts_s, n)? {
-        Drive::SetPoint(rev) => Some(((0..n).map(|k| k as f64 * ts_s).collect(), rev)),
-        Drive::Valve(_) => None,
-    })
 }

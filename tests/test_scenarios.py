@@ -1,0 +1,182 @@
+"""Scenario library (issue: thesis test cases, sea states, vessel motion)."""
+
+import json
+import math
+import subprocess
+import sys
+
+import heavecomp
+import numpy as np
+import pytest
+from heavecomp import ConfigError, DataError
+from scipy.signal import welch
+
+# thesis testbed PID error std [rev] (§4.4.2; numbers.md)
+TESTBED_PID = {"benchmark": 0.01911, "a": 0.01704, "b": 0.07235, "c": 0.1528}
+A_PEAK_M = 1.664  # the calibrated scale of Test Case A (heavecomp_sim::cases::CaseParams::CALIBRATED)
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "heavecomp", *args], capture_output=True, text=True, timeout=300)
+
+
+def _dominant_period_s(t, h):
+    spec = np.abs(np.fft.rfft(h - h.mean())) ** 2
+    f = np.fft.rfftfreq(len(h), t[1] - t[0])
+    return 1.0 / f[np.argmax(spec[1:]) + 1]
+
+
+def test_exported_case_a_has_the_table_3_1_shape_at_the_derived_scale(tmp_path):
+    """Table 3.1 (±2.5 m, 7.5 s, 2.1 m/s) scaled to the calibrated 1.664 m peak: 7.5 s, 1.40 m/s."""
+    out = tmp_path / "a.csv"
+    p = cli("scenario", "export", "--reference", "case", "--case", "a", "--out", str(out))
+    assert p.returncode == 0, p.stderr
+    d = np.genfromtxt(out, delimiter=",", names=True)
+    t, h, rev = d["time_s"], d["heave_m"], d["reference_rev"]
+    assert t[-1] == pytest.approx(450.0)
+    np.testing.assert_allclose(rev, h / (math.pi * 0.4064), rtol=1e-6)
+    assert abs(np.abs(h).max() / A_PEAK_M - 1) < 0.10
+    assert abs(_dominant_period_s(t, h) / 7.5 - 1) < 0.10
+    v_peak = np.abs(np.diff(h) / np.diff(t)).max()
+    assert abs(v_peak / (2.1 * A_PEAK_M / 2.5) - 1) < 0.10, v_peak
+
+
+@pytest.mark.parametrize("seed", [0, 1, 2, 3])
+def test_one_hour_jonswap_has_the_requested_hs_and_tp(seed):
+    hs, tp = 2.5, 8.0
+    s = heavecomp.reference_series(
+        reference="sea", hs_m=hs, tp_s=tp, seed=seed, rao={"kind": "unit"}, duration_s=3600.0, ts_s=0.05
+    )
+    eta = s["heave_m"]
+    assert abs(4 * eta.std() / hs - 1) < 0.05
+    f, pxx = welch(eta, fs=20.0, nperseg=8192)
+    k = int(np.argmax(pxx))
+    # parabolic interpolation of the spectral peak
+    a, b, c = pxx[k - 1], pxx[k], pxx[k + 1]
+    fp = f[k] + 0.5 * (a - c) / (a - 2 * b + c) * (f[1] - f[0])
+    assert abs(1 / fp / tp - 1) < 0.05, 1 / fp
+
+
+@pytest.fixture(scope="module")
+def pid_on_cases():
+    return {c: heavecomp.run(controller="pid", reference="case", case=c).metrics for c in TESTBED_PID}
+
+
+@pytest.mark.parametrize("case", sorted(TESTBED_PID))
+def test_pid_on_reconstructed_cases_is_within_30_percent_of_the_testbed(pid_on_cases, case):
+    m = pid_on_cases[case]
+    assert m.score_from_s == 120.0 and m.score_to_s == (215.0 if case == "benchmark" else 240.0)
+    assert abs(m.error_std_rev / TESTBED_PID[case] - 1) < 0.30, (case, m.error_std_rev)
+
+
+def test_mpc_beats_pid_on_every_case_and_b_c_hurt_pid_most(pid_on_cases):
+    mpc = {c: heavecomp.run(controller="mpc", reference="case", case=c).metrics.error_std_rev for c in TESTBED_PID}
+    for c in TESTBED_PID:
+        assert mpc[c] < pid_on_cases[c].error_std_rev, c
+    # the thesis's observation (§4.4.2): the added high frequencies raise the PID's error far more
+    assert pid_on_cases["b"].error_std_rev / mpc["b"] > pid_on_cases["a"].error_std_rev / mpc["a"]
+
+
+def test_noise_adds_error():
+    clean = heavecomp.run(controller="pid", reference="case", case="a").metrics.error_std_rev
+    noisy = heavecomp.run(controller="pid", reference="case", case="a", noise=True).metrics.error_std_rev
+    assert noisy > clean + 0.005
+
+
+def test_sea_state_options_reach_the_simulation():
+    base = dict(reference="sea", hs_m=2.0, tp_s=7.0, seed=4, duration_s=600.0)
+    mid = heavecomp.reference_series(**base)["heave_m"].std()
+    bow = heavecomp.reference_series(**base, lever_arm_m=(6.0, 0.0, 0.0))["heave_m"].std()
+    assert bow > mid
+    fast = heavecomp.reference_series(**base, speed_mps=6.0)["heave_m"]
+    assert not np.allclose(fast, heavecomp.reference_series(**base)["heave_m"])
+    pm = heavecomp.reference_series(reference="sea", hs_m=2.0, tp_s=7.0, spectrum="pm", duration_s=60.0)
+    assert len(pm["time_s"]) == 1201
+
+
+def test_rao_table_from_a_file(tmp_path):
+    rao = tmp_path / "rao.csv"
+    rao.write_text("freq_hz,amplitude,phase_deg\n0.02,1.0,0\n0.2,1.0,0\n0.3,0.2,-90\n2.0,0.0,-180\n")
+    s = heavecomp.reference_series(reference="sea", hs_m=2.0, tp_s=8.0, rao=str(rao), duration_s=300.0)
+    unit = heavecomp.reference_series(reference="sea", hs_m=2.0, tp_s=8.0, rao={"kind": "unit"}, duration_s=300.0)
+    assert 0.5 < s["heave_m"].std() / unit["heave_m"].std() < 1.0
+    p = cli(
+        "run", "--reference", "sea", "--hs-m", "2", "--tp-s", "8", "--rao", str(rao), "--duration-s", "60", "--json"
+    )
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["reference"] == "sea"
+
+
+@pytest.mark.parametrize(
+    "kwargs, err, needle",
+    [
+        (dict(reference="sea", hs_m=0.0, tp_s=8.0), ConfigError, "reference.hs_m = 0"),
+        (dict(reference="sea", hs_m=-2.0, tp_s=8.0), ConfigError, "reference.hs_m = -2"),
+        (
+            dict(reference="sea", hs_m=2.0, tp_s=1.5),
+            ConfigError,
+            "reference.tp_s = 1.5 is out of range: must be in [2, 30] s",
+        ),
+        (dict(reference="sea", hs_m=2.0, tp_s=31.0), ConfigError, "reference.tp_s = 31"),
+        (dict(reference="sea", hs_m=2.0, tp_s=8.0, gamma=20.0), ConfigError, "reference.gamma = 20"),
+        (dict(reference="sea", hs_m=2.0, tp_s=8.0, lever_arm_m=(1.0, 2.0)), ConfigError, "lever_arm_m needs 3 values"),
+        (dict(reference="case", case="d"), ConfigError, "case = 'd' is not one of benchmark, a, b, c"),
+        (dict(reference="case", freq_hz=0.1, case="a"), ConfigError, "do not apply to reference case"),
+    ],
+)
+def test_bad_sea_and_case_options(kwargs, err, needle):
+    with pytest.raises(err) as e:
+        heavecomp.reference_series(**kwargs, duration_s=10.0)
+    assert needle in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "text, needle",
+    [
+        ("freq_hz,amplitude\n0.1,1\n0.2,1\n", "missing column phase_deg"),
+        ("freq_hz,amplitude,phase_deg\n0.1,1,0\n0.1,1,0\n", "row 1: freq_hz = 0.1 must be > 0 and increasing"),
+        ("freq_hz,amplitude,phase_deg\n0.1,1,0\n0.2,x,0\n", "line 3: amplitude = 'x' is not a number"),
+        ("freq_hz,amplitude,phase_deg\n0.1,1,0\n0.2,-1,0\n", "row 1: amplitude = -1 must be finite and >= 0"),
+        ("freq_hz,amplitude,phase_deg\n0.1,1,0\n", "needs at least 2 rows"),
+    ],
+)
+def test_malformed_rao_tables_are_named(tmp_path, text, needle):
+    rao = tmp_path / "rao.csv"
+    rao.write_text(text)
+    with pytest.raises(DataError) as e:
+        heavecomp.reference_series(reference="sea", hs_m=2.0, tp_s=8.0, rao=str(rao), duration_s=10.0)
+    assert needle in str(e.value)
+
+
+def test_cli_errors_for_sea_and_cases_are_one_line():
+    for args, needle in [
+        (["run", "--reference", "sea", "--hs-m", "0", "--tp-s", "8"], "--hs-m (reference.hs_m) = 0"),
+        (["run", "--reference", "sea", "--hs-m", "2", "--tp-s", "40"], "--tp-s (reference.tp_s) = 40"),
+        (["run", "--reference", "sea", "--hs-m", "2"], "needs --hs-m and --tp-s"),
+        (["run", "--reference", "case", "--case", "e"], "'e' is not one of"),
+        (
+            ["run", "--reference", "sea", "--hs-m", "2", "--tp-s", "8", "--lever-arm-m", "1,x,3"],
+            "expected three numbers",
+        ),
+    ]:
+        p = cli(*args)
+        assert p.returncode != 0
+        lines = p.stderr.strip().splitlines()
+        assert len(lines) == 1 and needle in lines[0], p.stderr
+
+
+def test_parquet_heave_records(tmp_path):
+    pa = pytest.importorskip("pyarrow")
+    import pyarrow.parquet as pq
+
+    t = np.arange(0, 60, 0.1)
+    f = tmp_path / "heave.parquet"
+    pq.write_table(pa.table({"time_s": t, "heave_m": 0.5 * np.sin(t)}), f)
+    tt, h = heavecomp.read_heave(f)
+    np.testing.assert_array_equal(tt, t)
+    r = heavecomp.run(reference="heave-file", heave_file=f, controller="pid")
+    assert r.metrics.n_scored == len(r.trace)
+    bad = tmp_path / "bad.parquet"
+    pq.write_table(pa.table({"time_s": t[::-1], "heave_m": t}), bad)
+    with pytest.raises(DataError, match="row 1: time_s"):
+        heavecomp.read_heave(bad)
