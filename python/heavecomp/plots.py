@@ -39,3 +39,24 @@ def tracking_figure(res, title: str | None = None):
     if title:
         fig.suptitle(title)
     return fig
+
+
+def series_figure(series: dict[str, dict], title: str | None = None):
+    """Stacked set-point panels (rev on the left, metres on the right), one per named series of
+    ``{"time_s", "reference_rev"}`` arrays (e.g. from :func:`heavecomp.reference_series`)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(len(series), 1, figsize=(9, 1.8 * len(series) + 0.6), sharex=True, constrained_layout=True)
+    axes = [axes] if len(series) == 1 else list(axes)
+    for ax, (name, s) in zip(axes, series.items()):
+        ax.plot(s["time_s"], s["reference_rev"], lw=0.8)
+        ax.set_ylabel("[rev]")
+        ax.set_title(name, fontsize=10, loc="left")
+        _metres_axis(ax, "[m]")
+    axes[-1].set_xlabel("time [s]")
+    if title:
+        fig.suptitle(title)
+    return fig
