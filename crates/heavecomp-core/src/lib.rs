@@ -26,6 +26,7 @@ extern crate alloc;
 pub mod error;
 pub mod model;
 pub mod mpc;
+pub mod mru;
 pub mod pid;
 pub mod pipeline;
 pub mod qp;
