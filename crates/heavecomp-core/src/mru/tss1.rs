@@ -79,7 +79,7 @@ pub fn parse(msg: &[u8], cfg: &Tss1Config) -> Result<MotionSample, Reject> {
 pub fn format(heave_m: f64, roll_deg: f64, pitch_deg: f64, valid: bool, out: &mut [u8; 27]) {
     fn put(v: f64, scale: f64, sign: &mut u8, digits: &mut [u8]) {
         let n = if v.is_finite() {
-            (v * scale).round().clamp(-9999.0, 9999.0)
+            libm::round(v * scale).clamp(-9999.0, 9999.0)
         } else {
             0.0
         };
