@@ -29,6 +29,7 @@ pub mod mpc;
 pub mod mru;
 pub mod pid;
 pub mod pipeline;
+pub mod predict;
 pub mod qp;
 pub mod signals;
 pub mod units;

@@ -69,3 +69,22 @@ fn control_loop_step_does_not_allocate() {
         assert_eq!(after - before, 0, "{:?} allocated", lp.controller());
     }
 }
+
+#[test]
+fn predictor_update_and_predict_do_not_allocate() {
+    use heavecomp_core::predict::{AnyPredictor, Predictor, PredictorConfig};
+    for name in ["thesis", "kalman", "ar"] {
+        let mut p = AnyPredictor::new(&PredictorConfig::named(name).unwrap()).unwrap();
+        let mut out = vec![0.0; 100];
+        // warm up past identification and the first fits (these reuse buffers too)
+        let f = |k: usize| (k as f64 * 0.05 * 0.6).sin() + 0.3 * (k as f64 * 0.05 * 1.1).sin();
+        let before = ALLOCS.load(Ordering::SeqCst);
+        for k in 0..8000 {
+            let h = if k % 1500 == 700 { f64::NAN } else { f(k) };
+            p.update(h);
+            std::hint::black_box(p.predict(&mut out));
+        }
+        let after = ALLOCS.load(Ordering::SeqCst);
+        assert_eq!(after - before, 0, "{name} allocated");
+    }
+}

@@ -1,0 +1,375 @@
+//! Autoregressive heave prediction, least squares on a sliding window (after Fusco & Ringwood,
+//! "A study of the prediction requirements in real-time control of wave energy converters", 2010).
+//!
+//! The signal is decimated by block averaging (D samples → one, which also averages sensor noise
+//! down by √D) and modelled as
+//!
+//! ```text
+//! y(j) = c + Σ_{i=1..p} aᵢ y(j − i) + e(j)
+//! ```
+//!
+//! with (c, a) the ridge-regularised least-squares fit over the last W decimated samples:
+//! (XᵀX + λ tr(XᵀX)/(p+1) I) θ = Xᵀy. XᵀX and Xᵀy are kept up to date by adding the newest row and
+//! removing the oldest at each decimated sample (O(p²)), rebuilt exactly every 10 refits against
+//! rounding drift, and solved by Cholesky every `refit_s`. Prediction iterates the recursion forward
+//! from the latest decimated values and interpolates linearly to the requested instants (a block
+//! average stands for the centre of its block). Across a missing sample the recursion coasts on its
+//! own one-step predictions, or resets, as configured.
+
+use super::ring::Ring;
+use super::{GapPolicy, PredictStatus, Predictor};
+use crate::error::{positive, ConfigError};
+use alloc::vec;
+use alloc::vec::Vec;
+use serde::{Deserialize, Serialize};
+
+/// AR predictor configuration (defaults after numbers.md's reference AR: ~20 s of memory at 4 Hz,
+/// refitted every 60 s on the last 600 s).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ArConfig {
+    /// Input sample rate [Hz], > 0. Default 20.
+    pub rate_hz: f64,
+    /// Decimation factor D (block average), in [1, 100]. Default 5 (→ 4 Hz).
+    pub decimation: usize,
+    /// Model order p, in [1, 200]. Default 80 (20 s at 4 Hz).
+    pub order: usize,
+    /// Fitting window [s], > 0. Default 600.
+    pub fit_window_s: f64,
+    /// Refit interval [s], > 0. Default 60.
+    pub refit_s: f64,
+    /// Ridge factor λ (relative to the mean diagonal), ≥ 0. Default 1e-6.
+    pub ridge: f64,
+    /// Missing-sample handling. Default: coast up to 2 s.
+    pub gap: GapPolicy,
+    /// Longest horizon `predict` fills [s]. Default 10.
+    pub max_horizon_s: f64,
+}
+
+impl Default for ArConfig {
+    fn default() -> Self {
+        Self {
+            rate_hz: 20.0,
+            decimation: 5,
+            order: 80,
+            fit_window_s: 600.0,
+            refit_s: 60.0,
+            ridge: 1e-6,
+            gap: GapPolicy::Coast { max_s: 2.0 },
+            max_horizon_s: 10.0,
+        }
+    }
+}
+
+impl ArConfig {
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("predict.rate_hz", self.rate_hz)?;
+        if !(1..=100).contains(&self.decimation) {
+            return Err(ConfigError::OutOfRange {
+                field: "predict.decimation",
+                value: self.decimation as f64,
+                bound: "in [1, 100]",
+            });
+        }
+        if !(1..=200).contains(&self.order) {
+            return Err(ConfigError::OutOfRange {
+                field: "predict.order",
+                value: self.order as f64,
+                bound: "in [1, 200]",
+            });
+        }
+        positive("predict.fit_window_s", self.fit_window_s)?;
+        positive("predict.refit_s", self.refit_s)?;
+        positive("predict.max_horizon_s", self.max_horizon_s)?;
+        crate::error::non_negative("predict.ridge", self.ridge)?;
+        let rows = self.fit_window_s * self.rate_hz / self.decimation as f64;
+        if rows < 3.0 * (self.order + 1) as f64 {
+            return Err(ConfigError::OutOfRange {
+                field: "predict.fit_window_s",
+                value: self.fit_window_s,
+                bound: "long enough for 3 (order + 1) decimated samples",
+            });
+        }
+        self.gap.validate()
+    }
+}
+
+/// The AR predictor.
+#[derive(Debug, Clone)]
+pub struct ArPredictor {
+    cfg: ArConfig,
+    dt: f64,
+    q: usize,      // p + 1 (intercept)
+    window: usize, // W rows
+    dec: Ring,     // decimated values, NaN for gaps (fit data)
+    state: Ring,   // last p decimated values with gaps filled (prediction state)
+    block_sum: f64,
+    block_n: usize,
+    xtx: Vec<f64>,
+    xty: Vec<f64>,
+    rows: usize,
+    chol: Vec<f64>,
+    theta: Vec<f64>,
+    fitted: bool,
+    since_fit: usize, // decimated samples
+    refits: usize,
+    coasting: usize, // raw samples
+    work: Vec<f64>,
+    phi: Vec<f64>,
+    horizon_max: usize,
+}
+
+impl ArPredictor {
+    /// Validates `cfg` and allocates every buffer.
+    pub fn new(cfg: ArConfig) -> Result<Self, ConfigError> {
+        cfg.validate()?;
+        let p = cfg.order;
+        let q = p + 1;
+        let window = (cfg.fit_window_s * cfg.rate_hz / cfg.decimation as f64).round() as usize;
+        let horizon_max = (cfg.max_horizon_s * cfg.rate_hz).ceil() as usize;
+        let steps_max = horizon_max / cfg.decimation + 3;
+        Ok(Self {
+            cfg,
+            dt: 1.0 / cfg.rate_hz,
+            q,
+            window,
+            dec: Ring::new(window + p + 1),
+            state: Ring::new(p),
+            block_sum: 0.0,
+            block_n: 0,
+            xtx: vec![0.0; q * q],
+            xty: vec![0.0; q],
+            rows: 0,
+            chol: vec![0.0; q * q],
+            theta: vec![0.0; q],
+            fitted: false,
+            since_fit: 0,
+            refits: 0,
+            coasting: 0,
+            work: vec![0.0; p + steps_max + 1],
+            phi: vec![0.0; q],
+            horizon_max,
+        })
+    }
+
+    /// The fitted (intercept, a₁ … a_p), if fitted.
+    pub fn coefficients(&self) -> Option<&[f64]> {
+        self.fitted.then_some(&self.theta[..])
+    }
+
+    /// Loads the regressor row whose target is `dec.back(age)` into `phi`; false if any is NaN.
+    fn load_row(&mut self, age: usize) -> Option<f64> {
+        let y = self.dec.back(age);
+        if !y.is_finite() {
+            return None;
+        }
+        self.phi[0] = 1.0;
+        for i in 1..self.q {
+            let v = self.dec.back(age + i);
+            if !v.is_finite() {
+                return None;
+            }
+            self.phi[i] = v;
+        }
+        Some(y)
+    }
+
+    fn accumulate(&mut self, y: f64, sign: f64) {
+        let q = self.q;
+        for i in 0..q {
+            let pi = sign * self.phi[i];
+            self.xty[i] += pi * y;
+            for j in 0..q {
+                self.xtx[i * q + j] += pi * self.phi[j];
+            }
+        }
+    }
+
+    fn rebuild(&mut self) {
+        self.xtx.fill(0.0);
+        self.xty.fill(0.0);
+        self.rows = 0;
+        let n_targets = self.dec.len().saturating_sub(self.q - 1).min(self.window);
+        for age in 0..n_targets {
+            if let Some(y) = self.load_row(age) {
+                self.accumulate(y, 1.0);
+                self.rows += 1;
+            }
+        }
+    }
+
+    /// Cholesky solve of the ridge-regularised normal equations.
+    fn fit(&mut self) {
+        let q = self.q;
+        if self.refits % 10 == 0 {
+            self.rebuild();
+        }
+        self.refits += 1;
+        self.since_fit = 0;
+        if self.rows < 3 * q {
+            return;
+        }
+        let tr: f64 = (0..q).map(|i| self.xtx[i * q + i]).sum::<f64>() / q as f64;
+        let lam = self.cfg.ridge * tr + 1e-12;
+        for i in 0..q {
+            for k in 0..=i {
+                let mut s = self.xtx[i * q + k] + if i == k { lam } else { 0.0 };
+                for j in 0..k {
+                    s -= self.chol[i * q + j] * self.chol[k * q + j];
+                }
+                if i == k {
+                    if s.is_nan() || s <= 0.0 {
+                        return; // keep the previous model
+                    }
+                    self.chol[i * q + i] = libm::sqrt(s);
+                } else {
+                    self.chol[i * q + k] = s / self.chol[k * q + k];
+                }
+            }
+        }
+        // forward then back substitution into theta
+        for i in 0..q {
+            let s = self.xty[i]
+                - (0..i)
+                    .map(|j| self.chol[i * q + j] * self.theta[j])
+                    .sum::<f64>();
+            self.theta[i] = s / self.chol[i * q + i];
+        }
+        for i in (0..q).rev() {
+            let s = self.theta[i]
+                - (i + 1..q)
+                    .map(|j| self.chol[j * q + i] * self.theta[j])
+                    .sum::<f64>();
+            self.theta[i] = s / self.chol[i * q + i];
+        }
+        self.fitted = true;
+    }
+
+    /// One-step prediction from the filled state.
+    fn one_step(&self) -> f64 {
+        self.theta[0]
+            + (1..self.q)
+                .map(|i| self.theta[i] * self.state.back(i - 1))
+                .sum::<f64>()
+    }
+
+    fn push_decimated(&mut self, v: f64) {
+        // fit data: add the new row, drop the row leaving the window
+        self.dec.push(v);
+        if let Some(y) = self.load_row(0) {
+            self.accumulate(y, 1.0);
+            self.rows += 1;
+        }
+        if self.dec.len() >= self.window + self.q {
+            if let Some(y) = self.load_row(self.window) {
+                self.accumulate(y, -1.0);
+                self.rows -= 1;
+            }
+        }
+        // prediction state: gaps filled by the model
+        let filled = if v.is_finite() {
+            v
+        } else if self.fitted && self.state.len() == self.state.capacity() {
+            self.one_step()
+        } else {
+            f64::NAN
+        };
+        self.state.push(filled);
+        self.since_fit += 1;
+        let refit_every =
+            (self.cfg.refit_s * self.cfg.rate_hz / self.cfg.decimation as f64).max(1.0) as usize;
+        if (!self.fitted && self.rows >= 3 * self.q)
+            || (self.fitted && self.since_fit >= refit_every)
+        {
+            self.fit();
+        }
+    }
+}
+
+impl Predictor for ArPredictor {
+    fn update(&mut self, h_m: f64) -> PredictStatus {
+        let mut status = PredictStatus::Ready;
+        if !h_m.is_finite() {
+            match self.cfg.gap {
+                GapPolicy::Coast { max_s }
+                    if self.fitted && (self.coasting as f64 + 1.0) * self.dt <= max_s =>
+                {
+                    self.coasting += 1;
+                    status = PredictStatus::Coasting;
+                }
+                _ => {
+                    self.reset();
+                    return PredictStatus::Reset;
+                }
+            }
+        } else {
+            self.coasting = 0;
+        }
+        self.block_sum += h_m; // NaN makes the block NaN
+        self.block_n += 1;
+        if self.block_n == self.cfg.decimation {
+            let v = self.block_sum / self.block_n as f64;
+            self.block_sum = 0.0;
+            self.block_n = 0;
+            self.push_decimated(v);
+        }
+        if !self.fitted || self.state.len() < self.state.capacity() || self.state.back(0).is_nan() {
+            return if status == PredictStatus::Coasting {
+                status
+            } else {
+                PredictStatus::WarmingUp
+            };
+        }
+        status
+    }
+
+    fn predict(&mut self, out: &mut [f64]) -> bool {
+        let p = self.cfg.order;
+        if !self.fitted || self.state.len() < p || self.state.back(0).is_nan() {
+            return false;
+        }
+        let len = out.len().min(self.horizon_max);
+        let d = self.cfg.decimation as f64;
+        // lead of each target over the last block's centre, in decimated steps
+        let lead0 = (self.block_n as f64 + (d - 1.0) / 2.0) / d;
+        let steps = ((lead0 + len as f64 / d).ceil() as usize + 1).min(self.work.len() - p);
+        for i in 0..p {
+            self.work[i] = self.state.back(p - 1 - i);
+        }
+        for s in 0..steps {
+            let base = p + s;
+            let mut y = self.theta[0];
+            for i in 1..self.q {
+                y += self.theta[i] * self.work[base - i];
+            }
+            self.work[base] = y;
+        }
+        for (k, o) in out[..len].iter_mut().enumerate() {
+            let tau = lead0 + (k + 1) as f64 / d;
+            let m = libm::floor(tau) as usize;
+            let frac = tau - m as f64;
+            let a = self.work[p - 1 + m];
+            let b = self.work[(p + m).min(p + steps - 1)];
+            *o = a + frac * (b - a);
+        }
+        true
+    }
+
+    fn reset(&mut self) {
+        self.dec.clear();
+        self.state.clear();
+        self.block_sum = 0.0;
+        self.block_n = 0;
+        self.xtx.fill(0.0);
+        self.xty.fill(0.0);
+        self.rows = 0;
+        self.fitted = false;
+        self.since_fit = 0;
+        self.refits = 0;
+        self.coasting = 0;
+    }
+
+    fn dt_s(&self) -> f64 {
+        self.dt
+    }
+}

@@ -1,0 +1,509 @@
+//! The thesis heave predictor (§4.2) and its Kalman variant.
+//!
+//! Heave is modelled as N harmonic modes plus an offset (eq. 4.2), h(t) = Σ Aᵢ sin(2π fᵢ t + φᵢ) + v.
+//! The frequencies are the largest peaks of the spectrum of the last 120 s (the thesis's FFT; here
+//! the DFT is evaluated only on the bins of the heave band, which is exact, allocation-free and
+//! cheaper than a full FFT). Each mode has the state xᵢ = [Aᵢ sin(·), 2π fᵢ Aᵢ cos(·)] (eq. 4.5) with
+//! exact discretisation (eq. 4.8)
+//!
+//! ```text
+//! Φᵢ = exp([[0, 1], [−ωᵢ², 0]] ΔT) = [[cos ωᵢΔT, sin ωᵢΔT / ωᵢ], [−ωᵢ sin ωᵢΔT, cos ωᵢΔT]],  offset: 1
+//! observer (eq. 4.3):  x̂(k+1) = Φ x̂(k) + L (h(k) − C x̂(k)),   C = [1 0 1 0 … 1]
+//! prediction (eq. 4.13, equivalently):  h(t + jΔT) = C Φʲ⁻¹ x̂(k+1)
+//! ```
+//!
+//! * [`HarmonicGain::Thesis`]: L = [0.2 3 … 0.2 3 0.1] (eq. 4.9), modes fixed for the run (§4.2),
+//!   frequencies at the DFT bins, the initial state from the DFT amplitude and phase (eq. 4.6).
+//! * [`HarmonicGain::Kalman`]: L = Φ K with K the steady-state Kalman gain for process noise that
+//!   lets each mode's amplitude wander on a time scale 1/α (variance 2αΔT·Aᵢ²/2 per step) and a
+//!   measurement noise estimated from the data's second differences (at least `noise_floor_m`);
+//!   frequencies refined to the DFT power maximum between bins (golden-section search); periodic
+//!   re-identification.
+
+use super::ring::Ring;
+use super::{noise_variance, GapPolicy, PredictStatus, Predictor};
+use crate::error::{positive, ConfigError};
+use alloc::vec;
+use alloc::vec::Vec;
+use core::f64::consts::TAU;
+use serde::{Deserialize, Serialize};
+
+/// Most modes a harmonic predictor tracks.
+pub const MAX_MODES: usize = 8;
+const N_MAX: usize = 2 * MAX_MODES + 1;
+
+/// How the observer gain is chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum HarmonicGain {
+    /// The thesis's hand-tuned gains (eq. 4.9).
+    Thesis,
+    /// A steady-state Kalman gain.
+    Kalman {
+        /// Rate α at which mode amplitudes may change [1/s], > 0. Default 0.1.
+        adapt_per_s: f64,
+        /// Lower bound on the measurement-noise standard deviation [m], > 0. Default 0.005.
+        noise_floor_m: f64,
+    },
+}
+
+/// Harmonic predictor configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct HarmonicConfig {
+    /// Sample rate [Hz], > 0. Default 20 (§4.3).
+    pub rate_hz: f64,
+    /// Identification window [s], > 0. Default 120 (§4.2).
+    pub window_s: f64,
+    /// Number of modes N, in [1, 8]. Thesis default 1 (numbers.md: N ≥ 2 diverges on broadband
+    /// records); Kalman default 3.
+    pub modes: usize,
+    /// Lowest frequency searched [Hz]. Default 0.03 (33 s).
+    pub min_freq_hz: f64,
+    /// Highest frequency searched [Hz]. Default 0.5 (2 s).
+    pub max_freq_hz: f64,
+    /// Refine peak frequencies between DFT bins. Thesis false, Kalman true.
+    pub refine_frequency: bool,
+    /// Re-identify the modes every this many seconds; `None` keeps them for the run (thesis).
+    pub reidentify_s: Option<f64>,
+    /// Observer gain.
+    pub gain: HarmonicGain,
+    /// Missing-sample handling.
+    pub gap: GapPolicy,
+    /// Longest horizon `predict` fills [s]. Default 10.
+    pub max_horizon_s: f64,
+}
+
+impl HarmonicConfig {
+    /// The thesis predictor.
+    pub fn thesis() -> Self {
+        Self {
+            rate_hz: 20.0,
+            window_s: 120.0,
+            modes: 1,
+            min_freq_hz: 0.03,
+            max_freq_hz: 0.5,
+            refine_frequency: false,
+            reidentify_s: None,
+            gain: HarmonicGain::Thesis,
+            gap: GapPolicy::Reset,
+            max_horizon_s: 10.0,
+        }
+    }
+
+    /// The Kalman variant.
+    pub fn kalman() -> Self {
+        Self {
+            modes: 3,
+            refine_frequency: true,
+            reidentify_s: Some(30.0),
+            gain: HarmonicGain::Kalman {
+                adapt_per_s: 0.1,
+                noise_floor_m: 0.005,
+            },
+            gap: GapPolicy::Coast { max_s: 2.0 },
+            ..Self::thesis()
+        }
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        positive("predict.rate_hz", self.rate_hz)?;
+        positive("predict.window_s", self.window_s)?;
+        positive("predict.max_horizon_s", self.max_horizon_s)?;
+        if !(1..=MAX_MODES).contains(&self.modes) {
+            return Err(ConfigError::OutOfRange {
+                field: "predict.modes",
+                value: self.modes as f64,
+                bound: "in [1, 8]",
+            });
+        }
+        positive("predict.min_freq_hz", self.min_freq_hz)?;
+        if !(self.max_freq_hz > self.min_freq_hz && self.max_freq_hz < 0.5 * self.rate_hz) {
+            return Err(ConfigError::OutOfRange {
+                field: "predict.max_freq_hz",
+                value: self.max_freq_hz,
+                bound: "above min_freq_hz and below half the rate",
+            });
+        }
+        if self.window_s * self.min_freq_hz < 2.0 {
+            return Err(ConfigError::OutOfRange {
+                field: "predict.window_s",
+                value: self.window_s,
+                bound: "long enough for two periods of min_freq_hz",
+            });
+        }
+        if let Some(r) = self.reidentify_s {
+            positive("predict.reidentify_s", r)?;
+        }
+        if let HarmonicGain::Kalman {
+            adapt_per_s,
+            noise_floor_m,
+        } = self.gain
+        {
+            positive("predict.gain.adapt_per_s", adapt_per_s)?;
+            positive("predict.gain.noise_floor_m", noise_floor_m)?;
+        }
+        self.gap.validate()
+    }
+}
+
+impl Default for HarmonicConfig {
+    fn default() -> Self {
+        Self::thesis()
+    }
+}
+
+/// The harmonic predictor.
+#[derive(Debug, Clone)]
+pub struct HarmonicPredictor {
+    cfg: HarmonicConfig,
+    dt: f64,
+    history: Ring,
+    nan_in_window: usize,
+    identified: bool,
+    n_modes: usize,
+    omega: [f64; MAX_MODES],
+    rot: [(f64, f64); MAX_MODES],
+    x: [f64; N_MAX],
+    gain: [f64; N_MAX],
+    since_id: usize,
+    coasting: usize,
+    // workspace for identification
+    power: Vec<f64>,
+    p: Vec<f64>,
+    tmp: Vec<f64>,
+    horizon_max: usize,
+}
+
+impl HarmonicPredictor {
+    /// Validates `cfg` and allocates the window and workspaces.
+    pub fn new(cfg: HarmonicConfig) -> Result<Self, ConfigError> {
+        cfg.validate()?;
+        let dt = 1.0 / cfg.rate_hz;
+        let n = (cfg.window_s * cfg.rate_hz).round() as usize;
+        let bins = (cfg.max_freq_hz * cfg.window_s).ceil() as usize + 2;
+        Ok(Self {
+            cfg,
+            dt,
+            history: Ring::new(n),
+            nan_in_window: 0,
+            identified: false,
+            n_modes: 0,
+            omega: [0.0; MAX_MODES],
+            rot: [(1.0, 0.0); MAX_MODES],
+            x: [0.0; N_MAX],
+            gain: [0.0; N_MAX],
+            since_id: 0,
+            coasting: 0,
+            power: vec![0.0; bins],
+            p: vec![0.0; N_MAX * N_MAX],
+            tmp: vec![0.0; N_MAX * N_MAX],
+            horizon_max: (cfg.max_horizon_s * cfg.rate_hz).ceil() as usize,
+        })
+    }
+
+    /// The identified mode frequencies [Hz] (empty before identification).
+    pub fn frequencies_hz(&self) -> impl Iterator<Item = f64> + '_ {
+        self.omega[..self.n_modes].iter().map(|w| w / TAU)
+    }
+
+    fn n_state(&self) -> usize {
+        2 * self.n_modes + 1
+    }
+
+    /// One step of x ← Φ x (+ L e).
+    fn propagate(&mut self, innovation: f64) {
+        for i in 0..self.n_modes {
+            let (c, s) = self.rot[i];
+            let w = self.omega[i];
+            let (p, q) = (self.x[2 * i], self.x[2 * i + 1]);
+            self.x[2 * i] = c * p + s / w * q + self.gain[2 * i] * innovation;
+            self.x[2 * i + 1] = -w * s * p + c * q + self.gain[2 * i + 1] * innovation;
+        }
+        let k = 2 * self.n_modes;
+        self.x[k] += self.gain[k] * innovation;
+    }
+
+    fn output(&self) -> f64 {
+        (0..self.n_modes).map(|i| self.x[2 * i]).sum::<f64>() + self.x[2 * self.n_modes]
+    }
+
+    /// DFT of the window at angular frequency ω (rad/s): Σ hₙ e^{−iωnΔt}, mean removed.
+    fn dft(&self, omega: f64, mean: f64) -> (f64, f64) {
+        let n = self.history.len();
+        let (cs, sn) = (libm::cos(omega * self.dt), libm::sin(omega * self.dt));
+        let (mut c, mut s) = (1.0, 0.0);
+        let (mut re, mut im) = (0.0, 0.0);
+        for h in self.history.recent(n) {
+            let v = h - mean;
+            re += v * c;
+            im -= v * s;
+            let c2 = c * cs - s * sn;
+            s = s * cs + c * sn;
+            c = c2;
+        }
+        (re, im)
+    }
+
+    /// Identifies the modes from the (gap-free, full) window and initialises the state (eq. 4.6).
+    fn identify(&mut self) {
+        let n = self.history.len();
+        let t_w = n as f64 * self.dt;
+        let mean = self.history.recent(n).sum::<f64>() / n as f64;
+        let k_lo = libm::ceil(self.cfg.min_freq_hz * t_w).max(1.0) as usize;
+        let k_hi = (libm::floor(self.cfg.max_freq_hz * t_w) as usize).min(self.power.len() - 2);
+        for k in k_lo.saturating_sub(1)..=k_hi + 1 {
+            let (re, im) = self.dft(TAU * k as f64 / t_w, mean);
+            self.power[k] = re * re + im * im;
+        }
+        // the N largest local maxima
+        let mut chosen = [0.0f64; MAX_MODES];
+        let mut m = 0;
+        let mut taken = [usize::MAX; MAX_MODES];
+        for _ in 0..self.cfg.modes {
+            let mut best = (0.0, usize::MAX);
+            for k in k_lo..=k_hi {
+                let is_peak =
+                    self.power[k] >= self.power[k - 1] && self.power[k] >= self.power[k + 1];
+                if is_peak && !taken[..m].contains(&k) && self.power[k] > best.0 {
+                    best = (self.power[k], k);
+                }
+            }
+            if best.1 == usize::MAX {
+                break;
+            }
+            let k = best.1;
+            taken[m] = k;
+            let mut kf = k as f64;
+            if self.cfg.refine_frequency {
+                // the DFT power peak between the neighbouring bins (golden-section search)
+                let power = |kf: f64| {
+                    let (re, im) = self.dft(TAU * kf / t_w, mean);
+                    re * re + im * im
+                };
+                let g = 0.618_033_988_749_895;
+                let (mut a, mut b) = (kf - 0.5, kf + 0.5);
+                let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
+                let (mut fc, mut fd) = (power(c), power(d));
+                for _ in 0..24 {
+                    if fc > fd {
+                        b = d;
+                        d = c;
+                        fd = fc;
+                        c = b - g * (b - a);
+                        fc = power(c);
+                    } else {
+                        a = c;
+                        c = d;
+                        fc = fd;
+                        d = a + g * (b - a);
+                        fd = power(d);
+                    }
+                }
+                kf = 0.5 * (a + b);
+            }
+            chosen[m] = TAU * kf / t_w;
+            m += 1;
+        }
+        if m == 0 {
+            return; // a flat window: stay unidentified
+        }
+        self.n_modes = m;
+        let mut amp2 = [0.0; MAX_MODES];
+        for (i, &w) in chosen[..m].iter().enumerate() {
+            self.omega[i] = w;
+            self.rot[i] = (libm::cos(w * self.dt), libm::sin(w * self.dt));
+            let (re, im) = self.dft(w, mean);
+            let a = 2.0 * libm::sqrt(re * re + im * im) / n as f64;
+            // h ≈ A cos(ω t + ψ) with t = 0 at the window's first sample; the state is for the next sample
+            let theta = w * n as f64 * self.dt + libm::atan2(im, re);
+            self.x[2 * i] = a * libm::cos(theta);
+            self.x[2 * i + 1] = -w * a * libm::sin(theta);
+            amp2[i] = a * a;
+        }
+        self.x[2 * m] = mean;
+        match self.cfg.gain {
+            HarmonicGain::Thesis => {
+                for i in 0..m {
+                    self.gain[2 * i] = 0.2;
+                    self.gain[2 * i + 1] = 3.0;
+                }
+                self.gain[2 * m] = 0.1;
+            }
+            HarmonicGain::Kalman {
+                adapt_per_s,
+                noise_floor_m,
+            } => {
+                let r = noise_variance(self.history.recent(n)).max(noise_floor_m * noise_floor_m);
+                self.kalman_gain(adapt_per_s, &amp2, r);
+            }
+        }
+        self.identified = true;
+        self.since_id = 0;
+    }
+
+    /// Steady-state predictor gain L = Φ K by iterating the Riccati equation
+    /// P ← Φ (P − P Cᵀ (C P Cᵀ + r)⁻¹ C P) Φᵀ + Q to convergence.
+    fn kalman_gain(&mut self, alpha: f64, amp2: &[f64; MAX_MODES], r: f64) {
+        let n = self.n_state();
+        let m = self.n_modes;
+        let q_scale = 2.0 * alpha * self.dt;
+        let mut qdiag = [0.0; N_MAX];
+        for i in 0..m {
+            qdiag[2 * i] = q_scale * 0.5 * amp2[i];
+            qdiag[2 * i + 1] = q_scale * 0.5 * amp2[i] * self.omega[i] * self.omega[i];
+        }
+        qdiag[2 * m] = q_scale * 0.05 * 0.05;
+        let p = &mut self.p;
+        p.fill(0.0);
+        for i in 0..n {
+            p[i * n + i] = qdiag[i] / q_scale.max(1e-12) * 0.1 + qdiag[i];
+        }
+        let mut k = [0.0; N_MAX];
+        for _ in 0..2000 {
+            // pc = P Cᵀ, s = C P Cᵀ + r
+            let mut pc = [0.0; N_MAX];
+            for i in 0..n {
+                pc[i] = (0..m).map(|j| p[i * n + 2 * j]).sum::<f64>() + p[i * n + 2 * m];
+            }
+            let s = (0..m).map(|j| pc[2 * j]).sum::<f64>() + pc[2 * m] + r;
+            for i in 0..n {
+                k[i] = pc[i] / s;
+            }
+            // Pf = P − K (C P) ; C P = pcᵀ (P symmetric)
+            for i in 0..n {
+                for j in 0..n {
+                    self.tmp[i * n + j] = p[i * n + j] - k[i] * pc[j];
+                }
+            }
+            // P_new = Φ Pf Φᵀ + Q (Φ block diagonal: rotate row pairs, then column pairs)
+            let phi = |i: usize| -> ([f64; 2], usize) {
+                if i == 2 * m {
+                    ([1.0, 0.0], i)
+                } else {
+                    let mode = i / 2;
+                    let (c, s) = self.rot[mode];
+                    let w = self.omega[mode];
+                    if i % 2 == 0 {
+                        ([c, s / w], 2 * mode)
+                    } else {
+                        ([-w * s, c], 2 * mode)
+                    }
+                }
+            };
+            let mut change = 0.0f64;
+            for i in 0..n {
+                let (ri, bi) = phi(i);
+                for j in 0..n {
+                    let (rj, bj) = phi(j);
+                    let get = |a: usize, b: usize| self.tmp[a * n + b];
+                    let v = if i == 2 * m && j == 2 * m {
+                        get(i, j)
+                    } else if i == 2 * m {
+                        rj[0] * get(i, bj) + rj[1] * get(i, bj + 1)
+                    } else if j == 2 * m {
+                        ri[0] * get(bi, j) + ri[1] * get(bi + 1, j)
+                    } else {
+                        ri[0] * (rj[0] * get(bi, bj) + rj[1] * get(bi, bj + 1))
+                            + ri[1] * (rj[0] * get(bi + 1, bj) + rj[1] * get(bi + 1, bj + 1))
+                    } + if i == j { qdiag[i] } else { 0.0 };
+                    change = change.max(libm::fabs(v - p[i * n + j]));
+                    p[i * n + j] = v;
+                }
+            }
+            if change < 1e-14 {
+                break;
+            }
+        }
+        // L = Φ K
+        for i in 0..m {
+            let (c, s) = self.rot[i];
+            let w = self.omega[i];
+            self.gain[2 * i] = c * k[2 * i] + s / w * k[2 * i + 1];
+            self.gain[2 * i + 1] = -w * s * k[2 * i] + c * k[2 * i + 1];
+        }
+        self.gain[2 * m] = k[2 * m];
+    }
+}
+
+impl Predictor for HarmonicPredictor {
+    fn update(&mut self, h_m: f64) -> PredictStatus {
+        if !h_m.is_finite() {
+            return match self.cfg.gap {
+                GapPolicy::Coast { max_s }
+                    if self.identified && (self.coasting as f64 + 1.0) * self.dt <= max_s =>
+                {
+                    self.coasting += 1;
+                    if self.history.push(f64::NAN).is_some_and(|e| e.is_nan()) {
+                        self.nan_in_window -= 1;
+                    }
+                    self.nan_in_window += 1;
+                    self.propagate(0.0);
+                    self.since_id += 1;
+                    PredictStatus::Coasting
+                }
+                _ => {
+                    self.reset();
+                    PredictStatus::Reset
+                }
+            };
+        }
+        self.coasting = 0;
+        if self.history.push(h_m).is_some_and(|e| e.is_nan()) {
+            self.nan_in_window -= 1;
+        }
+        if self.identified {
+            let e = h_m - self.output();
+            self.propagate(e);
+            self.since_id += 1;
+        }
+        let full = self.history.len() == self.history.capacity() && self.nan_in_window == 0;
+        let due = match self.cfg.reidentify_s {
+            Some(r) => self.identified && self.since_id as f64 * self.dt >= r,
+            None => false,
+        };
+        if full && (!self.identified || due) {
+            self.identify();
+        }
+        if self.identified {
+            PredictStatus::Ready
+        } else {
+            PredictStatus::WarmingUp
+        }
+    }
+
+    fn predict(&mut self, out: &mut [f64]) -> bool {
+        if !self.identified {
+            return false;
+        }
+        let len = out.len().min(self.horizon_max);
+        let out = &mut out[..len];
+        out.fill(self.x[2 * self.n_modes]);
+        for i in 0..self.n_modes {
+            let (c, s) = self.rot[i];
+            let w = self.omega[i];
+            let (mut p, mut q) = (self.x[2 * i], self.x[2 * i + 1]);
+            for o in out.iter_mut() {
+                *o += p;
+                let p2 = c * p + s / w * q;
+                q = -w * s * p + c * q;
+                p = p2;
+            }
+        }
+        true
+    }
+
+    fn reset(&mut self) {
+        self.history.clear();
+        self.nan_in_window = 0;
+        self.identified = false;
+        self.n_modes = 0;
+        self.since_id = 0;
+        self.coasting = 0;
+        self.x = [0.0; N_MAX];
+    }
+
+    fn dt_s(&self) -> f64 {
+        self.dt
+    }
+}
