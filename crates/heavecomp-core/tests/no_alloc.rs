@@ -24,8 +24,12 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// The counter is global: tests that count run one at a time.
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 #[test]
 fn control_loop_step_does_not_allocate() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let configs = [
         ControllerConfig::Mpc(MpcConfig::default()),
         ControllerConfig::Mpc(MpcConfig {
@@ -72,6 +76,7 @@ fn control_loop_step_does_not_allocate() {
 
 #[test]
 fn predictor_update_and_predict_do_not_allocate() {
+    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     use heavecomp_core::predict::{AnyPredictor, Predictor, PredictorConfig};
     for name in ["thesis", "kalman", "ar"] {
         let mut p = AnyPredictor::new(&PredictorConfig::named(name).unwrap()).unwrap();
