@@ -6,14 +6,22 @@ use heavecomp_core::pid::PidConfig;
 use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
 use heavecomp_core::signals::Observation;
 use std::alloc::{GlobalAlloc, Layout, System};
-use std::sync::atomic::{AtomicUsize, Ordering};
+use std::cell::Cell;
 
 struct Counting;
-static ALLOCS: AtomicUsize = AtomicUsize::new(0);
+thread_local! {
+    /// Allocations made by this thread (const-initialised: reading it never allocates), so tests
+    /// running in parallel — and the test harness — do not disturb each other's counts.
+    static ALLOCS: Cell<usize> = const { Cell::new(0) };
+}
+
+fn allocations() -> usize {
+    ALLOCS.with(Cell::get)
+}
 
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::SeqCst);
+        ALLOCS.with(|c| c.set(c.get() + 1));
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -24,12 +32,8 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
-/// The counter is global: tests that count run one at a time.
-static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
-
 #[test]
 fn control_loop_step_does_not_allocate() {
-    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     let configs = [
         ControllerConfig::Mpc(MpcConfig::default()),
         ControllerConfig::Mpc(MpcConfig {
@@ -57,7 +61,7 @@ fn control_loop_step_does_not_allocate() {
         let preview = vec![0.0; 64];
         let mut preview = preview;
         let mut theta = 0.0;
-        let before = ALLOCS.load(Ordering::SeqCst);
+        let before = allocations();
         for k in 0..5000 {
             for (i, r) in preview.iter_mut().enumerate() {
                 *r = 3.0 * ((k + i) as f64 * 0.05 * 0.25 * std::f64::consts::TAU).sin();
@@ -69,27 +73,26 @@ fn control_loop_step_does_not_allocate() {
             theta += 0.05 * 1.12 * out.model_v;
             std::hint::black_box(lp.valve_output(out.valve_v, k as f64 * 0.05));
         }
-        let after = ALLOCS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(after - before, 0, "{:?} allocated", lp.controller());
     }
 }
 
 #[test]
 fn predictor_update_and_predict_do_not_allocate() {
-    let _guard = SERIAL.lock().unwrap_or_else(|e| e.into_inner());
     use heavecomp_core::predict::{AnyPredictor, Predictor, PredictorConfig};
     for name in ["thesis", "kalman", "ar"] {
         let mut p = AnyPredictor::new(&PredictorConfig::named(name).unwrap()).unwrap();
         let mut out = vec![0.0; 100];
         // warm up past identification and the first fits (these reuse buffers too)
         let f = |k: usize| (k as f64 * 0.05 * 0.6).sin() + 0.3 * (k as f64 * 0.05 * 1.1).sin();
-        let before = ALLOCS.load(Ordering::SeqCst);
+        let before = allocations();
         for k in 0..8000 {
             let h = if k % 1500 == 700 { f64::NAN } else { f(k) };
             p.update(h);
             std::hint::black_box(p.predict(&mut out));
         }
-        let after = ALLOCS.load(Ordering::SeqCst);
+        let after = allocations();
         assert_eq!(after - before, 0, "{name} allocated");
     }
 }
