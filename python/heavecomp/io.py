@@ -110,14 +110,24 @@ def read_heave(path: str | Path, gaps: str = "error") -> tuple[np.ndarray, np.nd
     columns, a non-numeric or NaN value, time that does not strictly increase, and — unless
     ``gaps="interpolate"`` — missing samples or gaps (see the module docstring).
     """
+    t, h, _ = read_heave_counted(path, gaps)
+    return t, h
+
+
+def read_heave_counted(path: str | Path, gaps: str = "error") -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
+    """:func:`read_heave`, also returning how many samples were dropped and why
+    (``{"flagged_missing": n, "sentinel": n}``, with ``gaps="interpolate"``)."""
     if gaps not in ("error", "interpolate"):
         raise DataError(f"gaps = {gaps!r} is not one of error, interpolate")
     tab = _read_table(path, ("time_s", "heave_m"), ("flag_primary",))
     t, h = tab.numbers("time_s"), tab.numbers("heave_m")
     flags = tab.columns.get("flag_primary")
-    missing = h <= SENTINEL_M
+    sentinel = h <= SENTINEL_M
+    flagged = np.zeros(len(h), dtype=bool)
     if flags is not None:
-        missing |= np.array([str(f).strip() in (str(MISSING_FLAG), f"{MISSING_FLAG}.0") for f in flags], dtype=bool)
+        flagged = np.array([str(f).strip() in (str(MISSING_FLAG), f"{MISSING_FLAG}.0") for f in flags], dtype=bool)
+    missing = sentinel | flagged
+    counts = {"flagged_missing": int((flagged & ~sentinel).sum()), "sentinel": int(sentinel.sum())}
     for i in range(1, len(t)):
         if t[i] <= t[i - 1]:
             raise DataError(f"{tab.path} {tab.where[i]}: time_s = {t[i]} does not increase (previous {t[i - 1]})")
@@ -145,7 +155,7 @@ def read_heave(path: str | Path, gaps: str = "error") -> tuple[np.ndarray, np.nd
                 f"{tab.path} {where[k + 1]}: gap of {dt[k]:g} s in time_s (median step {med:g} s); "
                 "use gaps='interpolate' (--fill-gaps)"
             )
-    return t, h
+    return t, h, counts
 
 
 def read_rao(path: str | Path) -> dict[str, list[float]]:

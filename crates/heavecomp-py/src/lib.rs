@@ -5,10 +5,14 @@
 //! exception class under one base, `HeavecompError`.
 
 use heavecomp_core::model::PositionModel;
+use heavecomp_core::mru::{nmea, tss1};
+use heavecomp_core::predict::PredictorConfig;
 use heavecomp_core::units::M_PER_REV;
+use heavecomp_sim::prediction::{self, ScoreOptions};
 use heavecomp_sim::reference::{set_point_series, ReferenceConfig};
 use heavecomp_sim::{RunResult, Scenario, SimError};
 use numpy::IntoPyArray;
+use numpy::PyReadonlyArray1;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -138,6 +142,107 @@ fn reference_series<'py>(
     Ok(out)
 }
 
+/// Scores a heave predictor (`method`: thesis, kalman, ar) on `measured` [m] (uniform at `rate_hz`,
+/// NaN = missing): a dict with `nrmse` and `n_scored` (lists per horizon), `skipped_gap` and, if
+/// `snapshot_at_s` is given, `snapshot` (the prediction made then, one value per sample ahead).
+#[pyfunction]
+#[pyo3(signature = (method, measured, rate_hz=20.0, horizons_s=vec![0.25, 0.5, 1.0, 2.0, 5.0], warmup_s=120.0, window_s=120.0, noise_peak_m=None, seed=0, snapshot_at_s=None))]
+#[allow(clippy::too_many_arguments)]
+fn score_prediction<'py>(
+    py: Python<'py>,
+    method: &str,
+    measured: PyReadonlyArray1<'py, f64>,
+    rate_hz: f64,
+    horizons_s: Vec<f64>,
+    warmup_s: f64,
+    window_s: f64,
+    noise_peak_m: Option<f64>,
+    seed: u64,
+    snapshot_at_s: Option<f64>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let cfg = PredictorConfig::named(method)
+        .ok_or_else(|| {
+            ConfigError::new_err(format!(
+                "method = {method:?} is not one of thesis, kalman, ar"
+            ))
+        })?
+        .with_rate(rate_hz);
+    let data = measured.as_slice()?.to_vec();
+    let opt = ScoreOptions {
+        horizons_s,
+        warmup_s,
+        window_s,
+        noise_peak_m,
+        seed,
+        snapshot_at_s,
+    };
+    let s = py
+        .detach(|| prediction::score(&cfg, &data, &opt))
+        .map_err(to_py_err)?;
+    let out = PyDict::new(py);
+    out.set_item("horizons_s", s.horizons_s)?;
+    out.set_item("nrmse", s.nrmse)?;
+    out.set_item("n_scored", s.n_scored)?;
+    out.set_item("skipped_gap", s.skipped_gap)?;
+    out.set_item("snapshot", s.snapshot.map(|v| v.into_pyarray(py)))?;
+    Ok(out)
+}
+
+/// Resamples an irregular record to `rate_hz` (linear interpolation, NaN across gaps longer than
+/// `max_gap_s`).
+#[pyfunction]
+fn resample_uniform<'py>(
+    py: Python<'py>,
+    t_s: PyReadonlyArray1<'py, f64>,
+    heave_m: PyReadonlyArray1<'py, f64>,
+    rate_hz: f64,
+    max_gap_s: f64,
+) -> PyResult<Bound<'py, numpy::PyArray1<f64>>> {
+    let v = prediction::resample_uniform(t_s.as_slice()?, heave_m.as_slice()?, rate_hz, max_gap_s)
+        .map_err(to_py_err)?;
+    Ok(v.into_pyarray(py))
+}
+
+/// Parses motion-sensor messages (`fmt`: "psxn23" or "tss1") with the given heave sign (to make
+/// heave positive up): returns (heave [m] array, NaN where rejected or flagged invalid; a list of
+/// reasons, None for accepted samples — "invalid_status" for a TSS1 unstable flag).
+#[pyfunction]
+fn parse_motion<'py>(
+    py: Python<'py>,
+    fmt: &str,
+    messages: Vec<Vec<u8>>,
+    heave_sign: f64,
+) -> PyResult<(Bound<'py, numpy::PyArray1<f64>>, Vec<Option<&'static str>>)> {
+    let mut heave = Vec::with_capacity(messages.len());
+    let mut reasons = Vec::with_capacity(messages.len());
+    for m in &messages {
+        let r = match fmt {
+            "psxn23" => nmea::parse_psxn23(m, &nmea::Psxn23Config { heave_sign }),
+            "tss1" => tss1::parse(m, &tss1::Tss1Config { heave_sign }),
+            _ => {
+                return Err(ConfigError::new_err(format!(
+                    "format = {fmt:?} is not one of psxn23, tss1"
+                )))
+            }
+        };
+        match r {
+            Ok(s) if s.valid => {
+                heave.push(s.heave_m);
+                reasons.push(None);
+            }
+            Ok(_) => {
+                heave.push(f64::NAN);
+                reasons.push(Some("invalid_status"));
+            }
+            Err(e) => {
+                heave.push(f64::NAN);
+                reasons.push(Some(e.name()));
+            }
+        }
+    }
+    Ok((heave.into_pyarray(py), reasons))
+}
+
 /// Exact zero-order-hold discretisation of the MPC model (thesis eq. 4.14) at `ts_s`:
 /// returns `(phi, gamma)` as nested lists.
 #[pyfunction]
@@ -170,6 +275,9 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(discretize_model, m)?)?;
     m.add_function(wrap_pyfunction!(reference_series, m)?)?;
+    m.add_function(wrap_pyfunction!(score_prediction, m)?)?;
+    m.add_function(wrap_pyfunction!(resample_uniform, m)?)?;
+    m.add_function(wrap_pyfunction!(parse_motion, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

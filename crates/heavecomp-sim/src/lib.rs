@@ -15,6 +15,7 @@ pub mod cases;
 pub mod error;
 pub mod metrics;
 pub mod plant;
+pub mod prediction;
 pub mod reference;
 pub mod runner;
 pub mod scenario;

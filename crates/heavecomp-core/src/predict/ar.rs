@@ -1,20 +1,21 @@
 //! Autoregressive heave prediction, least squares on a sliding window (after Fusco & Ringwood,
 //! "A study of the prediction requirements in real-time control of wave energy converters", 2010).
 //!
-//! The signal is decimated by block averaging (D samples → one, which also averages sensor noise
-//! down by √D) and modelled as
+//! The model runs at the decimated rate (every D-th sample, 4 Hz by default) with lags of D input
+//! samples:
 //!
 //! ```text
-//! y(j) = c + Σ_{i=1..p} aᵢ y(j − i) + e(j)
+//! y(t) = c + Σ_{i=1..p} aᵢ y(t − i D) + e(t)
 //! ```
 //!
 //! with (c, a) the ridge-regularised least-squares fit over the last W decimated samples:
 //! (XᵀX + λ tr(XᵀX)/(p+1) I) θ = Xᵀy. XᵀX and Xᵀy are kept up to date by adding the newest row and
 //! removing the oldest at each decimated sample (O(p²)), rebuilt exactly every 10 refits against
-//! rounding drift, and solved by Cholesky every `refit_s`. Prediction iterates the recursion forward
-//! from the latest decimated values and interpolates linearly to the requested instants (a block
-//! average stands for the centre of its block). Across a missing sample the recursion coasts on its
-//! own one-step predictions, or resets, as configured.
+//! rounding drift, and solved by Cholesky every `refit_s`. Prediction anchors the recursion at the
+//! newest input sample (lags t, t − D, t − 2D, … of the raw history), iterates it forward in steps
+//! of D samples and interpolates between those points with a Catmull–Rom cubic. Across a missing
+//! sample the recursion coasts on its own one-step predictions (anchored on the last complete
+//! block), or resets, as configured.
 
 use super::ring::Ring;
 use super::{GapPolicy, PredictStatus, Predictor};
@@ -30,7 +31,7 @@ use serde::{Deserialize, Serialize};
 pub struct ArConfig {
     /// Input sample rate [Hz], > 0. Default 20.
     pub rate_hz: f64,
-    /// Decimation factor D (block average), in [1, 100]. Default 5 (→ 4 Hz).
+    /// Decimation factor D (the model's step in input samples), in [1, 100]. Default 5 (→ 4 Hz).
     pub decimation: usize,
     /// Model order p, in [1, 200]. Default 80 (20 s at 4 Hz).
     pub order: usize,
@@ -99,11 +100,12 @@ impl ArConfig {
 pub struct ArPredictor {
     cfg: ArConfig,
     dt: f64,
-    q: usize,      // p + 1 (intercept)
-    window: usize, // W rows
-    dec: Ring,     // decimated values, NaN for gaps (fit data)
-    state: Ring,   // last p decimated values with gaps filled (prediction state)
-    block_sum: f64,
+    q: usize,       // p + 1 (intercept)
+    window: usize,  // W rows
+    dec: Ring,      // decimated values, NaN for gaps (fit data)
+    state: Ring,    // last p decimated values with gaps filled (prediction state)
+    raw: Ring,      // the last p·D + 1 input samples (anchoring), NaN for gaps
+    raw_nan: usize, // NaN samples in `raw`
     block_n: usize,
     xtx: Vec<f64>,
     xty: Vec<f64>,
@@ -135,7 +137,8 @@ impl ArPredictor {
             window,
             dec: Ring::new(window + p + 1),
             state: Ring::new(p),
-            block_sum: 0.0,
+            raw: Ring::new(p * cfg.decimation + 1),
+            raw_nan: 0,
             block_n: 0,
             xtx: vec![0.0; q * q],
             xty: vec![0.0; q],
@@ -146,7 +149,7 @@ impl ArPredictor {
             since_fit: 0,
             refits: 0,
             coasting: 0,
-            work: vec![0.0; p + steps_max + 1],
+            work: vec![0.0; p + steps_max + 2],
             phi: vec![0.0; q],
             horizon_max,
         })
@@ -305,13 +308,16 @@ impl Predictor for ArPredictor {
         } else {
             self.coasting = 0;
         }
-        self.block_sum += h_m; // NaN makes the block NaN
+        if self.raw.push(h_m).is_some_and(f64::is_nan) {
+            self.raw_nan -= 1;
+        }
+        if h_m.is_nan() {
+            self.raw_nan += 1;
+        }
         self.block_n += 1;
         if self.block_n == self.cfg.decimation {
-            let v = self.block_sum / self.block_n as f64;
-            self.block_sum = 0.0;
             self.block_n = 0;
-            self.push_decimated(v);
+            self.push_decimated(h_m);
         }
         if !self.fitted || self.state.len() < self.state.capacity() || self.state.back(0).is_nan() {
             return if status == PredictStatus::Coasting {
@@ -325,16 +331,27 @@ impl Predictor for ArPredictor {
 
     fn predict(&mut self, out: &mut [f64]) -> bool {
         let p = self.cfg.order;
+        let d = self.cfg.decimation;
         if !self.fitted || self.state.len() < p || self.state.back(0).is_nan() {
             return false;
         }
         let len = out.len().min(self.horizon_max);
-        let d = self.cfg.decimation as f64;
-        // lead of each target over the last block's centre, in decimated steps
-        let lead0 = (self.block_n as f64 + (d - 1.0) / 2.0) / d;
-        let steps = ((lead0 + len as f64 / d).ceil() as usize + 1).min(self.work.len() - p);
+        // anchor: the newest input sample when the raw history is complete, else the newest
+        // (gap-filled) decimated sample, `block_n` input samples back
+        let anchored = self.raw.len() == self.raw.capacity() && self.raw_nan == 0;
+        let lead0 = if anchored {
+            0.0
+        } else {
+            self.block_n as f64 / d as f64
+        };
+        let steps = ((lead0 + len as f64 / d as f64).ceil() as usize + 2).min(self.work.len() - p);
+        // work[p − 1] is the anchor, work[p − 1 − i] the sample i steps (i·D inputs) earlier
         for i in 0..p {
-            self.work[i] = self.state.back(p - 1 - i);
+            self.work[p - 1 - i] = if anchored {
+                self.raw.back(i * d)
+            } else {
+                self.state.back(i)
+            };
         }
         for s in 0..steps {
             let base = p + s;
@@ -345,12 +362,18 @@ impl Predictor for ArPredictor {
             self.work[base] = y;
         }
         for (k, o) in out[..len].iter_mut().enumerate() {
-            let tau = lead0 + (k + 1) as f64 / d;
+            let tau = lead0 + (k + 1) as f64 / d as f64;
             let m = libm::floor(tau) as usize;
-            let frac = tau - m as f64;
-            let a = self.work[p - 1 + m];
-            let b = self.work[(p + m).min(p + steps - 1)];
-            *o = a + frac * (b - a);
+            let x = tau - m as f64;
+            // Catmull–Rom through work[p−2+m … p+1+m]
+            let at = |j: usize| self.work[(p - 1 + m + j).min(p + steps - 1).saturating_sub(1)];
+            let (y0, y1, y2, y3) = (at(0), at(1), at(2), at(3));
+            *o = y1
+                + 0.5
+                    * x
+                    * (y2 - y0
+                        + x * (2.0 * y0 - 5.0 * y1 + 4.0 * y2 - y3
+                            + x * (3.0 * (y1 - y2) + y3 - y0)));
         }
         true
     }
@@ -358,7 +381,8 @@ impl Predictor for ArPredictor {
     fn reset(&mut self) {
         self.dec.clear();
         self.state.clear();
-        self.block_sum = 0.0;
+        self.raw.clear();
+        self.raw_nan = 0;
         self.block_n = 0;
         self.xtx.fill(0.0);
         self.xty.fill(0.0);

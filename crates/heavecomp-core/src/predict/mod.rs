@@ -84,6 +84,15 @@ pub enum PredictorConfig {
 }
 
 impl PredictorConfig {
+    /// Sets the sample rate [Hz] of whichever predictor this is.
+    pub fn with_rate(mut self, rate_hz: f64) -> Self {
+        match &mut self {
+            PredictorConfig::Thesis(c) | PredictorConfig::Kalman(c) => c.rate_hz = rate_hz,
+            PredictorConfig::Ar(c) => c.rate_hz = rate_hz,
+        }
+        self
+    }
+
     /// The named method with its defaults (`thesis`, `kalman`, `ar`).
     pub fn named(name: &str) -> Option<Self> {
         match name {
