@@ -321,6 +321,78 @@ def scenario_export(
     typer.echo(f"wrote {len(series['time_s'])} samples to {out}", err=True)
 
 
+class Method(str, Enum):
+    thesis = "thesis"
+    kalman = "kalman"
+    ar = "ar"
+    all = "all"
+
+
+@app.command()
+def predict(
+    input_file: Annotated[
+        Path,
+        typer.Option(
+            "--input", help="Heave CSV/Parquet (time_s, heave_m[, flag_primary]) or motion log (.nmea, .nmea.gz)."
+        ),
+    ],
+    method: Annotated[Method, typer.Option(help="Predictor, or all of them.")] = Method.all,
+    horizons_s: Annotated[str, typer.Option(help="Horizons [s], comma-separated.")] = "0.25,0.5,1,2,5",
+    rate_hz: Annotated[float, typer.Option(help="Prediction rate [Hz] (the controller's).")] = 20.0,
+    warmup_s: Annotated[float, typer.Option(help="Warm-up before scoring [s].")] = 120.0,
+    duration_s: Annotated[float | None, typer.Option(help="Score only the first this many seconds.")] = None,
+    noise_peak_m: Annotated[
+        float | None,
+        typer.Option(help="Add uniform noise in ±this [m] (thesis: 0.05); score against the clean record."),
+    ] = None,
+    seed: Annotated[int, typer.Option(help="Seed of the added noise.")] = 0,
+    heave_sign: Annotated[
+        float | None, typer.Option(help="Sign making heave positive up (default: the format's; PSXN,23 is down +).")
+    ] = None,
+    json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+    plot: Annotated[
+        Path | None, typer.Option(help="Save a figure: prediction at one instant, error vs horizon.")
+    ] = None,
+) -> None:
+    """Score heave predictors on a record: NRMSE per horizon, one rule for every method."""
+    from rich.progress import Progress
+
+    from heavecomp.prediction import METHODS, predict_record
+
+    try:
+        horizons = [float(h) for h in horizons_s.split(",") if h.strip()]
+    except ValueError:
+        raise typer.BadParameter(f"--horizons-s {horizons_s!r}: expected numbers separated by commas") from None
+    methods = list(METHODS) if method == Method.all else [method.value]
+    snapshot_at = warmup_s + 60.0 if plot else None
+    with Progress(transient=True, disable=json_out) as bar:
+        task = bar.add_task("scoring", total=len(methods))
+        results = predict_record(
+            input_file, methods, horizons, rate_hz, warmup_s, duration_s, noise_peak_m, seed, snapshot_at, heave_sign,
+            progress=lambda: bar.advance(task),
+        )  # fmt: skip
+    if plot:
+        from heavecomp.plots import prediction_figure
+
+        prediction_figure(input_file, results, rate_hz, snapshot_at, heave_sign).savefig(plot, dpi=110)
+    if json_out:
+        out = [r.to_dict() for r in results]
+        typer.echo(json.dumps(out[0] if method != Method.all else out))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=f"NRMSE of heave prediction on {input_file.name}")
+    t.add_column("method")
+    for h in horizons:
+        t.add_column(f"{h:g} s", justify="right")
+    for r in results:
+        t.add_row(r.method, *(f"{v:.3f}" if v == v else "—" for v in r.nrmse))
+    Console().print(t)
+    n = results[0].n_scored
+    typer.echo(f"scored samples: {n[0]} (at {horizons[0]:g} s); rejected: {results[0].rejected or 'none'}")
+
+
 def _title(res) -> str:
     ref = res.scenario.get("reference", {})
     if ref.get("kind") == "sine":

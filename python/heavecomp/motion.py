@@ -7,7 +7,7 @@ written by logging tools such as OpenRVDAS::
 
 Messages are parsed and checksum-verified by the same Rust parsers the real-time runtime uses
 (``heavecomp_core::mru``). Nothing bad is used silently; every rejected line is counted by reason:
-``checksum``, ``length`` (truncated), ``framing``, ``field`` (empty/not a number/out of range),
+``checksum``, ``truncated``, ``too_long``, ``framing``, ``field`` (empty/not a number/out of range),
 ``sentinel`` (−999.99), ``invalid_status`` (TSS1 unstable flag), ``timestamp`` (missing or
 unreadable), ``non_increasing_time``; and after resampling, ``gap`` (samples inside gaps).
 """

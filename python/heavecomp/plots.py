@@ -60,3 +60,39 @@ def series_figure(series: dict[str, dict], title: str | None = None):
     if title:
         fig.suptitle(title)
     return fig
+
+
+def prediction_figure(record, results, rate_hz: float, at_s: float, heave_sign=None):
+    """Left: each method's prediction made at ``at_s`` against the record (cf. thesis Fig. 4.9a).
+    Right: NRMSE against horizon per method."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from heavecomp.motion import read_record, to_uniform
+
+    rec = read_record(record, heave_sign)
+    u, _ = to_uniform(rec, rate_hz)
+    t = np.arange(len(u)) / rate_hz
+    fig, (left, right) = plt.subplots(1, 2, figsize=(11, 4), constrained_layout=True)
+    k = int(round(at_s * rate_hz))
+    sel = (t >= at_s - 20) & (t <= at_s + 12)
+    left.plot(t[sel], u[sel], color="0.2", lw=1.2, label="measured")
+    for r in results:
+        if r.snapshot is not None:
+            tt = t[k] + np.arange(1, len(r.snapshot) + 1) / rate_hz
+            left.plot(tt, r.snapshot, lw=1.2, label=r.method)
+    left.axvline(t[k], color="0.6", ls=":")
+    left.set_xlabel("time [s]")
+    left.set_ylabel("heave [m]")
+    left.legend(fontsize=8)
+    left.set_title(f"prediction made at t = {at_s:g} s", fontsize=10)
+    for r in results:
+        right.plot(r.horizons_s, r.nrmse, marker="o", label=r.method)
+    right.set_xlabel("horizon [s]")
+    right.set_ylabel("NRMSE")
+    right.grid(alpha=0.3)
+    right.legend(fontsize=8)
+    return fig

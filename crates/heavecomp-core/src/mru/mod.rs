@@ -28,8 +28,10 @@ pub struct MotionSample {
 /// Why a message was rejected.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Reject {
-    /// Wrong length for the format (truncated or overlong line).
-    Length,
+    /// Shorter than the format, or cut before its checksum.
+    Truncated,
+    /// Longer than the format allows.
+    TooLong,
     /// The start byte or a fixed separator is not where the format puts it.
     Framing,
     /// The NMEA checksum does not match, or is missing or malformed.
@@ -46,7 +48,8 @@ impl Reject {
     /// A stable name for counting (`rejected: {reason: count}`).
     pub fn name(self) -> &'static str {
         match self {
-            Reject::Length => "length",
+            Reject::Truncated => "truncated",
+            Reject::TooLong => "too_long",
             Reject::Framing => "framing",
             Reject::Checksum => "checksum",
             Reject::Field => "field",

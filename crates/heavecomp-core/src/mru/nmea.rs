@@ -33,18 +33,21 @@ pub fn payload(sentence: &[u8]) -> Result<&[u8], Reject> {
         .or_else(|| sentence.strip_suffix(b"\n"))
         .unwrap_or(sentence);
     if s.len() > MAX_SENTENCE {
-        return Err(Reject::Length);
+        return Err(Reject::TooLong);
     }
     if s.first() != Some(&b'$') {
         return Err(Reject::Framing);
     }
-    let star = s.iter().rposition(|&c| c == b'*').ok_or(Reject::Checksum)?;
-    if s.len() != star + 3 {
-        return Err(if s.len() < star + 3 {
-            Reject::Length
-        } else {
-            Reject::Checksum
-        });
+    // a sentence cut before (or inside) its checksum is truncated
+    let star = s
+        .iter()
+        .rposition(|&c| c == b'*')
+        .ok_or(Reject::Truncated)?;
+    if s.len() < star + 3 {
+        return Err(Reject::Truncated);
+    }
+    if s.len() > star + 3 {
+        return Err(Reject::Checksum);
     }
     let body = &s[1..star];
     let hex = |c: u8| (c as char).to_digit(16).map(|d| d as u8);
@@ -129,11 +132,15 @@ mod tests {
         );
         assert_eq!(
             parse_psxn23(b"$PSXN,23,-2.82,1.00,235.18,-1.66", &c),
-            Err(Reject::Checksum)
+            Err(Reject::Truncated)
+        );
+        assert_eq!(
+            parse_psxn23(b"$PSXN,23,-2.82,1.00,235.18,-1.6", &c),
+            Err(Reject::Truncated)
         );
         assert_eq!(
             parse_psxn23(b"$PSXN,23,-2.82,1.00,235.18,-1.66*3", &c),
-            Err(Reject::Length)
+            Err(Reject::Truncated)
         );
         assert_eq!(
             parse_psxn23(b"PSXN,23,-2.82,1.00,235.18,-1.66*3D", &c),

@@ -48,8 +48,11 @@ pub fn parse(msg: &[u8], cfg: &Tss1Config) -> Result<MotionSample, Reject> {
         .strip_suffix(b"\r\n")
         .or_else(|| msg.strip_suffix(b"\n"))
         .unwrap_or(msg);
-    if body.len() != 25 {
-        return Err(Reject::Length);
+    if body.len() < 25 {
+        return Err(Reject::Truncated);
+    }
+    if body.len() > 25 {
+        return Err(Reject::TooLong);
     }
     if body[0] != b':' || body[7] != b' ' || body[19] != b' ' {
         return Err(Reject::Framing);
@@ -131,7 +134,11 @@ mod tests {
         let cfg = Tss1Config::default();
         assert_eq!(
             parse(b":1A4770 -0016H 0429 -068", &cfg),
-            Err(Reject::Length)
+            Err(Reject::Truncated)
+        );
+        assert_eq!(
+            parse(b":1A4770 -0016H 0429 -06800", &cfg),
+            Err(Reject::TooLong)
         );
         assert_eq!(
             parse(b";1A4770 -0016H 0429 -0680", &cfg),

@@ -1,0 +1,145 @@
+"""Heave prediction: scoring rule, methods, motion-sensor logs and their rejections, CLI."""
+
+import gzip
+import json
+import subprocess
+import sys
+from functools import reduce
+
+import heavecomp
+import numpy as np
+import pytest
+from heavecomp import ConfigError, DataError
+from heavecomp.motion import MotionRecord, read_motion_log
+from heavecomp.prediction import predict_record
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "heavecomp", *args], capture_output=True, text=True, timeout=300)
+
+
+def nmea(body: str) -> str:
+    cs = reduce(lambda a, c: a ^ ord(c), body, 0)
+    return f"${body}*{cs:02X}"
+
+
+@pytest.fixture(scope="module")
+def sea_record():
+    s = heavecomp.reference_series(
+        reference="sea", hs_m=2.0, tp_s=9.0, seed=11, rao={"kind": "unit"}, duration_s=1200.0, ts_s=0.25
+    )
+    return MotionRecord(s["time_s"], s["heave_m"], {}, "synthetic")
+
+
+def test_ar_beats_the_thesis_method_on_a_jonswap_sea(sea_record):
+    res = {r.method: r for r in predict_record(sea_record)}
+    ar, th = res["ar"].nrmse, res["thesis"].nrmse
+    assert all(a < t for a, t in zip(ar, th)), (ar, th)
+    assert all(0 < a < 1 for a in ar)
+    n = res["ar"].n_scored
+    assert n[0] > n[-1] > 0  # a longer horizon leaves fewer targets
+
+
+def test_scoring_rule_counts_and_skips_gaps(sea_record):
+    t, h = sea_record.t_s.copy(), sea_record.heave_m.copy()
+    keep = (t < 500) | (t > 520)  # a 20 s hole: longer than 3× the step → NaN after resampling
+    gappy = MotionRecord(t[keep], h[keep], {}, "gappy")
+    full = predict_record(sea_record, ["ar"])[0]
+    cut = predict_record(gappy, ["ar"])[0]
+    assert cut.rejected["gap"] > 300
+    # nothing is scored within the 120 s window after the gap
+    assert full.n_scored[0] - cut.n_scored[0] > 20 * 120
+
+
+def test_motion_log_rejections_are_counted(tmp_path):
+    good = [nmea(f"PSXN,23,0.35,-1.74,218.26,{0.5 * np.sin(0.6 * k):.2f}") for k in range(200)]
+    lines = [f"2014-08-01T00:{k // 60:02d}:{k % 60:02d}.000000Z {s}" for k, s in enumerate(good)]
+    lines[10] = lines[10][:-1] + ("0" if lines[10][-1] != "0" else "1")  # bad checksum
+    lines[20] = lines[20][:-5]  # truncated
+    lines[30] = lines[29]  # repeated timestamp → non-increasing time
+    lines[40] = lines[40].split(" ")[0] + " " + nmea("PSXN,23,0.35,-1.74,218.26,-999.99")
+    lines[50] = lines[50].split(" ")[0] + " " + nmea("PSXN,23,0.35,-1.74,218.26,nan")
+    lines[60] = "garbage $PSXN,23,1,2,3,4*00"
+    lines.insert(70, "2014-08-01T00:09:99Z $INHDT,218.26,T*1A")  # other sentences are ignored
+    f = tmp_path / "log.nmea.gz"
+    with gzip.open(f, "wt") as fh:
+        fh.write("\n".join(lines) + "\n")
+    rec = read_motion_log(f)
+    assert rec.rejected == {
+        "checksum": 1,
+        "truncated": 1,
+        "non_increasing_time": 1,
+        "sentinel": 1,
+        "field": 1,
+        "timestamp": 1,
+    }, rec.rejected
+    assert len(rec.t_s) == 194 and np.all(np.diff(rec.t_s) > 0)
+    # Seapath heave is down-positive: the parsed heave is the negated field
+    assert rec.heave_m[0] == pytest.approx(-0.0)
+    assert rec.heave_m[1] == pytest.approx(-round(0.5 * np.sin(0.6), 2))
+
+
+def test_predict_cli_json_contract(tmp_path):
+    t = np.arange(0, 900, 0.5)
+    h = np.sin(2 * np.pi * t / 9) + 0.3 * np.sin(2 * np.pi * t / 5.5 + 1)
+    f = tmp_path / "h.csv"
+    f.write_text("time_s,heave_m\n" + "".join(f"{a},{b}\n" for a, b in zip(t, h)))
+    p = cli("predict", "--input", str(f), "--method", "all", "--horizons-s", "0.25,1,5", "--json")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert [o["method"] for o in out] == ["thesis", "kalman", "ar"]
+    for o in out:
+        assert set(o) == {"method", "nrmse", "n_scored", "rejected"}
+        assert set(o["nrmse"]) == {"0.25", "1", "5"}
+    one = json.loads(cli("predict", "--input", str(f), "--method", "ar", "--json").stdout)
+    assert one["method"] == "ar" and one["nrmse"]["0.25"] < 0.05
+
+
+def test_predict_errors_are_one_line(tmp_path):
+    for args, needle in [
+        (["predict", "--input", "/no/such.csv"], "no such file"),
+        (["predict", "--input", "/no/such.csv", "--method", "lstm"], "'lstm' is not one of"),
+        (["predict", "--input", "x.csv", "--horizons-s", "a,b"], "expected numbers"),
+    ]:
+        p = cli(*args)
+        assert p.returncode != 0 and len(p.stderr.strip().splitlines()) == 1 and needle in p.stderr, p.stderr
+
+
+def test_bad_options_raise(sea_record):
+    with pytest.raises(ConfigError, match="horizons_s = 12"):
+        predict_record(sea_record, ["ar"], horizons_s=[12.0])
+    with pytest.raises(ConfigError, match="method = 'x'"):
+        predict_record(sea_record, ["x"])
+    with pytest.raises(DataError, match="fewer than 2 valid"):
+        empty = sea_record.__class__
+        del empty
+        p = __import__("pathlib").Path("/tmp/heavecomp-empty.nmea")
+        p.write_text("2014-08-01T00:00:00Z $PSXN,23,1,2,3,4*00\n")
+        read_motion_log(p)
+
+
+# --- real records (optional): the reference implementations of numbers.md -------------------
+
+# numbers.md, "Heave prediction on the records in ../data": AR at 0.25 / 1 / 2 / 5 s
+REFERENCE_AR = {
+    "seapath-nbp1406-s330-2014-08-01.nmea.gz": (0.008, 0.040, 0.142, 0.315),
+    "datawell-2005-07-01-first6h.csv": (0.072, 0.306, 0.431, 0.717),
+}
+
+
+@pytest.mark.parametrize("name", sorted(REFERENCE_AR))
+def test_ar_matches_the_reference_ar_on_real_records(shared_data, name):
+    res = {r.method: r for r in predict_record(shared_data / name, horizons_s=[0.25, 1, 2, 5], duration_s=1800)}
+    ar = res["ar"].nrmse
+    for ours, ref in zip(ar, REFERENCE_AR[name]):
+        assert ours <= 1.05 * ref + 0.002, (name, ar)
+    # and it is at most half the thesis method's error at 1 and 2 s
+    th = res["thesis"].nrmse
+    assert ar[1] <= 0.55 * th[1] and ar[2] <= 0.5 * th[2], (ar, th)
+
+
+def test_noise_growth_at_quarter_second_on_the_datawell_record(shared_data):
+    f = shared_data / "datawell-2005-07-01-first6h.csv"
+    clean = predict_record(f, ["ar"], horizons_s=[0.25], duration_s=1800)[0].nrmse[0]
+    noisy = predict_record(f, ["ar"], horizons_s=[0.25], duration_s=1800, noise_peak_m=0.05)[0].nrmse[0]
+    assert noisy < 2 * clean, (clean, noisy)
