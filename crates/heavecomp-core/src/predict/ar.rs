@@ -9,9 +9,8 @@
 //! ```
 //!
 //! with (c, a) the ridge-regularised least-squares fit over the last W decimated samples:
-//! (XᵀX + λ tr(XᵀX)/(p+1) I) θ = Xᵀy. XᵀX and Xᵀy are kept up to date by adding the newest row and
-//! removing the oldest at each decimated sample (O(p²)), rebuilt exactly every 10 refits against
-//! rounding drift, and solved by Cholesky every `refit_s`. Prediction anchors the recursion at the
+//! (XᵀX + λ tr(XᵀX)/(p+1) I) θ = Xᵀy, rebuilt every `refit_s` in O(W p + p²) by the shift structure
+//! of the covariance method ([`ArPredictor::normal_equations`]) and solved by Cholesky. Prediction anchors the recursion at the
 //! newest input sample (lags t, t − D, t − 2D, … of the raw history), iterates it forward in steps
 //! of D samples and interpolates between those points with a Catmull–Rom cubic. Across a missing
 //! sample the recursion coasts on its own one-step predictions (anchored on the last complete
@@ -33,7 +32,7 @@ pub struct ArConfig {
     pub rate_hz: f64,
     /// Decimation factor D (the model's step in input samples), in [1, 100]. Default 5 (→ 4 Hz).
     pub decimation: usize,
-    /// Model order p, in [1, 200]. Default 80 (20 s at 4 Hz).
+    /// Model order p, in [2, 200]. Default 80 (20 s at 4 Hz).
     pub order: usize,
     /// Fitting window [s], > 0. Default 600.
     pub fit_window_s: f64,
@@ -72,11 +71,11 @@ impl ArConfig {
                 bound: "in [1, 100]",
             });
         }
-        if !(1..=200).contains(&self.order) {
+        if !(2..=200).contains(&self.order) {
             return Err(ConfigError::OutOfRange {
                 field: "predict.order",
                 value: self.order as f64,
-                bound: "in [1, 200]",
+                bound: "in [2, 200]",
             });
         }
         positive("predict.fit_window_s", self.fit_window_s)?;
@@ -95,6 +94,33 @@ impl ArConfig {
     }
 }
 
+/// Catmull–Rom weights for y(m−1), y(m), y(m+1), y(m+2) at fraction x ∈ [0, 1) past m.
+fn catmull_rom(x: f64) -> [f64; 4] {
+    let (x2, x3) = (x * x, x * x * x);
+    [
+        0.5 * (-x3 + 2.0 * x2 - x),
+        0.5 * (3.0 * x3 - 5.0 * x2 + 2.0),
+        0.5 * (-3.0 * x3 + 4.0 * x2 + x),
+        0.5 * (x3 - x2),
+    ]
+}
+
+/// Σ aᵢ bᵢ with four partial sums (lets the compiler vectorise the reduction).
+#[inline]
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let (mut s0, mut s1, mut s2, mut s3) = (0.0, 0.0, 0.0, 0.0);
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        s0 += x[0] * y[0];
+        s1 += x[1] * y[1];
+        s2 += x[2] * y[2];
+        s3 += x[3] * y[3];
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (s0 + s1) + (s2 + s3) + tail
+}
+
 /// The AR predictor.
 #[derive(Debug, Clone)]
 pub struct ArPredictor {
@@ -109,14 +135,16 @@ pub struct ArPredictor {
     block_n: usize,
     xtx: Vec<f64>,
     xty: Vec<f64>,
-    rows: usize,
     chol: Vec<f64>,
     theta: Vec<f64>,
+    /// a_p … a_1 (reversed, for a contiguous dot product with the newest-last history)
+    a_rev: Vec<f64>,
     fitted: bool,
     since_fit: usize, // decimated samples
-    refits: usize,
-    coasting: usize, // raw samples
+    coasting: usize,  // raw samples
     work: Vec<f64>,
+    xs: Vec<f64>,
+    cr_weights: Vec<f64>,
     phi: Vec<f64>,
     horizon_max: usize,
 }
@@ -142,14 +170,17 @@ impl ArPredictor {
             block_n: 0,
             xtx: vec![0.0; q * q],
             xty: vec![0.0; q],
-            rows: 0,
             chol: vec![0.0; q * q],
             theta: vec![0.0; q],
+            a_rev: vec![0.0; p],
             fitted: false,
             since_fit: 0,
-            refits: 0,
             coasting: 0,
             work: vec![0.0; p + steps_max + 2],
+            xs: vec![0.0; window + p + 1],
+            cr_weights: (0..cfg.decimation)
+                .flat_map(|r| catmull_rom(r as f64 / cfg.decimation as f64))
+                .collect(),
             phi: vec![0.0; q],
             horizon_max,
         })
@@ -160,7 +191,7 @@ impl ArPredictor {
         self.fitted.then_some(&self.theta[..])
     }
 
-    /// Loads the regressor row whose target is `dec.back(age)` into `phi`; false if any is NaN.
+    /// Loads the regressor row whose target is `dec.back(age)` into `phi`; `None` if any is NaN.
     fn load_row(&mut self, age: usize) -> Option<f64> {
         let y = self.dec.back(age);
         if !y.is_finite() {
@@ -177,52 +208,80 @@ impl ArPredictor {
         Some(y)
     }
 
-    fn accumulate(&mut self, y: f64, sign: f64) {
-        let q = self.q;
-        for i in 0..q {
-            let pi = sign * self.phi[i];
-            self.xty[i] += pi * y;
-            for j in 0..q {
-                self.xtx[i * q + j] += pi * self.phi[j];
-            }
-        }
-    }
-
-    fn rebuild(&mut self) {
+    /// Builds the normal equations over the last `w` targets (upper triangle of XᵀX).
+    ///
+    /// With x(m) the decimated sample m steps back, the regressor of the target at age a is
+    /// [1, x(a+1) … x(a+p)], so S(j, k) = Σ_{a<w} x(a+j) x(a+k) obeys the shift recurrence
+    /// S(j+1, k+1) = S(j, k) − x(j) x(k) + x(w+j) x(w+k): only the first row costs O(w p), the rest
+    /// O(p²) (the covariance method's Toeplitz-plus-corrections structure). A window with gaps is
+    /// accumulated row by row instead, skipping rows that touch a gap.
+    fn normal_equations(&mut self, w: usize) -> usize {
+        let (q, p) = (self.q, self.q - 1);
         self.xtx.fill(0.0);
         self.xty.fill(0.0);
-        self.rows = 0;
-        let n_targets = self.dec.len().saturating_sub(self.q - 1).min(self.window);
-        for age in 0..n_targets {
-            if let Some(y) = self.load_row(age) {
-                self.accumulate(y, 1.0);
-                self.rows += 1;
+        let clean = self.dec.recent(w + p).all(f64::is_finite);
+        if !clean {
+            let mut rows = 0;
+            for age in 0..w {
+                if let Some(y) = self.load_row(age) {
+                    for i in 0..q {
+                        let pi = self.phi[i];
+                        self.xty[i] += pi * y;
+                        for j in i..q {
+                            self.xtx[i * q + j] += pi * self.phi[j];
+                        }
+                    }
+                    rows += 1;
+                }
+            }
+            return rows;
+        }
+        // x(m) = xs[m]: the window copied out of the ring once, newest first
+        let n = w + p;
+        for (m, v) in self.xs[..n].iter_mut().enumerate() {
+            *v = self.dec.back(m);
+        }
+        let xs = &self.xs[..n];
+        self.xtx[0] = w as f64;
+        self.xty[0] = xs[..w].iter().sum();
+        for j in 1..=p {
+            self.xty[j] = dot4(&xs[..w], &xs[j..j + w]);
+            self.xtx[j] = xs[j..j + w].iter().sum();
+        }
+        // first regressor row S(1, k), then the shift recurrence down the diagonals
+        for k in 1..=p {
+            self.xtx[q + k] = dot4(&xs[1..1 + w], &xs[k..k + w]);
+        }
+        for j in 1..p {
+            for k in j..p {
+                let v = self.xtx[j * q + k] - xs[j] * xs[k] + xs[w + j] * xs[w + k];
+                self.xtx[(j + 1) * q + k + 1] = v;
             }
         }
+        w
     }
 
-    /// Cholesky solve of the ridge-regularised normal equations.
+    /// Ridge-regularised least squares by Cholesky; keeps the previous model if it fails.
     fn fit(&mut self) {
         let q = self.q;
-        if self.refits % 10 == 0 {
-            self.rebuild();
-        }
-        self.refits += 1;
         self.since_fit = 0;
-        if self.rows < 3 * q {
+        let w = self.dec.len().saturating_sub(q - 1).min(self.window);
+        let rows = self.normal_equations(w);
+        if rows < 3 * q {
             return;
         }
         let tr: f64 = (0..q).map(|i| self.xtx[i * q + i]).sum::<f64>() / q as f64;
         let lam = self.cfg.ridge * tr + 1e-12;
         for i in 0..q {
             for k in 0..=i {
-                let mut s = self.xtx[i * q + k] + if i == k { lam } else { 0.0 };
+                // XᵀX is kept in its upper triangle: element (i, k), k ≤ i, is stored at (k, i)
+                let mut s = self.xtx[k * q + i] + if i == k { lam } else { 0.0 };
                 for j in 0..k {
                     s -= self.chol[i * q + j] * self.chol[k * q + j];
                 }
                 if i == k {
                     if s.is_nan() || s <= 0.0 {
-                        return; // keep the previous model
+                        return;
                     }
                     self.chol[i * q + i] = libm::sqrt(s);
                 } else {
@@ -230,7 +289,6 @@ impl ArPredictor {
                 }
             }
         }
-        // forward then back substitution into theta
         for i in 0..q {
             let s = self.xty[i]
                 - (0..i)
@@ -245,6 +303,9 @@ impl ArPredictor {
                     .sum::<f64>();
             self.theta[i] = s / self.chol[i * q + i];
         }
+        for (r, a) in self.a_rev.iter_mut().zip(self.theta[1..].iter().rev()) {
+            *r = *a;
+        }
         self.fitted = true;
     }
 
@@ -257,18 +318,7 @@ impl ArPredictor {
     }
 
     fn push_decimated(&mut self, v: f64) {
-        // fit data: add the new row, drop the row leaving the window
         self.dec.push(v);
-        if let Some(y) = self.load_row(0) {
-            self.accumulate(y, 1.0);
-            self.rows += 1;
-        }
-        if self.dec.len() >= self.window + self.q {
-            if let Some(y) = self.load_row(self.window) {
-                self.accumulate(y, -1.0);
-                self.rows -= 1;
-            }
-        }
         // prediction state: gaps filled by the model
         let filled = if v.is_finite() {
             v
@@ -281,7 +331,8 @@ impl ArPredictor {
         self.since_fit += 1;
         let refit_every =
             (self.cfg.refit_s * self.cfg.rate_hz / self.cfg.decimation as f64).max(1.0) as usize;
-        if (!self.fitted && self.rows >= 3 * self.q)
+        let enough = self.dec.len() >= 3 * self.q + self.q;
+        if (!self.fitted && enough && self.since_fit >= self.q)
             || (self.fitted && self.since_fit >= refit_every)
         {
             self.fit();
@@ -355,25 +406,25 @@ impl Predictor for ArPredictor {
         }
         for s in 0..steps {
             let base = p + s;
-            let mut y = self.theta[0];
-            for i in 1..self.q {
-                y += self.theta[i] * self.work[base - i];
-            }
-            self.work[base] = y;
+            self.work[base] = self.theta[0] + dot4(&self.a_rev, &self.work[base - p..base]);
         }
-        for (k, o) in out[..len].iter_mut().enumerate() {
-            let tau = lead0 + (k + 1) as f64 / d as f64;
-            let m = libm::floor(tau) as usize;
-            let x = tau - m as f64;
-            // Catmull–Rom through work[p−2+m … p+1+m]
-            let at = |j: usize| self.work[(p - 1 + m + j).min(p + steps - 1).saturating_sub(1)];
-            let (y0, y1, y2, y3) = (at(0), at(1), at(2), at(3));
-            *o = y1
-                + 0.5
-                    * x
-                    * (y2 - y0
-                        + x * (2.0 * y0 - 5.0 * y1 + 4.0 * y2 - y3
-                            + x * (3.0 * (y1 - y2) + y3 - y0)));
+        if anchored {
+            // targets k + 1 samples ahead sit at phase r = (k + 1) mod D between forecast points
+            // m = (k + 1) div D and m + 1: Catmull–Rom weights per phase, precomputed
+            for (k, o) in out[..len].iter_mut().enumerate() {
+                let (m, r) = ((k + 1) / d, (k + 1) % d);
+                let w = &self.cr_weights[4 * r..4 * r + 4];
+                let y = &self.work[p - 2 + m..p + 2 + m];
+                *o = w[0] * y[0] + w[1] * y[1] + w[2] * y[2] + w[3] * y[3];
+            }
+        } else {
+            for (k, o) in out[..len].iter_mut().enumerate() {
+                let tau = lead0 + (k + 1) as f64 / d as f64;
+                let m = tau as usize; // tau ≥ 0: truncation is the floor
+                let w = catmull_rom(tau - m as f64);
+                let y = &self.work[p - 2 + m..p + 2 + m];
+                *o = w[0] * y[0] + w[1] * y[1] + w[2] * y[2] + w[3] * y[3];
+            }
         }
         true
     }
@@ -386,10 +437,8 @@ impl Predictor for ArPredictor {
         self.block_n = 0;
         self.xtx.fill(0.0);
         self.xty.fill(0.0);
-        self.rows = 0;
         self.fitted = false;
         self.since_fit = 0;
-        self.refits = 0;
         self.coasting = 0;
     }
 

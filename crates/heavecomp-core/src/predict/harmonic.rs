@@ -96,7 +96,7 @@ impl HarmonicConfig {
         Self {
             modes: 3,
             refine_frequency: true,
-            reidentify_s: Some(30.0),
+            reidentify_s: Some(60.0),
             gain: HarmonicGain::Kalman {
                 adapt_per_s: 0.1,
                 noise_floor_m: 0.005,
@@ -285,7 +285,7 @@ impl HarmonicPredictor {
                 let (mut a, mut b) = (kf - 0.5, kf + 0.5);
                 let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
                 let (mut fc, mut fd) = (power(c), power(d));
-                for _ in 0..24 {
+                for _ in 0..16 {
                     if fc > fd {
                         b = d;
                         d = c;
@@ -360,7 +360,7 @@ impl HarmonicPredictor {
             p[i * n + i] = qdiag[i] / q_scale.max(1e-12) * 0.1 + qdiag[i];
         }
         let mut k = [0.0; N_MAX];
-        for _ in 0..2000 {
+        for _ in 0..500 {
             // pc = P Cᵀ, s = C P Cᵀ + r
             let mut pc = [0.0; N_MAX];
             for i in 0..n {
@@ -411,7 +411,8 @@ impl HarmonicPredictor {
                     p[i * n + j] = v;
                 }
             }
-            if change < 1e-14 {
+            let scale = (0..n).map(|i| p[i * n + i]).fold(r, f64::max);
+            if change < 1e-10 * scale {
                 break;
             }
         }

@@ -23,7 +23,10 @@ impl Ring {
     pub(crate) fn push(&mut self, v: f64) -> Option<f64> {
         let evicted = (self.len == self.buf.len()).then(|| self.buf[self.head]);
         self.buf[self.head] = v;
-        self.head = (self.head + 1) % self.buf.len();
+        self.head += 1;
+        if self.head == self.buf.len() {
+            self.head = 0;
+        }
         self.len = (self.len + 1).min(self.buf.len());
         evicted
     }
@@ -43,7 +46,13 @@ impl Ring {
             return f64::NAN;
         }
         let n = self.buf.len();
-        self.buf[(self.head + n - 1 - i) % n]
+        // head − 1 − i, wrapped without a division
+        let j = if self.head > i {
+            self.head - 1 - i
+        } else {
+            self.head + n - 1 - i
+        };
+        self.buf[j]
     }
 
     /// The last `k` values, oldest first.
