@@ -143,3 +143,19 @@ def test_noise_growth_at_quarter_second_on_the_datawell_record(shared_data):
     clean = predict_record(f, ["ar"], horizons_s=[0.25], duration_s=1800)[0].nrmse[0]
     noisy = predict_record(f, ["ar"], horizons_s=[0.25], duration_s=1800, noise_peak_m=0.05)[0].nrmse[0]
     assert noisy < 2 * clean, (clean, noisy)
+
+
+def test_mpc_with_predicted_preview():
+    """The thesis's "heave" preview (Table 4.2): the MPC previews a predictor's forecast of the set-point."""
+    err = {
+        pv: heavecomp.run(controller="mpc", reference="case", case="a", preview=pv).metrics.error_std_rev
+        for pv in ("exact", "hold", "thesis", "ar")
+    }
+    assert err["ar"] < 1.2 * err["exact"], err
+    assert err["ar"] < err["thesis"] < err["hold"], err
+    with pytest.raises(ConfigError, match="max_horizon_s"):
+        heavecomp.run(controller="mpc", reference="case", case="a", preview="ar", np=300)
+    with pytest.raises(ConfigError, match="preview = 'lstm'"):
+        heavecomp.scenario(preview="lstm")
+    with pytest.raises(ConfigError, match="is not one of thesis, kalman, ar"):
+        heavecomp.run_scenario({"preview": {"predicted": "lstm"}})

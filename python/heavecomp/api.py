@@ -22,7 +22,7 @@ from heavecomp.results import RunResult
 
 CONTROLLERS = ("mpc", "pid")
 PLANTS = ("identified",)
-PREVIEWS = ("exact", "hold")
+PREVIEWS = ("exact", "hold", "thesis", "kalman", "ar")  # the last three: predicted by that method
 CASES = ("benchmark", "a", "b", "c")
 SPECTRA = {"jonswap": "jonswap", "pm": "pierson_moskowitz", "pierson-moskowitz": "pierson_moskowitz"}
 
@@ -115,7 +115,7 @@ def scenario(
             s[key] = val
     if preview is not None:
         _choice("preview", preview, PREVIEWS)
-        s["preview"] = preview
+        s["preview"] = preview if preview in ("exact", "hold") else {"predicted": preview}
     return s
 
 

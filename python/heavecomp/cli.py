@@ -62,6 +62,9 @@ class SpectrumName(str, Enum):
 class Preview(str, Enum):
     exact = "exact"
     hold = "hold"
+    thesis = "thesis"
+    kalman = "kalman"
+    ar = "ar"
 
 
 # reference options, shared by `run` and `scenario export`
@@ -230,7 +233,12 @@ def run(
     nc: Annotated[int | None, typer.Option(help="MPC control horizon [samples]. [default: 1]")] = None,
     q: Annotated[float | None, typer.Option(help="MPC tracking weight Q. [default: 10]")] = None,
     r: Annotated[float | None, typer.Option(help="MPC input-rate weight R. [default: 0.5]")] = None,
-    preview: Annotated[Preview | None, typer.Option(help="Set-point preview for the MPC. [default: exact]")] = None,
+    preview: Annotated[
+        Preview | None,
+        typer.Option(
+            help="MPC set-point preview: exact, hold (none), or predicted by thesis/kalman/ar. [default: exact]"
+        ),
+    ] = None,
     dt_s: Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
     scenario_file: ScenarioFile = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,

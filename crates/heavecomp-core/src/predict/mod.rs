@@ -71,33 +71,65 @@ pub trait Predictor {
     fn dt_s(&self) -> f64;
 }
 
-/// Which predictor (`{"kind": "thesis"}`, `{"kind": "kalman"}`, `{"kind": "ar"}`).
+/// Which predictor, in full (`{"kind": "harmonic", ...}` — defaults are the thesis predictor's —
+/// or `{"kind": "ar", ...}`). [`PredictorConfig::named`] gives the named methods.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum PredictorConfig {
-    /// The thesis predictor (harmonic observer, eq. 4.9 gains).
-    Thesis(HarmonicConfig),
-    /// The harmonic model with a steady-state Kalman gain.
-    Kalman(HarmonicConfig),
+    /// The harmonic model: the thesis predictor, or with a Kalman gain ([`HarmonicGain`]).
+    Harmonic(HarmonicConfig),
     /// Least-squares autoregression.
     Ar(ArConfig),
+}
+
+/// A predictor by name (`"thesis"`, `"kalman"`, `"ar"`) or in full.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum PredictorSpec {
+    /// A named method with its defaults.
+    Named(alloc::string::String),
+    /// A full configuration.
+    Config(PredictorConfig),
+}
+
+impl PredictorSpec {
+    /// The configuration, or an error naming the unknown method.
+    pub fn resolve(&self) -> Result<PredictorConfig, ConfigError> {
+        match self {
+            PredictorSpec::Config(c) => Ok(*c),
+            PredictorSpec::Named(n) => {
+                PredictorConfig::named(n).ok_or_else(|| ConfigError::Inconsistent {
+                    field: "predictor",
+                    reason: alloc::format!("{n:?} is not one of thesis, kalman, ar"),
+                })
+            }
+        }
+    }
 }
 
 impl PredictorConfig {
     /// Sets the sample rate [Hz] of whichever predictor this is.
     pub fn with_rate(mut self, rate_hz: f64) -> Self {
         match &mut self {
-            PredictorConfig::Thesis(c) | PredictorConfig::Kalman(c) => c.rate_hz = rate_hz,
+            PredictorConfig::Harmonic(c) => c.rate_hz = rate_hz,
             PredictorConfig::Ar(c) => c.rate_hz = rate_hz,
         }
         self
     }
 
+    /// The longest horizon the predictor fills [s].
+    pub fn max_horizon_s(&self) -> f64 {
+        match self {
+            PredictorConfig::Harmonic(c) => c.max_horizon_s,
+            PredictorConfig::Ar(c) => c.max_horizon_s,
+        }
+    }
+
     /// The named method with its defaults (`thesis`, `kalman`, `ar`).
     pub fn named(name: &str) -> Option<Self> {
         match name {
-            "thesis" => Some(PredictorConfig::Thesis(HarmonicConfig::thesis())),
-            "kalman" => Some(PredictorConfig::Kalman(HarmonicConfig::kalman())),
+            "thesis" => Some(PredictorConfig::Harmonic(HarmonicConfig::thesis())),
+            "kalman" => Some(PredictorConfig::Harmonic(HarmonicConfig::kalman())),
             "ar" => Some(PredictorConfig::Ar(ArConfig::default())),
             _ => None,
         }
@@ -118,13 +150,7 @@ impl AnyPredictor {
     /// Builds the configured predictor.
     pub fn new(cfg: &PredictorConfig) -> Result<Self, ConfigError> {
         Ok(match cfg {
-            PredictorConfig::Thesis(c) => {
-                AnyPredictor::Harmonic(HarmonicPredictor::new(HarmonicConfig {
-                    gain: HarmonicGain::Thesis,
-                    ..*c
-                })?)
-            }
-            PredictorConfig::Kalman(c) => AnyPredictor::Harmonic(HarmonicPredictor::new(*c)?),
+            PredictorConfig::Harmonic(c) => AnyPredictor::Harmonic(HarmonicPredictor::new(*c)?),
             PredictorConfig::Ar(c) => AnyPredictor::Ar(ArPredictor::new(*c)?),
         })
     }

@@ -93,7 +93,7 @@ fn bad_configuration_is_named() {
     }))
     .unwrap_err();
     assert!(e.to_string().starts_with("predict.order = 0"));
-    let e = AnyPredictor::new(&PredictorConfig::Thesis(HarmonicConfig {
+    let e = AnyPredictor::new(&PredictorConfig::Harmonic(HarmonicConfig {
         modes: 9,
         ..HarmonicConfig::thesis()
     }))
