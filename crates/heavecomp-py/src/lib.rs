@@ -206,13 +206,15 @@ fn resample_uniform<'py>(
 /// Parses motion-sensor messages (`fmt`: "psxn23" or "tss1") with the given heave sign (to make
 /// heave positive up): returns (heave [m] array, NaN where rejected or flagged invalid; a list of
 /// reasons, None for accepted samples — "invalid_status" for a TSS1 unstable flag).
+type ParsedMotion<'py> = (Bound<'py, numpy::PyArray1<f64>>, Vec<Option<&'static str>>);
+
 #[pyfunction]
 fn parse_motion<'py>(
     py: Python<'py>,
     fmt: &str,
     messages: Vec<Vec<u8>>,
     heave_sign: f64,
-) -> PyResult<(Bound<'py, numpy::PyArray1<f64>>, Vec<Option<&'static str>>)> {
+) -> PyResult<ParsedMotion<'py>> {
     let mut heave = Vec::with_capacity(messages.len());
     let mut reasons = Vec::with_capacity(messages.len());
     for m in &messages {

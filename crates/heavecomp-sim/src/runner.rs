@@ -84,6 +84,7 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
 }
 
 /// Produces the set-point preview the controller sees at each sample.
+#[allow(clippy::large_enum_variant)] // one per run
 enum Previewer {
     Exact,
     Hold,
