@@ -19,10 +19,12 @@ run: setup
 
 test: setup
 	cargo test --workspace --exclude heavecomp-py
+	cargo build -q -p heavecomp-core --no-default-features   # the deployable core stays no_std
 	$(BIN)/python -m pytest
 
 bench:
 	cargo bench -p heavecomp-core --bench controllers
+	cargo bench -p heavecomp-core --bench predictors
 	cargo bench -p heavecomp-sim --bench closed_loop
 	cargo run --release -q -p heavecomp-core --example qp_stats
 
