@@ -155,8 +155,8 @@ impl ArPredictor {
         cfg.validate()?;
         let p = cfg.order;
         let q = p + 1;
-        let window = (cfg.fit_window_s * cfg.rate_hz / cfg.decimation as f64).round() as usize;
-        let horizon_max = (cfg.max_horizon_s * cfg.rate_hz).ceil() as usize;
+        let window = libm::round(cfg.fit_window_s * cfg.rate_hz / cfg.decimation as f64) as usize;
+        let horizon_max = libm::ceil(cfg.max_horizon_s * cfg.rate_hz) as usize;
         let steps_max = horizon_max / cfg.decimation + 3;
         Ok(Self {
             cfg,
@@ -395,7 +395,8 @@ impl Predictor for ArPredictor {
         } else {
             self.block_n as f64 / d as f64
         };
-        let steps = ((lead0 + len as f64 / d as f64).ceil() as usize + 2).min(self.work.len() - p);
+        let steps =
+            (libm::ceil(lead0 + len as f64 / d as f64) as usize + 2).min(self.work.len() - p);
         // work[p − 1] is the anchor, work[p − 1 − i] the sample i steps (i·D inputs) earlier
         for i in 0..p {
             self.work[p - 1 - i] = if anchored {

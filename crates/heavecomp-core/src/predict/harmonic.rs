@@ -180,8 +180,8 @@ impl HarmonicPredictor {
     pub fn new(cfg: HarmonicConfig) -> Result<Self, ConfigError> {
         cfg.validate()?;
         let dt = 1.0 / cfg.rate_hz;
-        let n = (cfg.window_s * cfg.rate_hz).round() as usize;
-        let bins = (cfg.max_freq_hz * cfg.window_s).ceil() as usize + 2;
+        let n = libm::round(cfg.window_s * cfg.rate_hz) as usize;
+        let bins = libm::ceil(cfg.max_freq_hz * cfg.window_s) as usize + 2;
         Ok(Self {
             cfg,
             dt,
@@ -198,7 +198,7 @@ impl HarmonicPredictor {
             power: vec![0.0; bins],
             p: vec![0.0; N_MAX * N_MAX],
             tmp: vec![0.0; N_MAX * N_MAX],
-            horizon_max: (cfg.max_horizon_s * cfg.rate_hz).ceil() as usize,
+            horizon_max: libm::ceil(cfg.max_horizon_s * cfg.rate_hz) as usize,
         })
     }
 

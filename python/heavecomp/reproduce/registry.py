@@ -1,0 +1,243 @@
+"""The experiment registry: each thesis table or figure is one named experiment that knows its
+scenarios (plain dicts, so any executor can ship them) and how to turn their metrics into rows of
+(ours, thesis, ratio).
+
+Thesis values are from the thesis text (`shared/reference/numbers.md` collects them); "testbed" is
+the thesis's experimental value (ch. 4), "simulator" its Simulink value (ch. 5).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+MPC = {"kind": "mpc"}
+PID = {"kind": "pid"}
+
+
+def _sine(f: float) -> dict[str, Any]:
+    return {"reference": {"kind": "sine", "freq_hz": f, "amplitude_rev": 2.0}, "duration_s": 20.0, "score_from_s": 2.0}
+
+
+def _case(c: str, noise: bool = False) -> dict[str, Any]:
+    return {"reference": {"kind": "case", "case": c, "noise": noise}}
+
+
+@dataclass(frozen=True)
+class Run:
+    """One scenario of an experiment, with a key its rows refer to; `keep_trace` asks for the
+    time series (for figures)."""
+
+    key: str
+    scenario: dict[str, Any]
+    keep_trace: bool = False
+
+
+@dataclass
+class Row:
+    """One table cell pair: heavecomp's value against the thesis's."""
+
+    label: str
+    ours: float
+    thesis: float | None
+    unit: str = "rev"
+
+    @property
+    def ratio(self) -> float | None:
+        return None if self.thesis in (None, 0) else self.ours / self.thesis
+
+
+@dataclass
+class Experiment:
+    """A thesis table or figure."""
+
+    name: str
+    title: str
+    source: str
+    runs: Callable[[bool], list[Run]]
+    rows: Callable[[dict[str, dict]], list[Row]]
+    figure: str | None = None  # name of a figure builder in heavecomp.reproduce.figures
+    quick: bool = False  # part of --quick
+    notes: list[str] = field(default_factory=list)
+
+
+# --- Table 4.4: sine tracking, MPC vs PID -----------------------------------------------------
+SINES = {0.1: (0.0279, 0.0298), 0.125: (0.0242, 0.0457), 0.15: (0.0270, 0.0651), 0.2: (0.0360, 0.1076)}
+
+
+def _t44_runs(quick: bool) -> list[Run]:
+    return [
+        Run(f"{c['kind']}@{f}", {**_sine(f), "controller": c}, keep_trace=(f == 0.1))
+        for f in SINES
+        for c in (MPC, PID)
+    ]
+
+
+def _t44_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for f, (tm, tp) in SINES.items():
+        rows.append(Row(f"MPC {f:g} Hz", m[f"mpc@{f}"]["error_std_rev"], tm))
+        rows.append(Row(f"PID {f:g} Hz", m[f"pid@{f}"]["error_std_rev"], tp))
+    return rows
+
+
+# --- Table 4.1: Q/R grid ----------------------------------------------------------------------
+QR = [(10, 0.5, 0.0158), (10, 1, 0.0205), (10, 3, 0.0363), (10, 5, 0.0568), (10, 7, 0.0770), (10, 10, 0.100),
+      (5, 10, 0.189), (3, 10, 0.283), (1, 10, 0.661), (0.5, 10, 0.939)]  # fmt: skip
+
+
+def _t41_runs(quick: bool) -> list[Run]:
+    return [Run(f"q{q}r{r}", {**_sine(0.1), "controller": {**MPC, "np": 10, "nc": 1, "q": q, "r": r}}) for q, r, _ in QR]
+
+
+def _t41_rows(m: dict[str, dict]) -> list[Row]:
+    return [Row(f"Q = {q:g}, R = {r:g}", m[f"q{q}r{r}"]["error_std_rev"], t) for q, r, t in QR]
+
+
+# --- Table 4.2: horizons × preview × cases ----------------------------------------------------
+T42 = {  # (np, nc): {case: (optimal, heave)}
+    (5, 1): {"benchmark": (0.0129, 0.0157), "a": (0.0131, 0.0137), "b": (0.0218, 0.0336)},
+    (5, 3): {"benchmark": (0.0199, 0.0218), "a": (0.0107, 0.0138), "b": (0.0289, 0.0356)},
+    (5, 5): {"benchmark": (0.0204, 0.0233), "a": (0.0107, 0.0133), "b": (0.0288, 0.0359)},
+    (10, 1): {"benchmark": (0.0129, 0.0245), "a": (0.0182, 0.0342), "b": (0.0515, 0.0886)},
+    (10, 3): {"benchmark": (0.0211, 0.0245), "a": (0.0117, 0.0141), "b": (0.0246, 0.0364)},
+    (10, 10): {"benchmark": (0.0207, 0.0235), "a": (0.0112, 0.0135), "b": (0.0286, 0.0365)},
+}
+PREVIEWS = {"optimal": "exact", "heave": {"predicted": "ar"}}
+
+
+def _t42_runs(quick: bool) -> list[Run]:
+    return [
+        Run(f"{np_},{nc}/{case}/{pv}", {**_case(case), "controller": {**MPC, "np": np_, "nc": nc}, "preview": prev})
+        for (np_, nc), cases in T42.items()
+        for case in cases
+        for pv, prev in PREVIEWS.items()
+    ]
+
+
+def _t42_rows(m: dict[str, dict]) -> list[Row]:
+    return [
+        Row(f"Np {np_}, Nc {nc}, {case}, {pv}", m[f"{np_},{nc}/{case}/{pv}"]["error_std_rev"], vals[i])
+        for (np_, nc), cases in T42.items()
+        for case, vals in cases.items()
+        for i, pv in enumerate(PREVIEWS)
+    ]
+
+
+# --- Figs. 4.12-4.15 and 4.17-4.18: the test cases, MPC vs PID ---------------------------------
+CASES = {  # case: (MPC testbed, PID testbed)
+    "benchmark": (0.01600, 0.01911),
+    "a": (0.01377, 0.01704),
+    "b": (0.02908, 0.07235),
+    "c": (0.08765, 0.1528),
+}
+NOISY = {"a": (0.01377 + 0.01873, 0.01704 + 0.01116), "b": (0.02908 + 0.01781, 0.07235 + 0.00825)}
+
+
+def _cases_runs(quick: bool) -> list[Run]:
+    runs = []
+    for case in CASES:
+        for c in (MPC, PID):
+            sc = {**_case(case), "controller": c, "preview": {"predicted": "ar"} if c is MPC else "exact"}
+            runs.append(Run(f"{c['kind']}/{case}", sc, keep_trace=True))
+    return runs
+
+
+def _cases_rows(m: dict[str, dict]) -> list[Row]:
+    return [
+        Row(f"{ctrl.upper()} {case}", m[f"{ctrl}/{case}"]["error_std_rev"], vals[i])
+        for case, vals in CASES.items()
+        for i, ctrl in enumerate(("mpc", "pid"))
+    ]
+
+
+def _noise_runs(quick: bool) -> list[Run]:
+    return [
+        Run(f"{c['kind']}/{case}", {**_case(case, noise=True), "controller": c, "preview": {"predicted": "ar"} if c is MPC else "exact"})
+        for case in NOISY
+        for c in (MPC, PID)
+    ]  # fmt: skip
+
+
+def _noise_rows(m: dict[str, dict]) -> list[Row]:
+    return [
+        Row(f"{ctrl.upper()} {case} + noise", m[f"{ctrl}/{case}"]["error_std_rev"], vals[i])
+        for case, vals in NOISY.items()
+        for i, ctrl in enumerate(("mpc", "pid"))
+    ]
+
+
+# --- Fig. 4.20: model corner frequency -----------------------------------------------------------
+CORNERS = (0.1, 0.6, 0.8, 1.0, 1.2, 1.4, 10.0)
+
+
+def _f420_runs(quick: bool) -> list[Run]:
+    return [
+        Run(f"{case}@{k}", {**_case(case), "controller": {**MPC, "model": {"corner_rad_s": 23.78 * k}}})
+        for case in CASES
+        for k in CORNERS
+    ]
+
+
+def _f420_rows(m: dict[str, dict]) -> list[Row]:
+    # the thesis gives the ×0.1 increase per case (§4.5): 0.05925, 0.06915, 0.06357, 0.08909 rev
+    inc = {"benchmark": 0.05925, "a": 0.06915, "b": 0.06357, "c": 0.08909}
+    rows = []
+    for case in CASES:
+        base = m[f"{case}@1.0"]["error_std_rev"]
+        rows.append(Row(f"{case}: error increase at ×0.1", m[f"{case}@0.1"]["error_std_rev"] - base, inc[case]))
+        spread = [m[f"{case}@{k}"]["error_std_rev"] for k in (0.6, 0.8, 1.0, 1.2, 1.4)]
+        rows.append(Row(f"{case}: spread ×0.6–1.4 (max/min − 1)", max(spread) / min(spread) - 1, 0.31, "ratio"))
+    return rows
+
+
+EXPERIMENTS: dict[str, Experiment] = {
+    e.name: e
+    for e in [
+        Experiment(
+            "table-4.4",
+            "Sine tracking, 2 rev peak: MPC vs PID",
+            "Table 4.4 (testbed), Fig. 4.11",
+            _t44_runs,
+            _t44_rows,
+            figure="sines",
+            quick=True,
+        ),
+        Experiment("table-4.1", "MPC weights Q, R (0.1 Hz sine, Np = 10, Nc = 1)", "Table 4.1 (testbed)", _t41_runs, _t41_rows, figure="bars"),
+        Experiment(
+            "table-4.2",
+            "MPC horizons × preview (optimal = exact, heave = AR predictor) × Benchmark/A/B",
+            "Table 4.2 (testbed)",
+            _t42_runs,
+            _t42_rows,
+            notes=["'heave' previews heavecomp's AR predictor; the thesis used its FFT + observer predictor."],
+        ),
+        Experiment(
+            "test-cases",
+            "Test cases: MPC (AR-predicted preview) vs PID",
+            "Figs. 4.12–4.15 (testbed)",
+            _cases_runs,
+            _cases_rows,
+            figure="cases",
+            quick=True,
+            notes=["The cases are reconstructions calibrated on the PID (docs/scenarios.md): PID rows match by construction."],
+        ),
+        Experiment(
+            "noise",
+            "Test cases A and B with 20 Hz, 0.05 m peak noise",
+            "Figs. 4.17–4.18, §4.4.3 (testbed)",
+            _noise_runs,
+            _noise_rows,
+            figure="bars",
+        ),
+        Experiment(
+            "fig-4.20",
+            "MPC robustness to the model corner frequency (×0.1 … ×10)",
+            "Fig. 4.20, §4.5",
+            _f420_runs,
+            _f420_rows,
+            notes=["The thesis's 31 % spread is for its 'Test Case D' (§4.5), compared here with each case."],
+        ),
+    ]
+}  # fmt: skip
