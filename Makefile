@@ -1,5 +1,6 @@
 # heavecomp — one command each for a fresh machine (Rust toolchain and Python ≥ 3.10 present):
-#   make run     set up a virtualenv with heavecomp and run the main job (a thesis scenario)
+#   make run     set up a virtualenv with heavecomp and run the main job: every thesis experiment
+#                heavecomp can run, with results.json and report.html in reproduce-out/
 #   make test    set up and run every test (Rust and Python)
 #   make bench   the benchmarks (criterion, plus the per-solve QP statistics)
 PY ?= python3
@@ -14,8 +15,7 @@ setup:
 	$(BIN)/python -m pip install -q -e ".[test]"
 
 run: setup
-	$(BIN)/heavecomp run --controller mpc --plant identified --reference sine --freq-hz 0.1 \
-		--amplitude-rev 2 --duration-s 20 --score-from-s 2
+	$(BIN)/heavecomp reproduce --out reproduce-out
 
 test: setup
 	cargo test --workspace --exclude heavecomp-py

@@ -401,6 +401,43 @@ def predict(
     typer.echo(f"scored samples: {n[0]} (at {horizons[0]:g} s); rejected: {results[0].rejected or 'none'}")
 
 
+@app.command()
+def reproduce(
+    quick: Annotated[bool, typer.Option("--quick", help="A representative subset (for CI).")] = False,
+    only: Annotated[str | None, typer.Option(help="Comma-separated experiment names (see --list).")] = None,
+    out: Annotated[Path, typer.Option(help="Output folder for results.json and report.html.")] = Path("reproduce-out"),
+    workers: Annotated[int | None, typer.Option(help="Local worker processes. [default: the CPU count]")] = None,
+    dask_scheduler: Annotated[
+        str | None, typer.Option(help="Run on a Dask cluster instead, e.g. tcp://127.0.0.1:8786.")
+    ] = None,
+    list_: Annotated[bool, typer.Option("--list", help="List the experiments and exit.")] = False,
+) -> None:
+    """Run the thesis's experiments; print ours vs the thesis; write results.json and report.html."""
+    from rich.console import Console
+    from rich.table import Table
+
+    from heavecomp.reproduce import EXPERIMENTS
+    from heavecomp.reproduce.runner import reproduce as run_all
+
+    console = Console()
+    if list_:
+        for e in EXPERIMENTS.values():
+            console.print(f"{e.name:12s} {e.source:38s} {e.title}{'  [quick]' if e.quick else ''}")
+        return
+    if workers is not None and workers < 1:
+        raise typer.BadParameter(f"--workers {workers}: must be at least 1")
+    res = run_all(only.split(",") if only else None, quick, out, workers, dask_scheduler)
+    for e in res["experiments"].values():
+        t = Table(title=f"{e['title']} — {e['source']}", title_justify="left")
+        for col in ("", "heavecomp", "thesis", "ratio"):
+            t.add_column(col, justify="left" if not col else "right")
+        for r in e["rows"]:
+            fmt = lambda v: "—" if v is None else f"{v:.4g}"  # noqa: E731
+            t.add_row(r["label"], fmt(r["ours"]), fmt(r["thesis"]), fmt(r["ratio"]))
+        console.print(t)
+    console.print(f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)")
+
+
 def _title(res) -> str:
     ref = res.scenario.get("reference", {})
     if ref.get("kind") == "sine":

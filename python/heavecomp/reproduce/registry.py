@@ -68,9 +68,7 @@ SINES = {0.1: (0.0279, 0.0298), 0.125: (0.0242, 0.0457), 0.15: (0.0270, 0.0651),
 
 def _t44_runs(quick: bool) -> list[Run]:
     return [
-        Run(f"{c['kind']}@{f}", {**_sine(f), "controller": c}, keep_trace=(f == 0.1))
-        for f in SINES
-        for c in (MPC, PID)
+        Run(f"{c['kind']}@{f}", {**_sine(f), "controller": c}, keep_trace=(f == 0.1)) for f in SINES for c in (MPC, PID)
     ]
 
 
@@ -88,7 +86,9 @@ QR = [(10, 0.5, 0.0158), (10, 1, 0.0205), (10, 3, 0.0363), (10, 5, 0.0568), (10,
 
 
 def _t41_runs(quick: bool) -> list[Run]:
-    return [Run(f"q{q}r{r}", {**_sine(0.1), "controller": {**MPC, "np": 10, "nc": 1, "q": q, "r": r}}) for q, r, _ in QR]
+    return [
+        Run(f"q{q}r{r}", {**_sine(0.1), "controller": {**MPC, "np": 10, "nc": 1, "q": q, "r": r}}) for q, r, _ in QR
+    ]
 
 
 def _t41_rows(m: dict[str, dict]) -> list[Row]:
@@ -135,13 +135,22 @@ CASES = {  # case: (MPC testbed, PID testbed)
 NOISY = {"a": (0.01377 + 0.01873, 0.01704 + 0.01116), "b": (0.02908 + 0.01781, 0.07235 + 0.00825)}
 
 
+def _mpc_vs_pid(cases, noise: bool, keep_trace: bool) -> list[Run]:
+    """The MPC previewing heavecomp's AR predictor (the thesis's test cases used its predictor) and
+    the PID, on each case."""
+    return [
+        Run(
+            f"{c['kind']}/{case}",
+            {**_case(case, noise), "controller": c, "preview": {"predicted": "ar"} if c is MPC else "exact"},
+            keep_trace=keep_trace,
+        )
+        for case in cases
+        for c in (MPC, PID)
+    ]
+
+
 def _cases_runs(quick: bool) -> list[Run]:
-    runs = []
-    for case in CASES:
-        for c in (MPC, PID):
-            sc = {**_case(case), "controller": c, "preview": {"predicted": "ar"} if c is MPC else "exact"}
-            runs.append(Run(f"{c['kind']}/{case}", sc, keep_trace=True))
-    return runs
+    return _mpc_vs_pid(CASES, noise=False, keep_trace=True)
 
 
 def _cases_rows(m: dict[str, dict]) -> list[Row]:
@@ -153,11 +162,7 @@ def _cases_rows(m: dict[str, dict]) -> list[Row]:
 
 
 def _noise_runs(quick: bool) -> list[Run]:
-    return [
-        Run(f"{c['kind']}/{case}", {**_case(case, noise=True), "controller": c, "preview": {"predicted": "ar"} if c is MPC else "exact"})
-        for case in NOISY
-        for c in (MPC, PID)
-    ]  # fmt: skip
+    return _mpc_vs_pid(NOISY, noise=True, keep_trace=False)
 
 
 def _noise_rows(m: dict[str, dict]) -> list[Row]:
@@ -204,7 +209,20 @@ EXPERIMENTS: dict[str, Experiment] = {
             figure="sines",
             quick=True,
         ),
-        Experiment("table-4.1", "MPC weights Q, R (0.1 Hz sine, Np = 10, Nc = 1)", "Table 4.1 (testbed)", _t41_runs, _t41_rows, figure="bars"),
+        Experiment(
+            "table-4.1",
+            "MPC weights Q, R (0.1 Hz sine, Np = 10, Nc = 1)",
+            "Table 4.1 (testbed)",
+            _t41_runs,
+            _t41_rows,
+            figure="bars",
+            notes=[
+                "Not reproduced: with eq. 4.1 as written (R on Δu, exact preview) heavecomp's MPC is nearly "
+                "insensitive to R on this sine (≈0.028–0.029 rev for every row), where the thesis's error grows "
+                "×60 from R/Q = 0.05 to 20. The sine needs Δu ≤ 0.035 V per step, so the R term costs little "
+                "next to tracking; the thesis's LabVIEW MPC must have scaled its weights differently (not stated)."
+            ],
+        ),
         Experiment(
             "table-4.2",
             "MPC horizons × preview (optimal = exact, heave = AR predictor) × Benchmark/A/B",
@@ -221,7 +239,10 @@ EXPERIMENTS: dict[str, Experiment] = {
             _cases_rows,
             figure="cases",
             quick=True,
-            notes=["The cases are reconstructions calibrated on the PID (docs/scenarios.md): PID rows match by construction."],
+            notes=[
+                "The cases are reconstructions calibrated on the PID (docs/scenarios.md): "
+                "PID rows match by construction."
+            ],
         ),
         Experiment(
             "noise",

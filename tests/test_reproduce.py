@@ -1,0 +1,125 @@
+"""`heavecomp reproduce`: registry, outputs, atomic writes, executors (local, Dask), the report in a
+browser."""
+
+import json
+import shutil
+import socket
+import subprocess
+import sys
+import time
+
+import pytest
+from heavecomp import ConfigError
+from heavecomp.reproduce import EXPERIMENTS, reproduce
+from heavecomp.reproduce import runner as runner_mod
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "heavecomp", *args], capture_output=True, text=True, timeout=600)
+
+
+def _tables(results: dict) -> dict:
+    return {name: e["rows"] for name, e in results["experiments"].items()}
+
+
+def test_quick_run_writes_results_and_a_self_contained_report(tmp_path):
+    p = cli("reproduce", "--quick", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    res = json.loads((tmp_path / "results.json").read_text())
+    assert res["heavecomp_version"] and "git_revision" in res and res["quick"] is True
+    assert set(res["experiments"]) == {e.name for e in EXPERIMENTS.values() if e.quick}
+    for e in res["experiments"].values():
+        assert e["rows"] and all(r["ours"] > 0 for r in e["rows"])
+        assert e["scenarios"]  # the configuration that produced every cell
+    html = (tmp_path / "report.html").read_text()
+    assert html.count("src='data:image/png;base64,") >= 2
+    assert "http://" not in html and "https://" not in html  # no network needed
+    assert "Sine tracking" in p.stdout
+
+
+def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
+    res = reproduce(out_dir=tmp_path, progress=False, workers=2)
+    assert set(res["experiments"]) == set(EXPERIMENTS)
+    rows = {r["label"]: r for r in res["experiments"]["table-4.4"]["rows"]}
+    for f in ("0.1", "0.125", "0.15", "0.2"):
+        assert rows[f"MPC {f} Hz"]["ours"] < rows[f"PID {f} Hz"]["ours"]
+    cases = {r["label"]: r["ours"] for r in res["experiments"]["test-cases"]["rows"]}
+    assert all(cases[f"MPC {c}"] < cases[f"PID {c}"] for c in ("benchmark", "a", "b", "c"))
+    corner = {r["label"]: r["ours"] for r in res["experiments"]["fig-4.20"]["rows"]}
+    assert all(corner[f"{c}: error increase at ×0.1"] > 0 for c in ("benchmark", "a", "b", "c"))
+
+
+def test_unknown_experiment_is_a_clear_error():
+    with pytest.raises(ConfigError, match="unknown experiment"):
+        runner_mod.select(["table-9.9"], False)
+    p = cli("reproduce", "--only", "nope")
+    assert p.returncode == 1 and "unknown experiment(s) nope" in p.stderr and len(p.stderr.splitlines()) == 1
+
+
+def test_an_interrupted_run_leaves_no_half_written_report(tmp_path, monkeypatch):
+    (tmp_path / "report.html").write_text("previous")
+    import heavecomp.reproduce.report as report
+
+    def boom(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(report, "render", boom)
+    with pytest.raises(KeyboardInterrupt):
+        reproduce(only=["table-4.4"], out_dir=tmp_path, progress=False, workers=1)
+    assert (tmp_path / "report.html").read_text() == "previous"
+    assert not (tmp_path / "results.json").exists()
+    assert not list(tmp_path.glob(".*.tmp"))
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_dask_cluster_gives_the_same_tables_as_the_local_pool(tmp_path):
+    pytest.importorskip("dask.distributed")
+    dask = shutil.which("dask") or pytest.skip("no dask command")
+    port = _free_port()
+    addr = f"tcp://127.0.0.1:{port}"
+    procs = [
+        subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
+                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    ]  # fmt: skip
+    try:
+        time.sleep(2)
+        for _ in range(2):
+            procs.append(
+                subprocess.Popen(
+                    [dask, "worker", addr, "--host", "127.0.0.1", "--nthreads", "1", "--no-dashboard"],
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
+                )  # fmt: skip
+            )
+        local = reproduce(only=["table-4.4", "noise"], out_dir=tmp_path / "local", progress=False, workers=2)
+        remote = reproduce(only=["table-4.4", "noise"], out_dir=tmp_path / "dask", progress=False, dask_scheduler=addr)
+        assert _tables(local) == _tables(remote)
+        assert json.loads((tmp_path / "dask" / "results.json").read_text())["experiments"].keys() == {
+            "table-4.4",
+            "noise",
+        }
+    finally:
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=20)
+
+
+def test_report_renders_in_headless_chromium(tmp_path):
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if not browser:
+        pytest.skip("chromium not installed")
+    reproduce(only=["table-4.4"], out_dir=tmp_path, progress=False, workers=1)
+    shot = tmp_path / "shot.png"
+    p = subprocess.run(
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", f"--screenshot={shot}", "--window-size=1200,2000",
+         (tmp_path / "report.html").as_uri()],
+        capture_output=True, text=True, timeout=120,
+    )  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    assert shot.stat().st_size > 20_000
