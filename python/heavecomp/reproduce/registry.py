@@ -217,10 +217,11 @@ EXPERIMENTS: dict[str, Experiment] = {
             _t41_rows,
             figure="bars",
             notes=[
-                "Not reproduced: with eq. 4.1 as written (R on Δu, exact preview) heavecomp's MPC is nearly "
-                "insensitive to R on this sine (≈0.028–0.029 rev for every row), where the thesis's error grows "
-                "×60 from R/Q = 0.05 to 20. The sine needs Δu ≤ 0.035 V per step, so the R term costs little "
-                "next to tracking; the thesis's LabVIEW MPC must have scaled its weights differently (not stated)."
+                "Only partly reproduced: with eq. 4.1 as written (R on Δu, exact preview) heavecomp's MPC is "
+                "insensitive to R at Q = 10 (0.028–0.029 rev where the thesis has 0.016–0.100) and its error "
+                "rises as Q falls at R = 10 (0.028 → 0.26 rev; thesis 0.10 → 0.94): the same direction, 3–6× "
+                "weaker. The sine needs Δu ≤ 0.035 V per step, so R costs little next to tracking; the "
+                "thesis's LabVIEW MPC must have scaled its weights differently (it does not say how)."
             ],
         ),
         Experiment(
