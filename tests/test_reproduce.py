@@ -28,9 +28,9 @@ def test_quick_run_writes_results_and_a_self_contained_report(tmp_path):
     res = json.loads((tmp_path / "results.json").read_text())
     assert res["heavecomp_version"] and "git_revision" in res and res["quick"] is True
     assert set(res["experiments"]) == {e.name for e in EXPERIMENTS.values() if e.quick}
-    for e in res["experiments"].values():
+    for name, e in res["experiments"].items():
         assert e["rows"] and all(r["ours"] > 0 for r in e["rows"])
-        assert e["scenarios"]  # the configuration that produced every cell
+        assert e["scenarios"] or EXPERIMENTS[name].compute  # the configuration behind every cell
     html = (tmp_path / "report.html").read_text()
     assert html.count("src='data:image/png;base64,") >= 2
     assert "http://" not in html and "https://" not in html  # no network needed

@@ -401,6 +401,57 @@ def predict(
     typer.echo(f"scored samples: {n[0]} (at {horizons[0]:g} s); rejected: {results[0].rejected or 'none'}")
 
 
+class Experiment(str, Enum):
+    ramp = "ramp"
+    step = "step"
+    frequency = "frequency"
+
+
+@app.command()
+def identify(
+    experiment: Annotated[Experiment, typer.Option(help="Identification experiment (thesis ch. 3).")],
+    plant: Annotated[
+        PlantName | None, typer.Option(help="Run it on this simulated plant. [default: identified]")
+    ] = None,
+    data: Annotated[
+        Path | None, typer.Option(help="Or analyse a recording: CSV with time_s, voltage_v, velocity_rps|position_rev.")
+    ] = None,
+    deadband: Annotated[
+        str | None, typer.Option(help="Deadband edges LO,HI [V] for the step analysis of recorded data.")
+    ] = None,
+    save_record: Annotated[Path | None, typer.Option(help="Also write the simulated record as CSV.")] = None,
+    json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
+) -> None:
+    """Identify the winch: deadband (ramp), velocity transfer function (step), corner (frequency)."""
+    from heavecomp import identify as ident
+
+    if data is not None and plant is not None:
+        raise typer.BadParameter("give --plant or --data, not both")
+    edges = None
+    if deadband:
+        try:
+            edges = tuple(float(x) for x in deadband.split(","))
+            assert len(edges) == 2 and edges[0] < 6.0 < edges[1]
+        except (ValueError, AssertionError):
+            raise typer.BadParameter(f"--deadband {deadband!r}: expected LO,HI with LO < 6 < HI volts") from None
+    name = plant.value if plant else "identified"
+    res = ident.identify(experiment.value, None if data else name, data, edges)
+    if save_record and data is None:
+        ident.write_record(ident.plant_experiment(experiment.value, name, edges or res.get("deadband_v")), save_record)
+    if json_out:
+        typer.echo(json.dumps(_nan_to_none(res)))
+        return
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=f"{experiment.value} identification ({res['source']})", show_header=False, box=None)
+    for k, v in res.items():
+        if k in ("experiment", "source") or isinstance(v, (list, dict)):
+            continue
+        t.add_row(k, "—" if v is None else f"{v:.4g}")
+    Console().print(t)
+
+
 @app.command()
 def reproduce(
     quick: Annotated[bool, typer.Option("--quick", help="A representative subset (for CI).")] = False,
@@ -414,6 +465,7 @@ def reproduce(
 ) -> None:
     """Run the thesis's experiments; print ours vs the thesis; write results.json and report.html."""
     from rich.console import Console
+    from rich.markup import escape
     from rich.table import Table
 
     from heavecomp.reproduce import EXPERIMENTS
@@ -433,7 +485,7 @@ def reproduce(
             t.add_column(col, justify="left" if not col else "right")
         for r in e["rows"]:
             fmt = lambda v: "—" if v is None else f"{v:.4g}"  # noqa: E731
-            t.add_row(r["label"], fmt(r["ours"]), fmt(r["thesis"]), fmt(r["ratio"]))
+            t.add_row(escape(r["label"]), fmt(r["ours"]), fmt(r["thesis"]), fmt(r["ratio"]))
         console.print(t)
     console.print(f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)")
 

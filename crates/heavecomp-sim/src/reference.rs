@@ -54,6 +54,31 @@ pub enum ReferenceConfig {
     },
     /// The winch's vertical motion in a sea state ([`crate::sea`]), through the drum.
     Sea(SeaState),
+    /// Open loop: the valve signal steps through `levels_v`, each held `hold_s` (thesis §3.5: step
+    /// responses for the transfer-function fit).
+    VoltageSteps {
+        /// Signal levels [V], each in [3, 9].
+        levels_v: Vec<f64>,
+        /// Time at each level [s], > 0.
+        hold_s: f64,
+    },
+    /// Open loop: a stepped sine sweep v(t) = offset + A sin(2π fᵢ t′) for each frequency in turn,
+    /// `cycles` whole periods each, t′ restarting at 0 in each segment (thesis §3.5: 0.275 V peak,
+    /// 0.1–10 Hz, for the frequency response).
+    VoltageSweep {
+        /// Centre of the sine [V].
+        offset_v: f64,
+        /// Peak amplitude A [V], > 0. The signal stays within [3, 9] V.
+        amplitude_v: f64,
+        /// Frequencies [Hz], each > 0.
+        freqs_hz: Vec<f64>,
+        /// Whole periods per frequency, ≥ 1. Default 5.
+        #[serde(default = "five")]
+        cycles: usize,
+        /// Each segment lasts at least this long (more whole periods) [s], ≥ 0. Default 0.
+        #[serde(default)]
+        min_segment_s: f64,
+    },
     /// Open loop (no controller): the valve signal holds `low_v` for `hold_s`, ramps to `high_v`
     /// over `ramp_s` and back over `ramp_s` (thesis §3.4, Fig. 3.8: 3 → 9 → 3 V, 60 s each way).
     VoltageRamp {
@@ -84,6 +109,9 @@ fn nine() -> f64 {
 fn sixty() -> f64 {
     60.0
 }
+fn five() -> usize {
+    5
+}
 
 impl Default for ReferenceConfig {
     fn default() -> Self {
@@ -105,34 +133,91 @@ pub enum Drive {
 }
 
 /// An open-loop valve-signal profile.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct ValveProfile {
-    low_v: f64,
-    high_v: f64,
-    ramp_s: f64,
-    hold_s: f64,
+#[derive(Debug, Clone, PartialEq)]
+pub enum ValveProfile {
+    /// Hold, ramp up, ramp down.
+    Ramp {
+        /// Low end [V].
+        low_v: f64,
+        /// High end [V].
+        high_v: f64,
+        /// Each ramp [s].
+        ramp_s: f64,
+        /// Initial hold [s].
+        hold_s: f64,
+    },
+    /// Held levels.
+    Steps {
+        /// Levels [V].
+        levels_v: Vec<f64>,
+        /// Hold per level [s].
+        hold_s: f64,
+    },
+    /// Stepped sine sweep; `segments` holds (start time, frequency) per segment.
+    Sweep {
+        /// Centre [V].
+        offset_v: f64,
+        /// Peak amplitude [V].
+        amplitude_v: f64,
+        /// (segment start [s], frequency [Hz]).
+        segments: Vec<(f64, f64)>,
+        /// End of the last segment [s].
+        end_s: f64,
+    },
 }
 
 impl ValveProfile {
     /// The signal at time `t_s` [V].
     #[inline]
     pub fn at(&self, t_s: f64) -> f64 {
-        let t = t_s - self.hold_s;
-        let span = self.high_v - self.low_v;
-        if t <= 0.0 {
-            self.low_v
-        } else if t <= self.ramp_s {
-            self.low_v + span * t / self.ramp_s
-        } else if t <= 2.0 * self.ramp_s {
-            self.high_v - span * (t - self.ramp_s) / self.ramp_s
-        } else {
-            self.low_v
+        match self {
+            ValveProfile::Ramp {
+                low_v,
+                high_v,
+                ramp_s,
+                hold_s,
+            } => {
+                let t = t_s - hold_s;
+                let span = high_v - low_v;
+                if t <= 0.0 {
+                    *low_v
+                } else if t <= *ramp_s {
+                    low_v + span * t / ramp_s
+                } else if t <= 2.0 * ramp_s {
+                    high_v - span * (t - ramp_s) / ramp_s
+                } else {
+                    *low_v
+                }
+            }
+            ValveProfile::Steps { levels_v, hold_s } => {
+                let i = ((t_s / hold_s).max(0.0) as usize).min(levels_v.len() - 1);
+                levels_v[i]
+            }
+            ValveProfile::Sweep {
+                offset_v,
+                amplitude_v,
+                segments,
+                end_s,
+            } => {
+                if t_s >= *end_s {
+                    return *offset_v;
+                }
+                let i = segments
+                    .partition_point(|&(start, _)| start <= t_s)
+                    .saturating_sub(1);
+                let (start, f) = segments[i];
+                offset_v + amplitude_v * (std::f64::consts::TAU * f * (t_s - start)).sin()
+            }
         }
     }
 
     /// Total length of the profile [s].
     pub fn length_s(&self) -> f64 {
-        self.hold_s + 2.0 * self.ramp_s
+        match self {
+            ValveProfile::Ramp { ramp_s, hold_s, .. } => hold_s + 2.0 * ramp_s,
+            ValveProfile::Steps { levels_v, hold_s } => levels_v.len() as f64 * hold_s,
+            ValveProfile::Sweep { end_s, .. } => *end_s,
+        }
     }
 }
 
@@ -146,6 +231,8 @@ impl ReferenceConfig {
             ReferenceConfig::Case { .. } => "case",
             ReferenceConfig::Sea(_) => "sea",
             ReferenceConfig::VoltageRamp { .. } => "voltage-ramp",
+            ReferenceConfig::VoltageSteps { .. } => "voltage-steps",
+            ReferenceConfig::VoltageSweep { .. } => "voltage-sweep",
         }
     }
 
@@ -157,20 +244,7 @@ impl ReferenceConfig {
                 (Some(a), Some(b)) => Some(b - a),
                 _ => None,
             },
-            ReferenceConfig::VoltageRamp {
-                low_v,
-                high_v,
-                ramp_s,
-                hold_s,
-            } => Some(
-                ValveProfile {
-                    low_v: *low_v,
-                    high_v: *high_v,
-                    ramp_s: *ramp_s,
-                    hold_s: *hold_s,
-                }
-                .length_s(),
-            ),
+            r if r.is_open_loop() => r.valve_profile().ok().flatten().map(|p| p.length_s()),
             _ => None,
         }
     }
@@ -250,22 +324,59 @@ impl ReferenceConfig {
                     .map(m_to_rev)
                     .collect(),
             )),
+            ReferenceConfig::VoltageRamp { .. }
+            | ReferenceConfig::VoltageSteps { .. }
+            | ReferenceConfig::VoltageSweep { .. } => Ok(Drive::Valve(
+                self.valve_profile()?.expect("open-loop reference"),
+            )),
+        }
+    }
+
+    /// Whether the reference drives the valve directly (no controller).
+    pub fn is_open_loop(&self) -> bool {
+        matches!(
+            self,
+            ReferenceConfig::VoltageRamp { .. }
+                | ReferenceConfig::VoltageSteps { .. }
+                | ReferenceConfig::VoltageSweep { .. }
+        )
+    }
+
+    /// The validated open-loop valve profile (`None` for a set-point reference).
+    pub fn valve_profile(&self) -> Result<Option<ValveProfile>, SimError> {
+        let signal = |field: &'static str, v: f64| -> Result<(), SimError> {
+            if v.is_finite() && (VALVE_MIN_V..=VALVE_MAX_V).contains(&v) {
+                Ok(())
+            } else {
+                Err(ConfigError::OutOfRange {
+                    field,
+                    value: v,
+                    bound: "in [3, 9] V",
+                }
+                .into())
+            }
+        };
+        let positive = |field: &'static str, v: f64| -> Result<(), SimError> {
+            if v.is_finite() && v > 0.0 {
+                Ok(())
+            } else {
+                Err(ConfigError::OutOfRange {
+                    field,
+                    value: v,
+                    bound: "> 0",
+                }
+                .into())
+            }
+        };
+        Ok(Some(match self {
             ReferenceConfig::VoltageRamp {
                 low_v,
                 high_v,
                 ramp_s,
                 hold_s,
             } => {
-                for (field, v) in [("reference.low_v", *low_v), ("reference.high_v", *high_v)] {
-                    if !(v.is_finite() && (VALVE_MIN_V..=VALVE_MAX_V).contains(&v)) {
-                        return Err(ConfigError::OutOfRange {
-                            field,
-                            value: v,
-                            bound: "in [3, 9] V",
-                        }
-                        .into());
-                    }
-                }
+                signal("reference.low_v", *low_v)?;
+                signal("reference.high_v", *high_v)?;
                 if low_v >= high_v {
                     return Err(ConfigError::Inconsistent {
                         field: "reference.low_v",
@@ -273,14 +384,7 @@ impl ReferenceConfig {
                     }
                     .into());
                 }
-                if !(ramp_s.is_finite() && *ramp_s > 0.0) {
-                    return Err(ConfigError::OutOfRange {
-                        field: "reference.ramp_s",
-                        value: *ramp_s,
-                        bound: "> 0",
-                    }
-                    .into());
-                }
+                positive("reference.ramp_s", *ramp_s)?;
                 if !(hold_s.is_finite() && *hold_s >= 0.0) {
                     return Err(ConfigError::OutOfRange {
                         field: "reference.hold_s",
@@ -289,14 +393,62 @@ impl ReferenceConfig {
                     }
                     .into());
                 }
-                Ok(Drive::Valve(ValveProfile {
+                ValveProfile::Ramp {
                     low_v: *low_v,
                     high_v: *high_v,
                     ramp_s: *ramp_s,
                     hold_s: *hold_s,
-                }))
+                }
             }
-        }
+            ReferenceConfig::VoltageSteps { levels_v, hold_s } => {
+                if levels_v.is_empty() {
+                    return Err(SimError::Data {
+                        field: "reference.levels_v",
+                        reason: "needs at least one level".into(),
+                    });
+                }
+                for v in levels_v {
+                    signal("reference.levels_v", *v)?;
+                }
+                positive("reference.hold_s", *hold_s)?;
+                ValveProfile::Steps {
+                    levels_v: levels_v.clone(),
+                    hold_s: *hold_s,
+                }
+            }
+            ReferenceConfig::VoltageSweep {
+                offset_v,
+                amplitude_v,
+                freqs_hz,
+                cycles,
+                min_segment_s,
+            } => {
+                positive("reference.amplitude_v", *amplitude_v)?;
+                signal("reference.offset_v", offset_v - amplitude_v)?;
+                signal("reference.offset_v", offset_v + amplitude_v)?;
+                if freqs_hz.is_empty() || *cycles == 0 {
+                    return Err(SimError::Data {
+                        field: "reference.freqs_hz",
+                        reason: "needs at least one frequency and one cycle".into(),
+                    });
+                }
+                let mut t = 0.0;
+                let mut segments = Vec::with_capacity(freqs_hz.len());
+                for f in freqs_hz {
+                    positive("reference.freqs_hz", *f)?;
+                    segments.push((t, *f));
+                    let n = (*cycles as f64).max((min_segment_s * f).ceil());
+                    t += n / f;
+                }
+                ValveProfile::Sweep {
+                    offset_v: *offset_v,
+                    amplitude_v: *amplitude_v,
+                    segments,
+                    end_s: t,
+                }
+            }
+            _ => return Ok(None),
+        }))
     }
 }
 

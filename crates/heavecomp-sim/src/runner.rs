@@ -45,7 +45,20 @@ pub struct RunResult {
 pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let start = Instant::now();
     let mut lp = ControlLoop::new(&s.loop_config())?;
-    let ts = lp.controller().ts_s();
+    let ts = match s.record_dt_s {
+        Some(r) if s.reference.is_open_loop() => {
+            if !(r.is_finite() && r > 0.0) {
+                return Err(heavecomp_core::ConfigError::OutOfRange {
+                    field: "record_dt_s",
+                    value: r,
+                    bound: "> 0",
+                }
+                .into());
+            }
+            r
+        }
+        _ => lp.controller().ts_s(),
+    };
     let substeps = s.substeps(ts)?;
     let duration = s.duration()?;
     let (from, to) = s.score_window(duration)?;

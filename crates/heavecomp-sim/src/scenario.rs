@@ -56,6 +56,9 @@ pub struct Scenario {
     /// End of the scoring window [s]. Default: the reference's own window (a thesis case: 240 s, or
     /// 215 s for the Benchmark), else the end of the run.
     pub score_to_s: Option<f64>,
+    /// Trace interval of an open-loop run [s], a multiple of `dt_s`. Default: the controller's
+    /// sample time. (Closed-loop traces are always at the controller's sample time.)
+    pub record_dt_s: Option<f64>,
 }
 
 impl Default for Scenario {
@@ -70,6 +73,7 @@ impl Default for Scenario {
             dt_s: MAX_DT_S,
             score_from_s: None,
             score_to_s: None,
+            record_dt_s: None,
         }
     }
 }

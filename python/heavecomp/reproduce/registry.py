@@ -57,6 +57,8 @@ class Experiment:
     source: str
     runs: Callable[[bool], list[Run]]
     rows: Callable[[dict[str, dict]], list[Row]]
+    #: computed in the main process instead of from runs (identification, which runs its own pipeline)
+    compute: Callable[[], list[Row]] | None = None
     figure: str | None = None  # name of a figure builder in heavecomp.reproduce.figures
     quick: bool = False  # part of --quick
     notes: list[str] = field(default_factory=list)
@@ -197,9 +199,37 @@ def _f420_rows(m: dict[str, dict]) -> list[Row]:
     return rows
 
 
+# --- Chapter 3: identification ---------------------------------------------------------------
+def _ch3_rows() -> list[Row]:
+    from heavecomp.identify import identify
+
+    ramp, step, freq = identify("ramp"), identify("step"), identify("frequency")
+    return [
+        Row("deadband low edge [V]", ramp["deadband_low_v"], 5.37, "V"),
+        Row("deadband high edge [V]", ramp["deadband_high_v"], 7.125, "V"),
+        Row("velocity gain, first-order fit [rps/V]", step["gain_rps_per_v"], 26.6167 / 23.78, "rps/V"),
+        Row("velocity pole, first-order fit [rad/s]", step["pole_rad_s"], 23.78, "rad/s"),
+        Row("−3 dB corner [rad/s] (thesis TF; measured 50.27)", freq["corner_rad_s"], 29.47, "rad/s"),
+    ]
+
+
 EXPERIMENTS: dict[str, Experiment] = {
     e.name: e
     for e in [
+        Experiment(
+            "ch3-identification",
+            "Identification: ramp deadband, step transfer function, frequency response",
+            "§3.4–3.5, Figs. 3.9–3.14, eqs. 3.2–3.3",
+            lambda quick: [],
+            lambda m: [],
+            compute=_ch3_rows,
+            quick=True,
+            notes=[
+                "Run on the identified plant, whose truth is the thesis's identified values: this checks that "
+                "the identification recovers them. The thesis's −3 dB value is its TF's (29.47 rad/s; the "
+                "testbed measured 50.27) — heavecomp's plant is first order, so its corner is its pole."
+            ],
+        ),
         Experiment(
             "table-4.4",
             "Sine tracking, 2 rev peak: MPC vs PID",

@@ -110,7 +110,6 @@ def reproduce(
     with Progress(transient=True, disable=not progress) as bar:
         task = bar.add_task(f"{len(jobs)} runs", total=len(jobs))
         outputs = _execute(jobs, workers, dask_scheduler, lambda: bar.advance(task))
-    wall = time.perf_counter() - t0
     per_exp: dict[str, dict[str, dict]] = {e.name: {} for e in exps}
     for (name, key), o in zip(where, outputs):
         per_exp[name][key] = o
@@ -122,7 +121,7 @@ def reproduce(
     }
     for e in exps:
         metrics = {k: v["metrics"] for k, v in per_exp[e.name].items()}
-        rows = e.rows(metrics)
+        rows = e.compute() if e.compute else e.rows(metrics)
         results["experiments"][e.name] = {
             "title": e.title,
             "source": e.source,
@@ -132,6 +131,7 @@ def reproduce(
             ],
             "scenarios": {run.key: run.scenario for run in e.runs(quick)},
         }
+    wall = time.perf_counter() - t0
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     from heavecomp.reproduce.report import render

@@ -1,0 +1,58 @@
+"""System identification (thesis ch. 3): recovery of what was put in, on the simulator and on
+recorded data generated from known parameters."""
+
+import json
+import subprocess
+import sys
+
+import pytest
+from heavecomp import DataError
+from heavecomp.identify import identify, plant_experiment, write_record
+
+
+def cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "heavecomp", *args], capture_output=True, text=True, timeout=300)
+
+
+def test_recovers_the_identified_plant():
+    ramp = identify("ramp")
+    assert abs(ramp["deadband_low_v"] - 5.37) < 0.05 and abs(ramp["deadband_high_v"] - 7.125) < 0.05
+    assert 0 < ramp["hysteresis_v"] < 0.1  # the play left over by the 0.3 V dither
+    step = identify("step")
+    assert abs(step["pole_rad_s"] / 23.78 - 1) < 0.30
+    assert abs(step["gain_rps_per_v"] / 1.12 - 1) < 0.15
+    assert step["negative_gain_rps_per_v"] < step["positive_gain_rps_per_v"]  # the slower side
+    freq = identify("frequency")
+    # a first-order lag's −3 dB corner is its pole
+    assert abs(freq["corner_rad_s"] / 23.78 - 1) < 0.30
+
+
+def test_recovers_known_parameters_from_recorded_data(tmp_path):
+    plant = {"kind": "identified", "deadband_low_v": 5.2, "deadband_high_v": 7.3, "pole_rad_s": 40.0}
+    ramp_csv, step_csv, freq_csv = tmp_path / "ramp.csv", tmp_path / "step.csv", tmp_path / "freq.csv"
+    write_record(plant_experiment("ramp", plant), ramp_csv)
+    ramp = identify("ramp", data=ramp_csv)
+    assert abs(ramp["deadband_low_v"] - 5.2) < 0.05 and abs(ramp["deadband_high_v"] - 7.3) < 0.05
+    edges = (ramp["deadband_low_v"], ramp["deadband_high_v"])
+    write_record(plant_experiment("step", plant, edges), step_csv)
+    step = identify("step", data=step_csv, edges=edges)
+    assert abs(step["pole_rad_s"] / 40 - 1) < 0.30
+    write_record(plant_experiment("frequency", plant, edges), freq_csv)
+    assert abs(identify("frequency", data=freq_csv)["corner_rad_s"] / 40 - 1) < 0.30
+
+
+def test_cli_json_keys_and_errors(tmp_path):
+    for exp, keys in [("ramp", {"deadband_low_v", "deadband_high_v"}), ("step", {"gain_rps_per_v", "pole_rad_s"})]:
+        p = cli("identify", "--plant", "identified", "--experiment", exp, "--json")
+        assert p.returncode == 0, p.stderr
+        assert keys <= json.loads(p.stdout).keys()
+    bad = tmp_path / "bad.csv"
+    bad.write_text("time_s,volts\n0,6\n1,6\n")
+    p = cli("identify", "--data", str(bad), "--experiment", "ramp")
+    assert p.returncode == 1 and "missing column voltage_v" in p.stderr
+    p = cli("identify", "--data", str(bad), "--experiment", "step", "--deadband", "7,5")
+    assert p.returncode == 2 and "--deadband" in p.stderr
+    with pytest.raises(DataError, match="needs a velocity_rps or position_rev column"):
+        ok = tmp_path / "nov.csv"
+        ok.write_text("time_s,voltage_v\n" + "".join(f"{k},6\n" for k in range(20)))
+        identify("ramp", data=ok)
