@@ -40,3 +40,13 @@ def test_mpc_beats_pid(errors, f):
 def test_pid_to_mpc_ratio_grows_with_frequency(errors):
     ratios = [errors[f][1] / errors[f][0] for f in sorted(TABLE_4_4)]
     assert all(b > a for a, b in zip(ratios, ratios[1:])), ratios
+
+
+def test_parallel_integral_removes_the_asymmetry_bias():
+    """§5.5.1's proposed parallel integral term: on the identified plant the asymmetric valve leaves a
+    bias that the thesis MPC cannot remove (its error mean), and the integral term can."""
+    kw = dict(reference="sine", freq_hz=0.1, amplitude_rev=2.0, duration_s=40, score_from_s=10)
+    plain = heavecomp.run(controller="mpc", **kw).metrics
+    with_i = heavecomp.run(controller="mpc", integral=True, **kw).metrics
+    assert with_i.error_std_rev < 0.8 * plain.error_std_rev
+    assert abs(with_i.error_mean_rev) < 0.5 * abs(plain.error_mean_rev)

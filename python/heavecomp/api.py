@@ -47,7 +47,7 @@ REFERENCE_OPTIONS: dict[str, tuple[str, ...]] = {
     "voltage-ramp": (),
 }
 REFERENCES = tuple(REFERENCE_OPTIONS)
-MPC_OPTIONS = ("np", "nc", "q", "r", "p")
+MPC_OPTIONS = ("np", "nc", "q", "r", "p", "integral")
 
 
 def scenario(
@@ -92,6 +92,10 @@ def scenario(
                 f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {ctrl['kind']})"
             )
         ctrl.setdefault("kind", "mpc")
+        integral = mpc_set.pop("integral", None)
+        if integral is not None and integral is not False:
+            # True: the §5.5.1 parallel integral with its defaults; a number: its gain Ki [V/(rev·s)]
+            ctrl["integral"] = {} if integral is True else {"ki_v_per_rev_s": float(integral)}
         ctrl.update(mpc_set)
     if plant is not None:
         _choice("plant", plant, PLANTS)

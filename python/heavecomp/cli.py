@@ -145,6 +145,7 @@ _FIELD_TO_OPTION = {
     "mpc.q": "--q",
     "mpc.r": "--r",
     "mpc.p": "--p",
+    "mpc.integral.ki_v_per_rev_s": "--integral",
     "reference.hs_m": "--hs-m",
     "reference.tp_s": "--tp-s",
     "reference.gamma": "--gamma",
@@ -233,6 +234,10 @@ def run(
     nc: Annotated[int | None, typer.Option(help="MPC control horizon [samples]. [default: 1]")] = None,
     q: Annotated[float | None, typer.Option(help="MPC tracking weight Q. [default: 10]")] = None,
     r: Annotated[float | None, typer.Option(help="MPC input-rate weight R. [default: 0.5]")] = None,
+    integral: Annotated[
+        float | None,
+        typer.Option(help="Add the thesis's parallel integral term to the MPC (§5.5.1), with this gain [V/(rev·s)]."),
+    ] = None,
     preview: Annotated[
         Preview | None,
         typer.Option(
@@ -268,6 +273,7 @@ def run(
         nc=nc,
         q=q,
         r=r,
+        integral=integral,
         **opts,
     )
     res = run_scenario(s)

@@ -199,6 +199,30 @@ def _f420_rows(m: dict[str, dict]) -> list[Row]:
     return rows
 
 
+# --- §5.5.1: the MPC with a parallel integral term ------------------------------------------------
+def _mpci_runs(quick: bool) -> list[Run]:
+    runs = []
+    for f in SINES:
+        for name, c in (("mpc", MPC), ("mpci", {**MPC, "integral": {}}), ("pid", PID)):
+            runs.append(Run(f"{name}@{f}", {**_sine(f), "controller": c}))
+    for case in ("a", "b"):
+        for name, c in (("mpc", MPC), ("mpci", {**MPC, "integral": {}})):
+            runs.append(Run(f"{name}/{case}", {**_case(case), "controller": c, "preview": {"predicted": "ar"}}))
+    return runs
+
+
+def _mpci_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for f, (tm, tp) in SINES.items():
+        rows.append(Row(f"MPC {f:g} Hz", m[f"mpc@{f}"]["error_std_rev"], tm))
+        rows.append(Row(f"MPC + integral {f:g} Hz", m[f"mpci@{f}"]["error_std_rev"], None))
+        rows.append(Row(f"PID {f:g} Hz", m[f"pid@{f}"]["error_std_rev"], tp))
+    for case in ("a", "b"):
+        rows.append(Row(f"MPC {case}", m[f"mpc/{case}"]["error_std_rev"], CASES[case][0]))
+        rows.append(Row(f"MPC + integral {case}", m[f"mpci/{case}"]["error_std_rev"], None))
+    return rows
+
+
 # --- Chapter 3: identification ---------------------------------------------------------------
 def _ch3_rows() -> list[Row]:
     from heavecomp.identify import identify
@@ -282,6 +306,18 @@ EXPERIMENTS: dict[str, Experiment] = {
             _noise_runs,
             _noise_rows,
             figure="bars",
+        ),
+        Experiment(
+            "mpc-integral",
+            "The MPC with the parallel integral term the thesis proposes (unloaded, identified plant)",
+            "§5.5.1, §6.3",
+            _mpci_runs,
+            _mpci_rows,
+            notes=[
+                "The thesis proposes the term for the loaded winch (motor leakage) and gives no result; on the "
+                "unloaded identified plant it removes the bias the asymmetric valve leaves (Ki = 10 V/(rev·s), "
+                "assumed). The loaded comparison waits for the hydraulic simulator."
+            ],
         ),
         Experiment(
             "fig-4.20",

@@ -45,6 +45,35 @@ pub enum VelocityEstimate {
     Difference,
 }
 
+/// The integral term the thesis proposes to run in parallel with the MPC (§5.5.1: "an integral
+/// controller … in parallel with the MPC whereby the MPC would still correct for upcoming changes in
+/// set-point while the integral controller would correct for slowly changing constant offsets"):
+///
+/// ```text
+/// u_i(k) = clamp(u_i(k−1) + Kᵢ · (r(k) − θ(k)) · ts, ±limit)      u(k) = clamp(u_MPC(k) + u_i(k), u_min, u_max)
+/// ```
+///
+/// The integral does not grow while the total command sits at a bound in its direction
+/// (anti-windup). The MPC's own Δu cost and velocity estimate use its own and the applied input.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ParallelIntegral {
+    /// Integral gain Kᵢ [V per rev·s], > 0. Default 10 (**assumed**; the thesis gives none. On the
+    /// identified plant 2 … 20 all help on sines, where the asymmetric valve leaves a bias).
+    pub ki_v_per_rev_s: f64,
+    /// Clamp on |u_i| [V], > 0. Default 1.
+    pub limit_v: f64,
+}
+
+impl Default for ParallelIntegral {
+    fn default() -> Self {
+        Self {
+            ki_v_per_rev_s: 10.0,
+            limit_v: 1.0,
+        }
+    }
+}
+
 /// MPC configuration (thesis defaults: §4.3.3–4.3.4, Q = 10, R = 0.5, P = 0, Np = 5, Nc = 1).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -78,6 +107,8 @@ pub struct MpcConfig {
     pub position_max_rev: Option<f64>,
     /// Velocity estimate used for the model state. Default [`VelocityEstimate::Model`].
     pub velocity_estimate: VelocityEstimate,
+    /// Optional parallel integral term (§5.5.1). Default none (the thesis MPC).
+    pub integral: Option<ParallelIntegral>,
 }
 
 impl Default for MpcConfig {
@@ -96,6 +127,7 @@ impl Default for MpcConfig {
             position_min_rev: None,
             position_max_rev: None,
             velocity_estimate: VelocityEstimate::Model,
+            integral: None,
         }
     }
 }
@@ -147,6 +179,10 @@ impl MpcConfig {
         if let Some(hi) = self.position_max_rev {
             finite("mpc.position_max_rev", hi)?;
         }
+        if let Some(i) = self.integral {
+            positive("mpc.integral.ki_v_per_rev_s", i.ki_v_per_rev_s)?;
+            positive("mpc.integral.limit_v", i.limit_v)?;
+        }
         if let (Some(lo), Some(hi)) = (self.position_min_rev, self.position_max_rev) {
             if lo >= hi {
                 return Err(ConfigError::Inconsistent {
@@ -197,6 +233,10 @@ pub struct Mpc {
     started: bool,
     last_active: usize,
     last_iterations: usize,
+    /// Parallel integral state u_i [V].
+    ui: f64,
+    /// Input applied at k−1 (MPC + integral) [V], for the velocity estimate.
+    u_applied: f64,
 }
 
 impl Mpc {
@@ -309,6 +349,8 @@ impl Mpc {
             started: false,
             last_active: 0,
             last_iterations: 0,
+            ui: 0.0,
+            u_applied: 0.0,
         })
     }
 
@@ -391,7 +433,22 @@ impl Mpc {
             self.solve_qp()
         };
         self.u_prev = u0;
-        (u0, status)
+        let u = match self.cfg.integral {
+            None => u0,
+            Some(pi) => {
+                let e = obs.reference_at(0) - theta;
+                let total = u0 + self.ui;
+                let pushing_bound = (total >= self.cfg.u_max_v && e > 0.0)
+                    || (total <= self.cfg.u_min_v && e < 0.0);
+                if !pushing_bound && e.is_finite() {
+                    self.ui = (self.ui + pi.ki_v_per_rev_s * e * self.cfg.ts_s)
+                        .clamp(-pi.limit_v, pi.limit_v);
+                }
+                (u0 + self.ui).clamp(self.cfg.u_min_v, self.cfg.u_max_v)
+            }
+        };
+        self.u_applied = u;
+        (u, status)
     }
 
     /// Nc = 1: the exact minimiser of a scalar convex quadratic on an interval.
@@ -496,6 +553,8 @@ impl Mpc {
         self.u.fill(0.0);
         self.last_active = 0;
         self.last_iterations = 0;
+        self.ui = 0.0;
+        self.u_applied = 0.0;
         if let Some(qp) = self.qp.as_mut() {
             qp.forget();
         }

@@ -302,6 +302,51 @@ fn rate_bounds_hold_again_after_a_fallback() {
 }
 
 #[test]
+fn parallel_integral_removes_a_constant_input_bias() {
+    // the plant is the model plus a constant −0.3 V input disturbance (a leak): the thesis MPC keeps
+    // a steady offset, the MPC with the parallel integral (§5.5.1) removes it
+    let run = |integral: Option<ParallelIntegral>| {
+        let cfg = MpcConfig {
+            integral,
+            ..Default::default()
+        };
+        let mut mpc = Mpc::new(cfg).unwrap();
+        let d = mpc.discrete_model();
+        let mut x = [0.0, 0.0];
+        for _ in 0..600 {
+            let (u, st) = mpc.step(&Observation {
+                position_rev: x[0],
+                reference_rev: &[1.0],
+            });
+            assert!(st.is_nominal());
+            assert!(u >= cfg.u_min_v && u <= cfg.u_max_v);
+            let ue = u - 0.3;
+            x = [
+                d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * ue,
+                d.phi[1][1] * x[1] + d.gamma[1] * ue,
+            ];
+        }
+        (x[0] - 1.0).abs()
+    };
+    let plain = run(None);
+    let with_i = run(Some(ParallelIntegral::default()));
+    assert!(
+        plain > 0.01,
+        "the bias should show without the integral: {plain}"
+    );
+    assert!(with_i < 1e-4, "integral leaves {with_i} rev");
+    let e = Mpc::new(MpcConfig {
+        integral: Some(ParallelIntegral {
+            limit_v: 0.0,
+            ..Default::default()
+        }),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(e.to_string().starts_with("mpc.integral.limit_v"));
+}
+
+#[test]
 fn bad_observations_give_a_neutral_command() {
     let mut mpc = Mpc::new(MpcConfig::default()).unwrap();
     assert_eq!(
