@@ -102,6 +102,13 @@ ScenarioFile = Annotated[
 ]
 
 
+# the reference options shared by `run` and `scenario export` (their parameter names)
+REFERENCE_KEYS = (
+    "freq_hz", "amplitude_rev", "step_at_s", "heave_file", "fill_gaps", "case", "noise", "hs_m", "tp_s", "gamma",
+    "spectrum", "seed", "rao", "lever_arm_m", "speed_mps", "heading_deg",
+)  # fmt: skip
+
+
 def _reference_options(
     reference: Reference | None,
     base: dict[str, Any],
@@ -254,11 +261,7 @@ def run(
     from heavecomp.api import run_scenario, scenario
 
     base = _load_scenario_file(scenario_file) if scenario_file else {}
-    ref, opts = _reference_options(
-        reference, base, freq_hz=freq_hz, amplitude_rev=amplitude_rev, step_at_s=step_at_s, heave_file=heave_file,
-        fill_gaps=fill_gaps, case=case, noise=noise, hs_m=hs_m, tp_s=tp_s, gamma=gamma, spectrum=spectrum,
-        seed=seed, rao=rao, lever_arm_m=lever_arm_m, speed_mps=speed_mps, heading_deg=heading_deg,
-    )  # fmt: skip
+    ref, opts = _reference_options(reference, base, **{k: v for k, v in locals().items() if k in REFERENCE_KEYS})
     s = scenario(
         base,
         controller=controller.value if controller else None,
@@ -323,11 +326,7 @@ def scenario_export(
     from heavecomp.ioutil import atomic_write_text
 
     base = _load_scenario_file(scenario_file) if scenario_file else {}
-    ref, opts = _reference_options(
-        reference, base, freq_hz=freq_hz, amplitude_rev=amplitude_rev, step_at_s=step_at_s, heave_file=heave_file,
-        fill_gaps=fill_gaps, case=case, noise=noise, hs_m=hs_m, tp_s=tp_s, gamma=gamma, spectrum=spectrum,
-        seed=seed, rao=rao, lever_arm_m=lever_arm_m, speed_mps=speed_mps, heading_deg=heading_deg,
-    )  # fmt: skip
+    ref, opts = _reference_options(reference, base, **{k: v for k, v in locals().items() if k in REFERENCE_KEYS})
     series = reference_series(base, ts_s=ts_s, duration_s=duration_s, reference=ref, **opts)
     rows = zip(series["time_s"], series["heave_m"], series["reference_rev"])
     text = "time_s,heave_m,reference_rev\n" + "".join(f"{t:.6f},{h:.9g},{r:.9g}\n" for t, h, r in rows)

@@ -4,7 +4,9 @@
 //! Each iteration is one closed-loop step on the MPC's own model, so the active set changes as it
 //! would in operation. Run: `cargo bench -p heavecomp-core --bench controllers`.
 use criterion::{criterion_group, criterion_main, Criterion};
-use heavecomp_core::mpc::{Mpc, MpcConfig};
+
+mod numbers_md;
+use heavecomp_core::mpc::MpcConfig;
 use heavecomp_core::pid::{Pid, PidConfig};
 use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
 use heavecomp_core::signals::Observation;
@@ -18,36 +20,10 @@ fn reference(k: usize) -> f64 {
 
 fn bench_mpc(c: &mut Criterion) {
     let mut g = c.benchmark_group("mpc_step");
-    for (np, nc) in [(5usize, 1usize), (20, 5), (50, 10)] {
-        let cfg = MpcConfig {
-            np,
-            nc,
-            u_min_v: -2.34,
-            u_max_v: 1.86,
-            du_max_v: Some(0.5),
-            ..Default::default()
-        };
-        let mut mpc = Mpc::new(cfg).unwrap();
-        let d = mpc.discrete_model();
-        // a reference table long enough for one period plus the horizon, indexed cyclically
-        let period = 80; // 4 s at 20 Hz
-        let table: Vec<f64> = (0..period + np + 1).map(reference).collect();
-        let mut x = [0.0f64, 0.0];
-        let mut k = 0usize;
+    for (np, nc) in numbers_md::SHAPES {
+        let mut lp = numbers_md::Loop::new(np, nc);
         g.bench_function(format!("np{np}_nc{nc}"), |b| {
-            b.iter(|| {
-                let r = &table[k % period..k % period + np + 1];
-                let (u, st) = mpc.step(black_box(&Observation {
-                    position_rev: x[0],
-                    reference_rev: r,
-                }));
-                x = [
-                    d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u,
-                    d.phi[1][1] * x[1] + d.gamma[1] * u,
-                ];
-                k += 1;
-                black_box(st)
-            })
+            b.iter(|| black_box(lp.step()))
         });
     }
     g.finish();
