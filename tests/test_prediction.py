@@ -159,3 +159,22 @@ def test_mpc_with_predicted_preview():
         heavecomp.scenario(preview="lstm")
     with pytest.raises(ConfigError, match="is not one of thesis, kalman, ar"):
         heavecomp.run_scenario({"preview": {"predicted": "lstm"}})
+
+
+def test_a_motion_log_drives_a_run(tmp_path):
+    """Recorded motion from a motion-sensor log (issue: scenario library, item 3)."""
+    lines = [
+        f"2014-08-01T00:{k // 60:02d}:{k % 60:02d}.000000Z " + nmea(f"PSXN,23,0.1,0.2,10.0,{0.8 * np.sin(0.7 * k):.2f}")
+        for k in range(120)
+    ]
+    f = tmp_path / "motion.nmea"
+    f.write_text("\n".join(lines) + "\n")
+    r = heavecomp.run(reference="heave-file", heave_file=f, controller="pid")
+    assert r.metrics.n_scored == len(r.trace) and r.trace.time_s[-1] == pytest.approx(119.0)
+    # down-positive $PSXN,23 heave becomes an up-positive set-point
+    assert r.trace.reference_rev[20] == pytest.approx(-0.8 * np.sin(0.7) / (np.pi * 0.4064), abs=0.02)
+    lines[50] = lines[50][:-2] + "00"  # a bad checksum: an error unless gaps may be filled
+    f.write_text("\n".join(lines) + "\n")
+    with pytest.raises(DataError, match="rejected lines"):
+        heavecomp.run(reference="heave-file", heave_file=f)
+    assert heavecomp.run(reference="heave-file", heave_file=f, fill_gaps=True).metrics.n_scored > 0

@@ -16,7 +16,7 @@ from typing import Any
 import numpy as np
 
 from heavecomp import _core
-from heavecomp.errors import ConfigError
+from heavecomp.errors import ConfigError, DataError
 from heavecomp.io import read_heave, read_rao
 from heavecomp.results import RunResult
 
@@ -141,7 +141,7 @@ def _reference(kind: str, o: dict[str, Any]) -> dict[str, Any]:
     if kind == "heave-file":
         if "heave_file" not in o:
             raise ConfigError("reference heave-file needs heave_file (a CSV or Parquet file with time_s, heave_m)")
-        t, h = read_heave(o["heave_file"], gaps="interpolate" if o.get("fill_gaps") else "error")
+        t, h = _heave_record(o["heave_file"], bool(o.get("fill_gaps")))
         return {"kind": "heave", "t_s": t.tolist(), "heave_m": h.tolist()}
     if kind == "case":
         if "case" not in o:
@@ -181,6 +181,24 @@ def _sea(o: dict[str, Any]) -> dict[str, Any]:
         rao = o["rao"]
         sea["rao"] = rao if isinstance(rao, dict) else read_rao(rao)
     return sea
+
+
+def _heave_record(path, fill_gaps: bool):
+    """A heave file (CSV/Parquet) or a motion-sensor log (.nmea[.gz], .tss1) as (t, heave).
+    Rejected log lines and gaps are errors unless `fill_gaps` (then interpolated across)."""
+    from heavecomp.motion import LOG_SUFFIXES, read_record
+
+    if not str(path).lower().endswith(LOG_SUFFIXES):
+        return read_heave(path, gaps="interpolate" if fill_gaps else "error")
+    rec = read_record(path)
+    if not fill_gaps:
+        if rec.rejected:
+            raise DataError(f"{path}: rejected lines {rec.rejected}; use fill_gaps (--fill-gaps) to interpolate")
+        dt = np.diff(rec.t_s)
+        k = int(np.argmax(dt))
+        if dt[k] > 3.0 * float(np.median(dt)):
+            raise DataError(f"{path}: gap of {dt[k]:g} s at t = {rec.t_s[k]:g} s; use fill_gaps (--fill-gaps)")
+    return rec.t_s, rec.heave_m
 
 
 def run_scenario(s: dict[str, Any]) -> RunResult:

@@ -79,7 +79,10 @@ RefKind = Annotated[
 FreqHz = Annotated[float | None, typer.Option(help="Sine frequency [Hz]. [default: 0.1, as thesis Table 4.1]")]
 AmplitudeRev = Annotated[float | None, typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")]
 StepAtS = Annotated[float | None, typer.Option(help="Step time [s].")]
-HeaveFile = Annotated[Path | None, typer.Option(help="CSV or Parquet with time_s, heave_m (heave positive up).")]
+HeaveFile = Annotated[
+    Path | None,
+    typer.Option(help="CSV/Parquet with time_s, heave_m (positive up), or a motion log (.nmea[.gz]: $PSXN,23)."),
+]
 FillGaps = Annotated[
     bool, typer.Option("--fill-gaps", help="Interpolate across missing samples and gaps in --heave-file.")
 ]

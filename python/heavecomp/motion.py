@@ -26,6 +26,9 @@ from heavecomp import _core
 from heavecomp.errors import DataError
 from heavecomp.io import read_heave_counted
 
+# file names read as motion-sensor logs (the rest as heave tables)
+LOG_SUFFIXES = (".nmea", ".nmea.gz", ".log", ".log.gz", ".txt", ".tss1", ".tss1.gz")
+
 # message formats: (marker in the line, parser name, default heave sign to make heave positive up)
 FORMATS = {"psxn23": ("$PSXN,23,", "psxn23", -1.0), "tss1": (":", "tss1", 1.0)}
 
@@ -95,10 +98,10 @@ def read_record(path: str | Path, heave_sign: float | None = None) -> MotionReco
     (``.nmea``, ``.nmea.gz``, ``.log``, ``.txt``: ``$PSXN,23``; ``.tss1``: TSS1)."""
     p = Path(path)
     name = p.name.lower()
-    if name.endswith((".nmea", ".nmea.gz", ".log", ".log.gz", ".txt")):
-        return read_motion_log(p, "psxn23", heave_sign)
     if name.endswith((".tss1", ".tss1.gz")):
         return read_motion_log(p, "tss1", heave_sign)
+    if name.endswith(LOG_SUFFIXES):
+        return read_motion_log(p, "psxn23", heave_sign)
     t, h, counts = read_heave_counted(p, gaps="interpolate")
     if heave_sign is not None:
         h = heave_sign * h
