@@ -76,9 +76,9 @@ def plant_experiment(experiment: str, plant: str | dict = "identified", edges: t
 
 def read_record(path: str | Path) -> OpenLoopRecord:
     """Reads `time_s, voltage_v` and `velocity_rps` or `position_rev` (differentiated) from CSV."""
-    from heavecomp.io import _read_table
+    from heavecomp.io import read_table
 
-    tab = _read_table(path, ("time_s", "voltage_v"), ("velocity_rps", "position_rev"))
+    tab = read_table(path, ("time_s", "voltage_v"), ("velocity_rps", "position_rev"))
     t, v = tab.numbers("time_s"), tab.numbers("voltage_v")
     if np.any(np.diff(t) <= 0):
         i = int(np.argmax(np.diff(t) <= 0)) + 1

@@ -51,7 +51,9 @@ class _Table:
         return out
 
 
-def _read_table(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> _Table:
+def read_table(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> _Table:
+    """The `required` (and present `optional`) columns of a CSV or Parquet table as raw cells, with a
+    location per row for error messages; missing file or columns are a :class:`DataError`."""
     p = Path(path)
     if not p.is_file():
         raise DataError(f"{p}: no such file")
@@ -119,7 +121,7 @@ def read_heave_counted(path: str | Path, gaps: str = "error") -> tuple[np.ndarra
     (``{"flagged_missing": n, "sentinel": n}``, with ``gaps="interpolate"``)."""
     if gaps not in ("error", "interpolate"):
         raise DataError(f"gaps = {gaps!r} is not one of error, interpolate")
-    tab = _read_table(path, ("time_s", "heave_m"), ("flag_primary",))
+    tab = read_table(path, ("time_s", "heave_m"), ("flag_primary",))
     t, h = tab.numbers("time_s"), tab.numbers("heave_m")
     flags = tab.columns.get("flag_primary")
     sentinel = h <= SENTINEL_M
@@ -162,7 +164,7 @@ def read_rao(path: str | Path) -> dict[str, list[float]]:
     """Reads a heave RAO table ``freq_hz, amplitude, phase_deg`` (CSV or Parquet) into the dict the
     simulator takes (``{"kind": "table", ...}``); the simulator checks the values (increasing positive
     frequencies, non-negative amplitudes) and names the row of any problem."""
-    tab = _read_table(path, ("freq_hz", "amplitude", "phase_deg"))
+    tab = read_table(path, ("freq_hz", "amplitude", "phase_deg"))
     if len(tab.where) < 2:
         raise DataError(f"{tab.path}: an RAO table needs at least 2 rows, has {len(tab.where)}")
     return {
