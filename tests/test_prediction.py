@@ -178,3 +178,20 @@ def test_a_motion_log_drives_a_run(tmp_path):
     with pytest.raises(DataError, match="rejected lines"):
         heavecomp.run(reference="heave-file", heave_file=f)
     assert heavecomp.run(reference="heave-file", heave_file=f, fill_gaps=True).metrics.n_scored > 0
+
+
+def tss1(heave_m: float, status: str = "U") -> str:
+    cm = round(heave_m * 100)
+    return f":000000 {'-' if cm < 0 else ' '}{abs(cm):04d}{status} 0100  0050"
+
+
+def test_tss1_logs_honour_the_status_flag(tmp_path):
+    lines = [f"2020-01-01T00:00:{k:02d}.000Z {tss1(0.5 * np.sin(k))}" for k in range(40)]
+    lines[7] = lines[7].split(" ", 1)[0] + " " + tss1(0.3, status="h")  # unstable: invalid sample
+    lines[9] = lines[9][:-3]  # truncated
+    f = tmp_path / "mru.tss1"
+    f.write_text("\n".join(lines) + "\n")
+    rec = read_motion_log(f, "tss1")
+    assert rec.rejected == {"invalid_status": 1, "truncated": 1}
+    assert len(rec.t_s) == 38
+    assert rec.heave_m[1] == pytest.approx(round(50 * np.sin(1)) / 100)  # TSS1 heave is up-positive
