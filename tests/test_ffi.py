@@ -18,7 +18,7 @@ def _run(cmd, **kw):
 def built(tmp_path_factory):
     if not (shutil.which("cargo") and (shutil.which("cc") or shutil.which("gcc"))):
         pytest.skip("needs cargo and a C compiler")
-    b = _run(["cargo", "build", "-q", "-p", "heavecomp-ffi", "--examples"])
+    b = _run(["cargo", "build", "-q", "-p", "heavecomp-ffi", "--lib", "--examples"])
     assert b.returncode == 0, b.stderr
     exe = tmp_path_factory.mktemp("c") / "loop"
     cc = shutil.which("cc") or shutil.which("gcc")
