@@ -223,6 +223,31 @@ def _mpci_rows(m: dict[str, dict]) -> list[Row]:
     return rows
 
 
+# --- Figs. 4.9 and 4.19: heave prediction on Test Case A ------------------------------------------
+def _prediction_rows() -> list[Row]:
+    import numpy as np
+
+    from heavecomp import _core
+    from heavecomp.api import reference_series
+    from heavecomp.units import M_PER_REV
+
+    h = reference_series(reference="case", case="a")["heave_m"]
+    sd = float(np.std(h[int(120 * 20) :]))
+    rows = []
+    for method in ("thesis", "ar"):
+        rms = {}
+        for noise in (None, 0.05):
+            s = _core.score_prediction(method, np.ascontiguousarray(h), 20.0, [0.25], 120.0, 120.0, noise, 0, None)
+            rms[noise] = s["nrmse"][0] * sd / M_PER_REV
+        thesis_clean, thesis_noisy = (0.0120, 0.0120 + 0.06417) if method == "thesis" else (None, None)
+        rows.append(Row(f"{method}: error at 0.25 s, clean [rev]", rms[None], thesis_clean))
+        rows.append(Row(f"{method}: error at 0.25 s, + noise [rev]", rms[0.05], thesis_noisy))
+        rows.append(
+            Row(f"{method}: growth with noise", rms[0.05] / rms[None], 8.0 if method == "thesis" else None, "×")
+        )
+    return rows
+
+
 # --- Chapter 3: identification ---------------------------------------------------------------
 def _ch3_rows() -> list[Row]:
     from heavecomp.identify import identify
@@ -317,6 +342,21 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "The thesis proposes the term for the loaded winch (motor leakage) and gives no result; on the "
                 "unloaded identified plant it removes the bias the asymmetric valve leaves (Ki = 10 V/(rev·s), "
                 "assumed). The loaded comparison waits for the hydraulic simulator."
+            ],
+        ),
+        Experiment(
+            "prediction",
+            "Heave prediction 0.25 s ahead on Test Case A, clean and with 20 Hz, 0.05 m noise",
+            "Figs. 4.9, 4.19, §4.4.3",
+            lambda quick: [],
+            lambda m: [],
+            compute=_prediction_rows,
+            notes=[
+                "heavecomp reports the RMS error, scored against the clean record; the thesis its 'average "
+                "error' (§4.3.4) and, with noise, its increase (§4.4.3). The thesis predictor is run with one "
+                "mode (numbers.md: more modes diverge on broadband records). The AR is far better on the clean "
+                "record but follows the noise (its anchors are raw samples): with noise its error is about the "
+                "noise's own RMS (0.0226 rev) — the weakness the prediction issue still has open."
             ],
         ),
         Experiment(
