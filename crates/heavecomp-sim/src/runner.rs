@@ -13,7 +13,8 @@
 
 use crate::error::SimError;
 use crate::metrics::{self, Metrics, SolveTime};
-use crate::plant::{Plant, PlantConfig};
+use crate::plant::hydraulic::HydraulicReport;
+use crate::plant::{AnyPlant, Plant};
 use crate::reference::{Drive, ValveProfile};
 use crate::scenario::{PreviewMode, Scenario};
 use crate::trace::Trace;
@@ -39,6 +40,41 @@ pub struct RunResult {
     pub controller: &'static str,
     /// Plant kind.
     pub plant: &'static str,
+    /// Set if the plant's integration failed: the trace stops at `time_s`.
+    pub fault: Option<RunFault>,
+    /// Peak pressures, cavitation and relief (hydraulic plant).
+    pub hydraulics: Option<HydraulicReport>,
+}
+
+/// Where a run stopped because the plant went numerically unstable.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct RunFault {
+    /// Time of the last controller sample the plant reached [s].
+    pub time_s: f64,
+    /// Which state, e.g. `p_a_pa`.
+    pub state: &'static str,
+    /// Its value.
+    pub value: f64,
+}
+
+/// What one simulation produced.
+struct Simulated {
+    trace: Trace,
+    fault: Option<RunFault>,
+    hydraulics: Option<HydraulicReport>,
+}
+
+/// Sample counts and steps of a run.
+#[derive(Debug, Clone, Copy)]
+struct Timing {
+    /// Controller samples.
+    n: usize,
+    /// Plant steps per sample.
+    substeps: usize,
+    /// Plant step [s].
+    dt: f64,
+    /// Controller sample time [s].
+    ts: f64,
 }
 
 /// Runs a scenario.
@@ -65,21 +101,20 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let n = (duration / ts + 1e-9).floor() as usize + 1;
     let preview = lp.controller().preview_len();
     let drive = s.reference.build(ts, n + preview)?;
-    let trace = match &s.plant {
-        PlantConfig::Identified(_) => {
-            let plant = s.plant.identified()?;
-            let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len())?;
-            simulate(
-                &plant,
-                &mut lp,
-                &drive,
-                &mut preview,
-                n,
-                substeps,
-                s.dt_s,
-                ts,
-            )
-        }
+    let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len())?;
+    let timing = Timing {
+        n,
+        substeps,
+        dt: s.dt_s,
+        ts,
+    };
+    let Simulated {
+        trace,
+        fault,
+        hydraulics,
+    } = match AnyPlant::new(&s.plant)? {
+        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, &mut preview, timing),
+        AnyPlant::Hydraulic(p) => simulate(p.as_ref(), &mut lp, &drive, &mut preview, timing),
     };
     let controller = match (&drive, &s.controller) {
         (Drive::Valve(_), _) => "open-loop",
@@ -87,6 +122,8 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         (_, heavecomp_core::pipeline::ControllerConfig::Pid(_)) => "pid",
     };
     Ok(RunResult {
+        fault,
+        hydraulics,
         metrics: metrics::tracking(&trace, from, to),
         solve_time: metrics::solve_time(&trace),
         trace,
@@ -155,19 +192,22 @@ impl Previewer {
     }
 }
 
-/// The fixed-step loop for one plant type.
-#[allow(clippy::too_many_arguments)]
+/// The fixed-step loop for one plant type. Stops early if the plant reports a fault.
 fn simulate<P: Plant, C: Controller>(
     plant: &P,
     lp: &mut ControlLoop<C>,
     drive: &Drive,
     preview: &mut Previewer,
-    n: usize,
-    substeps: usize,
-    dt: f64,
-    ts: f64,
-) -> Trace {
+    timing: Timing,
+) -> Simulated {
+    let Timing {
+        n,
+        substeps,
+        dt,
+        ts,
+    } = timing;
     let mut x = plant.initial_state();
+    let mut fault = None;
     let mut tr = Trace::with_capacity(n);
     let preview_len = lp.controller().preview_len();
     for k in 0..n {
@@ -202,6 +242,9 @@ fn simulate<P: Plant, C: Controller>(
         tr.valve_v.push(valve_v);
         tr.status.push(status);
         tr.solve_ns.push(solve_ns);
+        let [pa, pb] = plant.pressures_bar(&x);
+        tr.pressure_a_bar.push(pa);
+        tr.pressure_b_bar.push(pb);
         for s in 0..substeps {
             let t = t_k + s as f64 * dt;
             let v = match profile {
@@ -210,8 +253,20 @@ fn simulate<P: Plant, C: Controller>(
             };
             plant.step(&mut x, lp.valve_output(v, t), dt);
         }
+        if let Some(f) = plant.fault(&x) {
+            fault = Some(RunFault {
+                time_s: t_k,
+                state: f.state,
+                value: f.value,
+            });
+            break;
+        }
     }
-    tr
+    Simulated {
+        trace: tr,
+        fault,
+        hydraulics: plant.hydraulic_report(&x),
+    }
 }
 
 #[cfg(test)]

@@ -24,6 +24,10 @@ pub struct Trace {
     pub status: Vec<u8>,
     /// Wall time of the control step (controller + corrections) [ns].
     pub solve_ns: Vec<f64>,
+    /// Line A pressure at the motor [bar gauge] (hydraulic plant; NaN otherwise).
+    pub pressure_a_bar: Vec<f64>,
+    /// Line B pressure at the motor [bar gauge] (hydraulic plant; NaN otherwise).
+    pub pressure_b_bar: Vec<f64>,
 }
 
 impl Trace {
@@ -40,6 +44,8 @@ impl Trace {
             valve_v: v(),
             status: Vec::with_capacity(n),
             solve_ns: v(),
+            pressure_a_bar: v(),
+            pressure_b_bar: v(),
         }
     }
 

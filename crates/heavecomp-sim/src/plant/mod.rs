@@ -3,11 +3,22 @@
 //! A plant is an immutable description; its state is explicit (DESIGN.md: "immutable description,
 //! explicit state"), so a run can be forked by cloning a state, and replayed exactly.
 
+pub mod hydraulic;
 pub mod identified;
 
 use crate::error::SimError;
+use hydraulic::{HydraulicParams, HydraulicPlant, HydraulicReport};
 use identified::{IdentifiedParams, IdentifiedPlant};
 use serde::{Deserialize, Serialize};
+
+/// A plant whose integration failed: which state went non-finite or out of bounds, and its value.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct PlantFault {
+    /// State name, e.g. `p_a_pa`.
+    pub state: &'static str,
+    /// Its value when the run stopped.
+    pub value: f64,
+}
 
 /// A fixed-step plant driven by the valve signal.
 pub trait Plant {
@@ -23,6 +34,18 @@ pub trait Plant {
     fn velocity_rps(&self, x: &Self::State) -> f64;
     /// Position as the encoder reports it [rev].
     fn measured_position_rev(&self, x: &Self::State) -> f64;
+    /// Set once the plant's integration has failed (the run must stop).
+    fn fault(&self, _x: &Self::State) -> Option<PlantFault> {
+        None
+    }
+    /// Line pressures A and B at the motor [bar], NaN for a plant without them.
+    fn pressures_bar(&self, _x: &Self::State) -> [f64; 2] {
+        [f64::NAN; 2]
+    }
+    /// Peak pressures, cavitation and relief of the run so far (hydraulic plants).
+    fn hydraulic_report(&self, _x: &Self::State) -> Option<HydraulicReport> {
+        None
+    }
 }
 
 /// Which plant (`{"kind": "identified", ...}`).
@@ -31,6 +54,8 @@ pub trait Plant {
 pub enum PlantConfig {
     /// The testbed as identified in thesis ch. 3.
     Identified(IdentifiedParams),
+    /// The physical hydraulic testbed of thesis ch. 5.
+    Hydraulic(Box<HydraulicParams>),
 }
 
 impl Default for PlantConfig {
@@ -44,13 +69,26 @@ impl PlantConfig {
     pub fn name(&self) -> &'static str {
         match self {
             PlantConfig::Identified(_) => "identified",
+            PlantConfig::Hydraulic(_) => "hydraulic",
         }
     }
+}
 
-    /// Builds the identified plant (validating its parameters).
-    pub fn identified(&self) -> Result<IdentifiedPlant, SimError> {
-        match self {
-            PlantConfig::Identified(p) => Ok(IdentifiedPlant::new(p)?),
-        }
+/// A plant built from its configuration (parameters validated).
+#[derive(Debug, Clone)]
+pub enum AnyPlant {
+    /// Thesis ch. 3.
+    Identified(IdentifiedPlant),
+    /// Thesis ch. 5.
+    Hydraulic(Box<HydraulicPlant>),
+}
+
+impl AnyPlant {
+    /// Builds the plant of `cfg`.
+    pub fn new(cfg: &PlantConfig) -> Result<Self, SimError> {
+        Ok(match cfg {
+            PlantConfig::Identified(p) => AnyPlant::Identified(IdentifiedPlant::new(p)?),
+            PlantConfig::Hydraulic(p) => AnyPlant::Hydraulic(Box::new(HydraulicPlant::new(p)?)),
+        })
     }
 }
