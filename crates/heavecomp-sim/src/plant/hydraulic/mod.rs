@@ -719,7 +719,7 @@ impl Plant for HydraulicPlant {
         y[THETA] = self.p.initial_position_rev * core::f64::consts::TAU;
         y[P_A] = self.p_t;
         y[P_B] = self.p_t + self.load.static_torque() / self.motor.d;
-        y[P_BV] = if self.cbv.is_some() { self.p_t } else { y[P_B] };
+        y[P_BV] = self.p_t;
         y[P_P] = self.p_t + self.pump.margin;
         let mut x = HydraulicState {
             y,
