@@ -21,7 +21,7 @@ from heavecomp.io import read_heave, read_rao
 from heavecomp.results import RunResult
 
 CONTROLLERS = ("mpc", "pid")
-PLANTS = ("identified",)
+PLANTS = ("identified", "hydraulic")
 PREVIEWS = ("exact", "hold", "thesis", "kalman", "ar")  # the last three: predicted by that method
 CASES = ("benchmark", "a", "b", "c")
 SPECTRA = {"jonswap": "jonswap", "pm": "pierson_moskowitz", "pierson-moskowitz": "pierson_moskowitz"}
@@ -61,6 +61,8 @@ def scenario(
     score_to_s: float | None = None,
     dt_s: float | None = None,
     preview: str | None = None,
+    load_nm: float | None = None,
+    cbv: bool | None = None,
     **options: Any,
 ) -> dict[str, Any]:
     """Builds a scenario dict (the layout of the Rust ``Scenario``) from options.
@@ -72,6 +74,9 @@ def scenario(
     takes ``case`` (benchmark, a, b, c) and ``noise``; ``sea`` takes ``hs_m``, ``tp_s``, ``gamma`` (a
     number or ``"dnv"``), ``spectrum`` (jonswap, pm), ``seed``, ``rao`` (a CSV/Parquet file or a
     dict), ``lever_arm_m`` (x, y, z), ``speed_mps``, ``heading_deg``, ``components``.
+
+    ``load_nm`` (a constant torque on the drum, thesis §5.5.1: 1800) and ``cbv`` (fit the
+    counter-balance valve) apply to the hydraulic plant.
     """
     s: dict[str, Any] = copy.deepcopy(base) if base else {}
     mpc = {k: options.pop(k) for k in MPC_OPTIONS if k in options}
@@ -101,6 +106,14 @@ def scenario(
         _choice("plant", plant, PLANTS)
         prev = s.get("plant", {})
         s["plant"] = prev if prev.get("kind") == plant else {"kind": plant}
+    if load_nm is not None or cbv is not None:
+        pl = s.get("plant", {})
+        if pl.get("kind") != "hydraulic":
+            raise ConfigError("load_nm and cbv (--load-nm, --cbv) apply to the hydraulic plant (--plant hydraulic)")
+        if load_nm is not None:
+            pl["load"] = {"kind": "torque", "torque_nm": float(load_nm)}
+        if cbv is not None:
+            pl.setdefault("cbv", {})["enabled"] = bool(cbv)
     if reference is not None:
         _choice("reference", reference, REFERENCES)
         extra = set(ref_opts) - set(REFERENCE_OPTIONS[reference])
@@ -202,8 +215,15 @@ def _heave_record(path, fill_gaps: bool):
 
 
 def run_scenario(s: dict[str, Any]) -> RunResult:
-    """Runs a scenario dict in Rust (GIL released) and wraps the result."""
+    """Runs a scenario dict in Rust (GIL released) and wraps the result.
+
+    On the hydraulic plant the deadband correction follows the plant's own deadband unless the
+    scenario sets ``valve.deadband``, as the thesis did in its simulator (§5.4: 5.286–7.145 V)."""
     resolved = _core.resolve_scenario(s)
+    if resolved["plant"]["kind"] == "hydraulic" and "deadband" not in s.get("valve", {}):
+        pv = resolved["plant"]["valve"]
+        db = resolved["valve"]["deadband"]
+        db["lower_edge_v"], db["upper_edge_v"] = pv["deadband_low_v"], pv["deadband_high_v"]
     return RunResult._from_core(_core.run_scenario(resolved), resolved)
 
 

@@ -36,6 +36,7 @@ class Controller(str, Enum):
 
 class PlantName(str, Enum):
     identified = "identified"
+    hydraulic = "hydraulic"
 
 
 class Reference(str, Enum):
@@ -255,6 +256,14 @@ def run(
         ),
     ] = None,
     dt_s: Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
+    load_nm: Annotated[
+        float | None,
+        typer.Option(help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"),
+    ] = None,
+    cbv: Annotated[
+        bool | None,
+        typer.Option("--cbv/--no-cbv", help="Hydraulic plant: fit the counter-balance valve. [default: no]"),
+    ] = None,
     scenario_file: ScenarioFile = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
@@ -280,6 +289,8 @@ def run(
         q=q,
         r=r,
         integral=integral,
+        load_nm=load_nm,
+        cbv=cbv,
         **opts,
     )
     res = run_scenario(s)
@@ -294,6 +305,9 @@ def run(
         typer.echo(json.dumps(_nan_to_none(summary)))
     else:
         _print_summary(res, summary)
+    if res.fault is not None:
+        print(f"heavecomp: error: {res.fault.message()}", file=sys.stderr)
+        raise typer.Exit(code=3)
 
 
 scenario_app = typer.Typer(help="Scenario tools: export what a reference produces.", no_args_is_help=True)
@@ -528,6 +542,15 @@ def _print_summary(res, s: dict[str, Any]) -> None:
     if st["median"] == st["median"]:
         t.add_row("control step", f"median {st['median']:.2f} µs", f"p99 {st['p99']:.2f} µs")
     t.add_row("wall time", f"{s['wall_time_s'] * 1e3:.1f} ms", "")
+    h = s.get("hydraulics")
+    if h:
+        peaks = ", ".join(f"{k} {v:.1f}" for k, v in h["peak_pressure_bar"].items())
+        t.add_row("peak pressure", f"{peaks} bar", f"relief {h['relief_bar']:g} bar")
+        t.add_row(
+            "cavitation",
+            f"{h['cavitation_s']:.3f} s" if h["cavitation"] else "none",
+            "ABOVE RELIEF" if h["above_relief"] else "",
+        )
     Console().print(t)
 
 

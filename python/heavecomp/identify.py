@@ -188,6 +188,10 @@ def identify_frequency(rec: OpenLoopRecord) -> dict[str, Any]:
     v = rec.voltage_v - rec.voltage_v.mean()
     w = rec.velocity_rps - rec.velocity_rps.mean()
     nper = min(len(v), int(fs * 40))
+    # zero-pad half a segment at both ends so the first and last tones are not lost under the
+    # window's taper (padding adds no power, so the ratio P_vω/P_vv is unchanged)
+    pad = nper // 2
+    v, w = np.pad(v, pad), np.pad(w, pad)
     f, pvv = welch(v, fs, nperseg=nper)
     _, pvw = csd(v, w, fs, nperseg=nper)
     # the tones: local maxima of the input spectrum well above its floor

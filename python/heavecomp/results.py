@@ -28,6 +28,8 @@ class Trace:
     valve_v: np.ndarray
     status: np.ndarray
     solve_ns: np.ndarray
+    pressure_a_bar: np.ndarray
+    pressure_b_bar: np.ndarray
 
     @property
     def error_m(self) -> np.ndarray:
@@ -72,6 +74,35 @@ class SolveTime:
 
 
 @dataclass(frozen=True)
+class PlantFault:
+    """The plant's integration failed: the trace stops at ``time_s``; ``state`` went to ``value``."""
+
+    time_s: float
+    state: str
+    value: float
+
+    def message(self) -> str:
+        return (
+            f"the plant became numerically unstable at t = {self.time_s:g} s: "
+            f"state {self.state} = {self.value:g}; the trace stops there"
+        )
+
+
+@dataclass(frozen=True)
+class HydraulicReport:
+    """What the hydraulic plant reached: peak and minimum pressure per line [bar gauge], cavitation
+    (a line below the oil's cavitation pressure) and relief (a line above the pump's cut-off)."""
+
+    peak_pressure_bar: dict[str, float]
+    min_pressure_bar: dict[str, float]
+    cavitation: bool
+    cavitation_s: float
+    relief_bar: float
+    above_relief: bool
+    peak_pump_flow_lpm: float
+
+
+@dataclass(frozen=True)
 class RunResult:
     """Everything one run produced, plus the fully resolved scenario that produced it."""
 
@@ -82,6 +113,8 @@ class RunResult:
     controller: str
     plant: str
     scenario: dict[str, Any] = field(repr=False)
+    fault: PlantFault | None = None
+    hydraulics: HydraulicReport | None = None
 
     @classmethod
     def _from_core(cls, d: dict[str, Any], scenario: dict[str, Any]) -> RunResult:
@@ -93,6 +126,8 @@ class RunResult:
             controller=d["controller"],
             plant=d["plant"],
             scenario=scenario,
+            fault=PlantFault(**{k: _num(v) if k != "state" else v for k, v in d["fault"].items()}) if d["fault"] else None,
+            hydraulics=_hydraulics(d["hydraulics"]) if d["hydraulics"] else None,
         )
 
     def summary(self) -> dict[str, Any]:
@@ -107,7 +142,17 @@ class RunResult:
             STATUS_NAMES.get(int(c), str(int(c))): int(n)
             for c, n in zip(*np.unique(self.trace.status, return_counts=True))
         }
+        if self.hydraulics is not None:
+            out["hydraulics"] = asdict(self.hydraulics)
+        out["fault"] = asdict(self.fault) if self.fault else None
         return out
+
+
+def _hydraulics(d: dict[str, Any]) -> HydraulicReport:
+    d = dict(d)
+    for k in ("peak_pressure_bar", "min_pressure_bar"):
+        d[k] = {name: float(v) for name, v in d[k]}
+    return HydraulicReport(**d)
 
 
 def _num(v: Any) -> float:

@@ -8,10 +8,11 @@ use heavecomp_core::model::PositionModel;
 use heavecomp_core::mru::{nmea, tss1};
 use heavecomp_core::predict::PredictorConfig;
 use heavecomp_core::units::M_PER_REV;
+use heavecomp_sim::plant::hydraulic::{HydraulicParams, HydraulicPlant};
 use heavecomp_sim::prediction::{self, ScoreOptions};
 use heavecomp_sim::reference::{set_point_series, ReferenceConfig};
 use heavecomp_sim::{RunResult, Scenario, SimError};
-use numpy::IntoPyArray;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use numpy::PyReadonlyArray1;
 use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
@@ -61,12 +62,16 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
     trace.set_item("valve_v", t.valve_v.into_pyarray(py))?;
     trace.set_item("status", t.status.into_pyarray(py))?;
     trace.set_item("solve_ns", t.solve_ns.into_pyarray(py))?;
+    trace.set_item("pressure_a_bar", t.pressure_a_bar.into_pyarray(py))?;
+    trace.set_item("pressure_b_bar", t.pressure_b_bar.into_pyarray(py))?;
     out.set_item("trace", trace)?;
     out.set_item("metrics", pythonize::pythonize(py, &r.metrics)?)?;
     out.set_item("solve_time", pythonize::pythonize(py, &r.solve_time)?)?;
     out.set_item("wall_time_s", r.wall_time_s)?;
     out.set_item("controller", r.controller)?;
     out.set_item("plant", r.plant)?;
+    out.set_item("fault", pythonize::pythonize(py, &r.fault)?)?;
+    out.set_item("hydraulics", pythonize::pythonize(py, &r.hydraulics)?)?;
     Ok(out)
 }
 
@@ -81,6 +86,62 @@ fn run_scenario<'py>(
     let sc: Scenario = parse("scenario", scenario)?;
     let r = py.detach(|| heavecomp_sim::run(&sc)).map_err(to_py_err)?;
     result_to_py(py, r)
+}
+
+/// The hydraulic plant's right-hand side ẏ = f(y) at state `y` (10 slots, see
+/// `heavecomp_sim::plant::hydraulic::slot`) with the spool settled at the signal `valve_v` — for
+/// checking the integrator against a reference one.
+#[pyfunction]
+fn hydraulic_derivative<'py>(
+    py: Python<'py>,
+    plant: &Bound<'py, PyAny>,
+    y: Vec<f64>,
+    valve_v: f64,
+) -> PyResult<Bound<'py, PyArray1<f64>>> {
+    let p = hydraulic_plant(plant)?;
+    let y: [f64; 10] = y
+        .try_into()
+        .map_err(|_| DataError::new_err("y: must have 10 values"))?;
+    let x = p.initial_state_at(valve_v).spool.x;
+    Ok(p.derivative(&y, x).to_vec().into_pyarray(py))
+}
+
+/// The hydraulic plant integrated with its own method from rest for `n_steps` steps of `dt_s`
+/// at the constant signal `valve_v` (spool settled there from the start): an (n + 1) × 10 array
+/// of states, and the fault if one stopped it.
+#[pyfunction]
+fn hydraulic_trajectory<'py>(
+    py: Python<'py>,
+    plant: &Bound<'py, PyAny>,
+    valve_v: f64,
+    dt_s: f64,
+    n_steps: usize,
+) -> PyResult<(Bound<'py, PyArray2<f64>>, Option<String>)> {
+    use heavecomp_sim::plant::Plant;
+    let p = hydraulic_plant(plant)?;
+    if !(dt_s > 0.0 && dt_s <= 1e-3) || n_steps > 10_000_000 {
+        return Err(ConfigError::new_err(format!(
+            "dt_s = {dt_s} must be in (0, 0.001] s and n_steps = {n_steps} at most 1e7"
+        )));
+    }
+    let (rows, fault) = py.detach(|| {
+        let mut x = p.initial_state_at(valve_v);
+        let mut rows = vec![x.y.to_vec()];
+        for _ in 0..n_steps {
+            p.step(&mut x, valve_v, dt_s);
+            if x.fault.is_some() {
+                break;
+            }
+            rows.push(x.y.to_vec());
+        }
+        (rows, x.fault.map(|f| format!("{} = {}", f.state, f.value)))
+    });
+    Ok((PyArray2::from_vec2(py, &rows)?, fault))
+}
+
+fn hydraulic_plant(plant: &Bound<'_, PyAny>) -> PyResult<HydraulicPlant> {
+    let p: HydraulicParams = parse("plant", plant)?;
+    HydraulicPlant::new(&p).map_err(|e| ConfigError::new_err(e.to_string()))
 }
 
 /// The scenario with every default filled in (after merging `scenario`), as a dict.
@@ -280,6 +341,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(score_prediction, m)?)?;
     m.add_function(wrap_pyfunction!(resample_uniform, m)?)?;
     m.add_function(wrap_pyfunction!(parse_motion, m)?)?;
+    m.add_function(wrap_pyfunction!(hydraulic_derivative, m)?)?;
+    m.add_function(wrap_pyfunction!(hydraulic_trajectory, m)?)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -560,6 +560,23 @@ impl HydraulicPlant {
         }
     }
 
+    /// The right-hand side ẏ = f(y) with the spool held at `spool_x` (what the integrator
+    /// solves; exposed so it can be checked against a reference integrator).
+    pub fn derivative(&self, y: &[f64; N], spool_x: f64) -> [f64; N] {
+        let mut dy = [0.0; N];
+        let o = self.valve.openings(spool_x);
+        self.rhs(y, &o, self.valve.direction(spool_x), &mut dy);
+        dy
+    }
+
+    /// The initial state with the spool already settled at the signal `valve_v` (it then stays
+    /// there while the signal is held).
+    pub fn initial_state_at(&self, valve_v: f64) -> HydraulicState {
+        let mut x = self.initial_state();
+        x.spool = self.valve.settled(valve_v);
+        x
+    }
+
     /// The power terms at state `x` (see [`Power`]).
     pub fn power(&self, x: &HydraulicState) -> Power {
         let y = &x.y;

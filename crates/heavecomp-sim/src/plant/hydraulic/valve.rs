@@ -59,12 +59,14 @@ pub struct ValveParams {
     pub tank_overlap_v: f64,
     /// Leakage area of every closed path [m²], ≥ 0. Default 1e-12 ([SH-legacy-4way]).
     pub leak_area_m2: f64,
-    /// Time constant τ_s of the spool position loop [s], > 0. Default 0.030 **[A]** (hydraulics.md
-    /// §5.3: 0.03–0.05 s; calibrated so the step response has the thesis's 23.78 rad/s pole, see
-    /// `docs/hydraulic.md`).
+    /// Time constant τ_s of the spool position loop [s], > 0. Default 0.028 **[A]**, calibrated
+    /// (hydraulics.md §5.3 gives 0.03–0.05 s): with the rate limit below, a first-order fit to
+    /// steps from neutral gives 17 rad/s (the thesis's step fit: 23.78, eq. 3.3) and the sine
+    /// sweep's −3 dB corner is 59 rad/s (measured on the testbed: 50.27, §3.5); see
+    /// `docs/hydraulic.md`.
     pub spool_time_constant_s: f64,
-    /// Time for full spool travel, neutral to end, at the rate limit [s], > 0. Default 0.15
-    /// **[M]** (PVEH rated reaction time, hydraulics.md §5.2).
+    /// Time for full spool travel, neutral to end, at the rate limit [s], > 0. Default 0.12
+    /// **[M]** (PVEH reaction time, minimum of the 0.12 / 0.15 / 0.23 s range, hydraulics.md §5.2).
     pub spool_full_travel_s: f64,
     /// Half-width of the hysteresis (backlash on the signal) [V], in [0, 1). Default 0.33 **[A]**,
     /// as the identified plant (thesis Fig. 3.9 shows the band, not its width).
@@ -92,8 +94,8 @@ impl Default for ValveParams {
             tank_area_max_cm2: 0.723,
             tank_overlap_v: 0.0,
             leak_area_m2: 1e-12,
-            spool_time_constant_s: 0.030,
-            spool_full_travel_s: 0.15,
+            spool_time_constant_s: 0.028,
+            spool_full_travel_s: 0.12,
             hysteresis_v: 0.09,
         }
     }
@@ -204,6 +206,12 @@ impl Valve {
         SpoolState { demand: 0.0, x: 0.0 }
     }
 
+    /// The spool at rest at the signal `valve_v` (play and lag settled).
+    pub fn settled(&self, valve_v: f64) -> SpoolState {
+        let u = ((valve_v - 6.0) * TRAVEL_PER_V).clamp(-1.0, 1.0);
+        SpoolState { demand: u, x: u }
+    }
+
     /// Advances the spool by `dt` with the signal `valve_v` held: the play, then the lag solved
     /// exactly over the step and clipped to the rate limit.
     #[inline]
@@ -294,7 +302,7 @@ mod tests {
         let v = valve();
         let mut s = Valve::neutral();
         v.step(&mut s, 9.0, 0.01);
-        assert!((s.x - 0.01 / 0.15).abs() < 1e-12, "rate-limited: {}", s.x);
+        assert!((s.x - 0.01 / 0.12).abs() < 1e-12, "rate-limited: {}", s.x);
         for _ in 0..200 {
             v.step(&mut s, 9.0, 0.01);
         }
