@@ -1,9 +1,14 @@
 //! Whole closed-loop runs: 450 s (the length of the thesis's test cases) of the thesis MPC and PID
-//! on the identified plant with a 1 ms plant step, heave-like two-tone reference.
+//! with a 1 ms plant step, heave-like two-tone reference: on the identified plant, and the MPC on
+//! the hydraulic plant unloaded and with 1800 N·m through the counter-balance valve.
 //! Run: `cargo bench -p heavecomp-sim --bench closed_loop`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use heavecomp_core::pid::PidConfig;
 use heavecomp_core::pipeline::ControllerConfig;
+use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
+use heavecomp_sim::plant::hydraulic::load::LoadParams;
+use heavecomp_sim::plant::hydraulic::HydraulicParams;
+use heavecomp_sim::plant::PlantConfig;
 use heavecomp_sim::reference::ReferenceConfig;
 use heavecomp_sim::{run, Scenario};
 use std::hint::black_box;
@@ -24,12 +29,39 @@ fn heave_like() -> ReferenceConfig {
 fn bench_runs(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_loop_450s");
     g.sample_size(20);
-    for (name, controller) in [
-        ("mpc", ControllerConfig::default()),
-        ("pid", ControllerConfig::Pid(PidConfig::default())),
+    let loaded = HydraulicParams {
+        load: LoadParams::Torque {
+            torque_nm: 1800.0,
+            added_inertia_kg_m2: 0.0,
+        },
+        cbv: CbvParams {
+            enabled: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let hydraulic = |p: HydraulicParams| PlantConfig::Hydraulic(Box::new(p));
+    for (name, controller, plant) in [
+        ("mpc", ControllerConfig::default(), PlantConfig::default()),
+        (
+            "pid",
+            ControllerConfig::Pid(PidConfig::default()),
+            PlantConfig::default(),
+        ),
+        (
+            "mpc_hydraulic",
+            ControllerConfig::default(),
+            hydraulic(HydraulicParams::default()),
+        ),
+        (
+            "mpc_hydraulic_1800nm_cbv",
+            ControllerConfig::default(),
+            hydraulic(loaded.clone()),
+        ),
     ] {
         let s = Scenario {
             controller,
+            plant,
             reference: heave_like(),
             duration_s: Some(450.0),
             ..Default::default()

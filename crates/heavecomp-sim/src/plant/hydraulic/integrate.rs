@@ -17,8 +17,8 @@
 //! state f depends on) costs accuracy nothing, and may be kept for a few steps
 //! ([`JACOBIAN_REUSE`]); L-stability damps the stiff modes in one step
 //! instead of ringing as the trapezoidal rule would. Cost per step: 2 + n_dep evaluations of f and
-//! one LU of W (nalgebra, partial pivoting). Inactive states (no CBV, ideal pump, rigid load) have
-//! f = 0 and identity rows, so they stay put.
+//! one LU of W (nalgebra, partial pivoting) on the active states only: inactive slots (no CBV,
+//! ideal pump, rigid load) have f = 0 and stay put.
 //!
 //! The step is fixed in the sense that the plant always lands on the runner's 1 ms grid, but it
 //! is not blind: the embedded first-order solution ŷ = y + h k₁ gives the error estimate
@@ -27,7 +27,7 @@
 //! friction breaking away (the Coulomb tanh spans ±0.01 rad/s), a CBV cracking, a line
 //! cavitating. Elsewhere one step per millisecond passes.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Const, DimMin, SMatrix, SVector};
 
 /// Number of state slots.
 pub const N: usize = 10;
@@ -36,7 +36,7 @@ const GAMMA: f64 = 1.0 + core::f64::consts::FRAC_1_SQRT_2;
 
 /// Steps a Jacobian is used for before it is evaluated again (ROS2 is a W-method, so an older J
 /// costs no order; a rejected step evaluates it afresh, see [`Jacobian::invalidate`]).
-pub const JACOBIAN_REUSE: u32 = 4;
+pub const JACOBIAN_REUSE: u32 = 8;
 
 /// The finite-difference Jacobian ∂f/∂y, kept between steps.
 #[derive(Debug, Clone, PartialEq)]
@@ -66,7 +66,9 @@ impl Jacobian {
 /// absolute error tolerance of each.
 #[derive(Debug, Clone)]
 pub struct Ros2 {
-    /// Jacobian columns to evaluate.
+    /// The integrated states (the others have f = 0 and are left alone).
+    active: Vec<usize>,
+    /// Jacobian columns to evaluate (a subset of `active`).
     depends: Vec<usize>,
     /// Typical magnitude of each state.
     scale: [f64; N],
@@ -77,10 +79,22 @@ pub struct Ros2 {
 }
 
 impl Ros2 {
-    /// `depends`: indices the right-hand side depends on; `scale`: typical magnitude per state;
-    /// `atol`, `rtol`: the error tolerances of the estimate.
-    pub fn new(depends: Vec<usize>, scale: [f64; N], atol: [f64; N], rtol: f64) -> Self {
+    /// `active`: the integrated states (4, 6, 8 or 10 of them); `depends`: the ones the
+    /// right-hand side depends on; `scale`: typical magnitude per state; `atol`, `rtol`: the error
+    /// tolerances of the estimate.
+    pub fn new(
+        active: Vec<usize>,
+        depends: Vec<usize>,
+        scale: [f64; N],
+        atol: [f64; N],
+        rtol: f64,
+    ) -> Self {
+        assert!(
+            [4, 6, 8, 10].contains(&active.len()) && depends.iter().all(|d| active.contains(d)),
+            "active states: 4 core + 2 per option"
+        );
         Self {
+            active,
             depends,
             scale,
             atol,
@@ -91,6 +105,9 @@ impl Ros2 {
     /// One step of length `h` of ẏ = f(y). Returns the scaled error estimate
     /// max_i |(h/2)(k₁ + k₂)|_i / (atol_i + rtol |y_i|) (≤ 1: accept), or `None` (leaving `y`)
     /// if W is singular.
+    ///
+    /// The linear algebra runs on the active block only, at its size (profiling the loaded run
+    /// with a CBV put half of the time in a 10 × 10 LU of which 6 × 6 was live).
     pub fn step(
         &self,
         y: &mut [f64; N],
@@ -98,6 +115,25 @@ impl Ros2 {
         jac: &mut Jacobian,
         f: impl Fn(&[f64; N], &mut [f64; N]),
     ) -> Option<f64> {
+        match self.active.len() {
+            4 => self.step_k::<4>(y, h, jac, f),
+            6 => self.step_k::<6>(y, h, jac, f),
+            8 => self.step_k::<8>(y, h, jac, f),
+            _ => self.step_k::<10>(y, h, jac, f),
+        }
+    }
+
+    fn step_k<const K: usize>(
+        &self,
+        y: &mut [f64; N],
+        h: f64,
+        jac: &mut Jacobian,
+        f: impl Fn(&[f64; N], &mut [f64; N]),
+    ) -> Option<f64>
+    where
+        Const<K>: DimMin<Const<K>, Output = Const<K>>,
+    {
+        let idx: [usize; K] = self.active[..K].try_into().ok()?;
         let mut f0 = [0.0; N];
         f(y, &mut f0);
         if jac.age >= JACOBIAN_REUSE {
@@ -115,23 +151,24 @@ impl Ros2 {
             jac.age = 0;
         }
         jac.age += 1;
-        let w = SMatrix::<f64, N, N>::identity() - (GAMMA * h) * jac.m;
+        let w = SMatrix::<f64, K, K>::from_fn(|r, c| {
+            let id = if r == c { 1.0 } else { 0.0 };
+            id - GAMMA * h * jac.m[(idx[r], idx[c])]
+        });
         let lu = w.lu();
-        let k1 = lu.solve(&SVector::<f64, N>::from(f0))?;
+        let k1 = lu.solve(&SVector::<f64, K>::from_fn(|r, _| f0[idx[r]]))?;
         let mut y1 = *y;
-        for i in 0..N {
-            y1[i] += h * k1[i];
+        for (r, &i) in idx.iter().enumerate() {
+            y1[i] += h * k1[r];
         }
         let mut f1 = [0.0; N];
         f(&y1, &mut f1);
-        let rhs = SVector::<f64, N>::from(f1) - 2.0 * k1;
-        let k2 = lu.solve(&rhs)?;
+        let k2 = lu.solve(&SVector::<f64, K>::from_fn(|r, _| f1[idx[r]] - 2.0 * k1[r]))?;
         let mut err = 0.0f64;
-        for i in 0..N {
-            let y_new = y[i] + h * (1.5 * k1[i] + 0.5 * k2[i]);
-            let e = 0.5 * h * (k1[i] + k2[i]);
-            let ei = e.abs() / (self.atol[i] + self.rtol * y_new.abs());
-            err = err.max(ei);
+        for (r, &i) in idx.iter().enumerate() {
+            let y_new = y[i] + h * (1.5 * k1[r] + 0.5 * k2[r]);
+            let e = 0.5 * h * (k1[r] + k2[r]);
+            err = err.max(e.abs() / (self.atol[i] + self.rtol * y_new.abs()));
             y[i] = y_new;
         }
         Some(if err.is_nan() { f64::INFINITY } else { err })
@@ -150,7 +187,7 @@ mod tests {
 
     #[test]
     fn second_order_on_a_stiff_problem_and_stable_at_large_steps() {
-        let ros = Ros2::new(vec![0, 1], [1.0; N], [1e-6; N], 1e-6);
+        let ros = Ros2::new(vec![0, 1, 2, 3], vec![0, 1], [1.0; N], [1e-6; N], 1e-6);
         let run = |h: f64| {
             let mut y = [0.0; N];
             y[0] = 1.0;

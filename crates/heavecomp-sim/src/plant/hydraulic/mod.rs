@@ -364,6 +364,7 @@ impl HydraulicPlant {
         let depends = (0..N)
             .filter(|&i| active[i] && (i != THETA || cable))
             .collect();
+        let integrated = (0..N).filter(|&i| active[i]).collect();
         let scale = [1.0, 1.0, 1e5, 1e5, 1e5, 1e5, 1.0, 1.0, 1e-3, 1e-3];
         // θ 1e-4 rad (1.6e-5 rev, the encoder's resolution), ω 0.01 rad/s, pressures 0.1 bar,
         // fractions 1e-3, payload 0.1 mm and 1 mm/s
@@ -386,7 +387,7 @@ impl HydraulicPlant {
             cbv,
             load,
             j_tot,
-            ros: Ros2::new(depends, scale, atol, 1e-2),
+            ros: Ros2::new(integrated, depends, scale, atol, 1e-2),
             active,
         })
     }
