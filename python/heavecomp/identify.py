@@ -221,13 +221,14 @@ def identify(
     experiment: str, plant: str | dict | None = "identified", data: str | Path | None = None, edges=None
 ) -> dict[str, Any]:
     """Runs (on `plant`) or reads (`data`) the experiment's record and identifies from it. The step
-    analysis needs the deadband edges: given, or identified first by a ramp on the same plant."""
+    analysis needs the deadband edges (and the sweep is centred past the upper one): given, or
+    identified first by a ramp on the same plant."""
     if experiment not in EXPERIMENTS:
         raise ConfigError(f"experiment = {experiment!r} is not one of {', '.join(EXPERIMENTS)}")
     if data is not None:
         rec = read_record(data)
     else:
-        if experiment == "step" and edges is None:
+        if experiment in ("step", "frequency") and edges is None:
             r = identify_ramp(plant_experiment("ramp", plant))
             edges = (r["deadband_low_v"], r["deadband_high_v"])
         rec = plant_experiment(experiment, plant, edges)

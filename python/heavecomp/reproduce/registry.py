@@ -249,17 +249,111 @@ def _prediction_rows() -> list[Row]:
 
 
 # --- Chapter 3: identification ---------------------------------------------------------------
-def _ch3_rows() -> list[Row]:
+def _identification_rows(plant: str, edges: tuple[float, float], corner: float, corner_label: str) -> list[Row]:
     from heavecomp.identify import identify
 
-    ramp, step, freq = identify("ramp"), identify("step"), identify("frequency")
+    ramp = identify("ramp", plant)
+    found = (ramp["deadband_low_v"], ramp["deadband_high_v"])
+    step, freq = identify("step", plant, edges=found), identify("frequency", plant, edges=found)
     return [
-        Row("deadband low edge [V]", ramp["deadband_low_v"], 5.37, "V"),
-        Row("deadband high edge [V]", ramp["deadband_high_v"], 7.125, "V"),
+        Row("deadband low edge [V]", ramp["deadband_low_v"], edges[0], "V"),
+        Row("deadband high edge [V]", ramp["deadband_high_v"], edges[1], "V"),
         Row("velocity gain, first-order fit [rps/V]", step["gain_rps_per_v"], 26.6167 / 23.78, "rps/V"),
         Row("velocity pole, first-order fit [rad/s]", step["pole_rad_s"], 23.78, "rad/s"),
-        Row("−3 dB corner [rad/s] (thesis TF; measured 50.27)", freq["corner_rad_s"], 29.47, "rad/s"),
+        Row(corner_label, freq["corner_rad_s"], corner, "rad/s"),
     ]
+
+
+def _ch3_rows() -> list[Row]:
+    return _identification_rows("identified", (5.37, 7.125), 29.47, "−3 dB corner [rad/s] (thesis TF; measured 50.27)")
+
+
+def _ch5_identification_rows() -> list[Row]:
+    return _identification_rows("hydraulic", (5.286, 7.145), 50.27, "−3 dB corner [rad/s] (testbed measured)")
+
+
+# --- Chapter 5: the hydraulic simulator, unloaded (§5.4) and loaded (§5.5) ----------------------
+HYDRAULIC = {"kind": "hydraulic"}
+LOADED = {"kind": "hydraulic", "load": {"kind": "torque", "torque_nm": 1800.0}}
+LOADED_CBV = {**LOADED, "cbv": {"enabled": True}}
+SIM_SINES = {0.1: (0.02847, 0.03011), 0.125: (0.03879, 0.04791), 0.15: (0.06317, 0.07126)}  # (MPC, PID)
+SIM_CASES = {"benchmark": (0.02835, 0.02009), "a": (0.02129, 0.01712), "b": (0.05181, 0.07134), "c": (0.08604, 0.1234)}
+
+
+def _ch5_runs(quick: bool) -> list[Run]:
+    runs = [
+        Run(f"{c['kind']}@{f}", {**_sine(f), "controller": c, "plant": HYDRAULIC}, keep_trace=(f == 0.1))
+        for f in SIM_SINES
+        for c in (MPC, PID)
+    ]
+    if not quick:
+        runs += [
+            Run(
+                f"{c['kind']}/{case}",
+                {**_case(case), "controller": c, "plant": HYDRAULIC, "preview": {"predicted": "ar"} if c is MPC else "exact"},
+            )
+            for case in SIM_CASES
+            for c in (MPC, PID)
+        ]
+    return runs
+
+
+def _ch5_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for f, (tm, tp) in SIM_SINES.items():
+        rows.append(Row(f"MPC {f:g} Hz", m[f"mpc@{f}"]["error_std_rev"], tm))
+        rows.append(Row(f"PID {f:g} Hz", m[f"pid@{f}"]["error_std_rev"], tp))
+    for case, (tm, tp) in SIM_CASES.items():
+        if f"mpc/{case}" in m:
+            rows.append(Row(f"MPC {case}", m[f"mpc/{case}"]["error_std_rev"], tm))
+            rows.append(Row(f"PID {case}", m[f"pid/{case}"]["error_std_rev"], tp))
+    return rows
+
+
+def _loaded_sine(controller, plant, score_from_s: float = 2.0) -> dict[str, Any]:
+    return {**_sine(0.1), "controller": controller, "plant": plant, "score_from_s": score_from_s}
+
+
+def _loaded_runs(quick: bool) -> list[Run]:
+    runs = [
+        # Fig. 5.27 is scored from t = 0, the load released at rest
+        Run("mpc/free", _loaded_sine(MPC, LOADED, score_from_s=0.0), keep_trace=True),
+        Run("mpc/unloaded", _loaded_sine(MPC, HYDRAULIC)),
+        Run("mpc/cbv", _loaded_sine(MPC, LOADED_CBV), keep_trace=True),
+        Run("mpci/cbv", _loaded_sine({**MPC, "integral": {}}, LOADED_CBV)),
+        Run("mpci/unloaded", _loaded_sine({**MPC, "integral": {}}, HYDRAULIC)),
+        Run("pid/unloaded", _loaded_sine(PID, HYDRAULIC)),
+        Run("pid/cbv", _loaded_sine(PID, LOADED_CBV)),
+    ]
+    if not quick:
+        for case in ("benchmark", "a", "b", "c"):
+            for name, plant in (("unloaded", HYDRAULIC), ("cbv", LOADED_CBV)):
+                for c in (MPC, PID):
+                    prev = {"predicted": "ar"} if c is MPC else "exact"
+                    runs.append(Run(f"{c['kind']}/{case}/{name}", {**_case(case), "controller": c, "plant": plant, "preview": prev}))
+    return runs
+
+
+def _loaded_rows(m: dict[str, dict]) -> list[Row]:
+    std = lambda k: m[k]["error_std_rev"]  # noqa: E731
+    rows = [
+        Row("no CBV: MPC max |error| (thesis: beyond 0.5)", m["mpc/free"]["error_max_abs_rev"], 0.5),
+        Row("no CBV: a line cavitates (1 = yes)", float(m["mpc/free"]["cavitation"]), None, ""),
+        Row("CBV: MPC loaded", std("mpc/cbv"), 0.03201),
+        Row("CBV: MPC unloaded", std("mpc/unloaded"), 0.02847),
+        Row("CBV: MPC loaded − unloaded", std("mpc/cbv") - std("mpc/unloaded"), 0.00354),
+        Row("CBV: MPC mean-error shift (lag from leakage)", m["mpc/cbv"]["error_mean_rev"] - m["mpc/unloaded"]["error_mean_rev"], None),
+        Row("CBV: PID loaded − unloaded", std("pid/cbv") - std("pid/unloaded"), 0.0003),
+        Row("CBV: MPC + integral loaded − unloaded (§5.5.1 proposal)", std("mpci/cbv") - std("mpci/unloaded"), None),
+        Row("CBV: line B peak pressure [bar]", m["mpc/cbv"]["peak_pressure_b_bar"], None, "bar"),
+    ]
+    thesis_loaded = {"benchmark": 0.02835 + 0.0022, "a": 0.02389, "b": 0.05181 + 0.01056, "c": None}
+    for case in ("benchmark", "a", "b", "c"):
+        if f"mpc/{case}/cbv" in m:
+            rows.append(Row(f"{case}: MPC loaded (CBV)", std(f"mpc/{case}/cbv"), thesis_loaded[case]))
+            rows.append(Row(f"{case}: MPC loaded − unloaded", std(f"mpc/{case}/cbv") - std(f"mpc/{case}/unloaded"), None))
+            rows.append(Row(f"{case}: PID loaded − unloaded", std(f"pid/{case}/cbv") - std(f"pid/{case}/unloaded"), None))
+    return rows
 
 
 EXPERIMENTS: dict[str, Experiment] = {
@@ -277,6 +371,50 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "Run on the identified plant, whose truth is the thesis's identified values: this checks that "
                 "the identification recovers them. The thesis's −3 dB value is its TF's (29.47 rad/s; the "
                 "testbed measured 50.27) — heavecomp's plant is first order, so its corner is its pole."
+            ],
+        ),
+        Experiment(
+            "ch5-identification",
+            "Identification on the hydraulic simulator (the thesis's ch. 3 experiments on ch. 5's plant)",
+            "§3.4–3.5 on §5.1–5.4; thesis simulator deadband 5.286–7.145 V (§5.4)",
+            lambda quick: [],
+            lambda m: [],
+            compute=_ch5_identification_rows,
+            notes=[
+                "The deadband is what the plant's valve overlap puts in; the gain, pole and corner emerge from "
+                "the spool servo, pump, lines and motor. The first-order fit sees the rate-limited spool "
+                "crossing the deadband as lag, so its pole is below the thesis's 23.78 rad/s while the "
+                "frequency response (measured in the linear region past the edge) reaches the testbed's 50 rad/s."
+            ],
+        ),
+        Experiment(
+            "ch5-simulator",
+            "Hydraulic simulator, unloaded: sines and test cases, MPC vs PID",
+            "§5.4, Figs. 5.13–5.26 (thesis simulator)",
+            _ch5_runs,
+            _ch5_rows,
+            figure="sines",
+            quick=True,
+            notes=[
+                "The thesis attributes its simulator MPC's poorer numbers to a different MPC implementation "
+                "than on the testbed (§5.4); heavecomp runs one MPC everywhere, so its MPC rows are closer to "
+                "the testbed's. The PID rows are the like-for-like comparison."
+            ],
+        ),
+        Experiment(
+            "ch5-loaded",
+            "Hydraulic simulator with 1800 N·m, without and with the counter-balance valve",
+            "§5.5, Figs. 5.27–5.38",
+            _loaded_runs,
+            _loaded_rows,
+            figure="loaded",
+            quick=True,
+            notes=[
+                "Without a CBV the load drives the motor as a pump through the unrestricted A→T path and the "
+                "feeding line cavitates (Fig. 5.27). With it, the MPC lags while lifting: motor leakage at "
+                "141 bar takes flow its model does not know about; the PID's integral and the parallel "
+                "integral term remove it (§5.5.1). Leakage is an assumed 2e-12 m³/(s·Pa) (the design-guide "
+                "curve of Fig. 5.3 is not readable), so the lag is smaller than the thesis's."
             ],
         ),
         Experiment(
@@ -341,7 +479,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             notes=[
                 "The thesis proposes the term for the loaded winch (motor leakage) and gives no result; on the "
                 "unloaded identified plant it removes the bias the asymmetric valve leaves (Ki = 10 V/(rev·s), "
-                "assumed). The loaded comparison waits for the hydraulic simulator."
+                "assumed). The loaded comparison is in ch5-loaded."
             ],
         ),
         Experiment(

@@ -91,6 +91,9 @@ def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | 
         # MPC and PID on Test Case B, the case where they differ most
         pick = [p for p in pairs if p[0].endswith(" b")] or pairs[:2]
         return _png(_trace_figure(pick))
+    if kind == "loaded":
+        pairs = [("MPC, 1800 N·m, no CBV (Fig. 5.27)", runs["mpc/free"]["trace"]), ("MPC, 1800 N·m, CBV (Fig. 5.29)", runs["mpc/cbv"]["trace"])]
+        return _png(_trace_figure(pairs))
     if kind == "bars":
         return _png(_bars(exp_result["rows"]))
     return None

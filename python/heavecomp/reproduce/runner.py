@@ -26,7 +26,13 @@ def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
     from heavecomp.api import run_scenario
 
     r = run_scenario(scenario)
-    out: dict[str, Any] = {"metrics": asdict(r.metrics), "wall_time_s": r.wall_time_s}
+    metrics = asdict(r.metrics)
+    if r.hydraulics is not None:
+        h = r.hydraulics
+        metrics.update(cavitation=h.cavitation, peak_pressure_b_bar=h.peak_pressure_bar["b"])
+    if r.fault is not None:
+        raise RuntimeError(f"{scenario.get('reference', {}).get('kind')}: {r.fault.message()}")
+    out: dict[str, Any] = {"metrics": metrics, "wall_time_s": r.wall_time_s}
     if keep_trace:
         t = r.trace
         out["trace"] = {k: getattr(t, k) for k in ("time_s", "reference_rev", "position_rev", "error_rev")}
