@@ -5,6 +5,7 @@ import json
 import subprocess
 import sys
 
+import numpy as np
 import pytest
 from heavecomp import DataError
 from heavecomp.identify import identify, plant_experiment, write_record
@@ -56,3 +57,55 @@ def test_cli_json_keys_and_errors(tmp_path):
         ok = tmp_path / "nov.csv"
         ok.write_text("time_s,voltage_v\n" + "".join(f"{k},6\n" for k in range(20)))
         identify("ramp", data=ok)
+
+
+def test_model_file_round_trip_and_the_mpc_gains_from_it(tmp_path, capsys):
+    """identify --model-out writes the deadband, the per-side gain table and the MPC model; run
+    --model loads them. On the hydraulic plant the MPC with its identified model tracks better than
+    with the thesis's defaults (the asymmetric valve is in the table)."""
+    from heavecomp.cli import main
+    from heavecomp.identify import read_model
+
+    model = tmp_path / "winch.toml"
+    with pytest.raises(SystemExit) as e:
+        main(["identify", "--plant", "hydraulic", "--experiment", "step", "--model-out", str(model), "--json"])
+    assert e.value.code == 0
+    m = read_model(model)
+    db = m["valve"]["deadband"]
+    assert abs(db["lower_edge_v"] - 5.286) < 0.05 and abs(db["upper_edge_v"] - 7.145) < 0.05
+    table = np.array(m["valve"]["gain_table"])
+    assert np.all(np.diff(table[:, 0]) > 0) and np.all(np.diff(table[:, 1]) > 0)
+    # the negative side is slower (P→B × 0.85): it needs more volts for the same demand
+    u = 1.5
+    assert -np.interp(-u, table[:, 0], table[:, 1]) > np.interp(u, table[:, 0], table[:, 1])
+    capsys.readouterr()
+
+    def err(*extra):
+        with pytest.raises(SystemExit) as e:
+            main(["run", "--plant", "hydraulic", "--reference", "sine", "--freq-hz", "0.15", "--amplitude-rev", "2",
+                  "--duration-s", "20", "--score-from-s", "2", "--json", *extra])  # fmt: skip
+        assert e.value.code == 0
+        return json.loads(capsys.readouterr().out)["error_std_rev"]
+
+    assert err("--model", str(model)) < 0.7 * err()
+    # the PID takes the valve part only
+    assert err("--controller", "pid", "--model", str(model)) > 0
+
+
+def test_model_out_needs_the_step_experiment_and_ramp_data(tmp_path, capsys):
+    from heavecomp.cli import main
+
+    for args in (
+        ["--plant", "hydraulic", "--experiment", "ramp", "--model-out", str(tmp_path / "m.toml")],
+        ["--data", str(tmp_path / "s.csv"), "--experiment", "step", "--deadband", "5.3,7.1", "--model-out", str(tmp_path / "m.toml")],
+    ):
+        with pytest.raises(SystemExit) as e:
+            main(["identify", *args])
+        assert e.value.code == 2
+    err = capsys.readouterr().err
+    assert "--experiment step" in err and "--ramp-data" in err
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[valve]\n")
+    with pytest.raises(SystemExit) as e:
+        main(["run", "--model", str(bad)])
+    assert e.value.code == 1 and "no [controller] table" in capsys.readouterr().err

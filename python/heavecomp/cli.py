@@ -265,6 +265,10 @@ def run(
         typer.Option("--cbv/--no-cbv", help="Hydraulic plant: fit the counter-balance valve. [default: no]"),
     ] = None,
     scenario_file: ScenarioFile = None,
+    model: Annotated[
+        Path | None,
+        typer.Option(help="An identified model (from `heavecomp identify --model-out`): its deadband, gain table and MPC model."),
+    ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
@@ -293,6 +297,10 @@ def run(
         cbv=cbv,
         **opts,
     )
+    if model is not None:
+        from heavecomp.identify import apply_model, read_model
+
+        s = apply_model(s, read_model(model))
     res = run_scenario(s)
     if trace_csv:
         res.trace.to_csv(trace_csv)
@@ -442,6 +450,16 @@ def identify(
         str | None, typer.Option(help="Deadband edges LO,HI [V] for the step analysis of recorded data.")
     ] = None,
     save_record: Annotated[Path | None, typer.Option(help="Also write the simulated record as CSV.")] = None,
+    model_out: Annotated[
+        Path | None,
+        typer.Option(
+            help="With --experiment step: write the identified model (deadband, gain table, MPC model) "
+            "as TOML/JSON for `heavecomp run --model`."
+        ),
+    ] = None,
+    ramp_data: Annotated[
+        Path | None, typer.Option(help="With --data and --model-out: the ramp recording the gain table is built from.")
+    ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print JSON instead of a table.")] = False,
 ) -> None:
     """Identify the winch: deadband (ramp), velocity transfer function (step), corner (frequency)."""
@@ -449,6 +467,10 @@ def identify(
 
     if data is not None and plant is not None:
         raise typer.BadParameter("give --plant or --data, not both")
+    if model_out is not None and experiment.value != "step":
+        raise typer.BadParameter("--model-out needs --experiment step (the transfer function comes from the steps)")
+    if model_out is not None and data is not None and ramp_data is None:
+        raise typer.BadParameter("--model-out with --data needs --ramp-data RAMP.csv (for the deadband and gain table)")
     edges = None
     if deadband:
         try:
@@ -457,7 +479,15 @@ def identify(
         except (ValueError, AssertionError):
             raise typer.BadParameter(f"--deadband {deadband!r}: expected LO,HI with LO < 6 < HI volts") from None
     name = plant.value if plant else "identified"
+    if model_out is not None:
+        ramp_rec = ident.read_record(ramp_data) if data is not None else ident.plant_experiment("ramp", name)
+        ramp = ident.identify_ramp(ramp_rec)
+        edges = edges or (ramp["deadband_low_v"], ramp["deadband_high_v"])
     res = ident.identify(experiment.value, None if data else name, data, edges)
+    if model_out is not None:
+        curve = ident.static_curve(ramp_rec, (ramp["deadband_low_v"], ramp["deadband_high_v"]))
+        ident.write_model(ident.winch_model(ramp, curve, res, res["source"]), model_out)
+        print(f"wrote the identified model to {model_out}", file=sys.stderr)
     if save_record and data is None:
         ident.write_record(ident.plant_experiment(experiment.value, name, edges or res.get("deadband_v")), save_record)
     if json_out:

@@ -20,6 +20,7 @@ Recorded data: CSV with `time_s`, `voltage_v` and `position_rev` (differentiated
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -251,3 +252,103 @@ def write_record(rec: OpenLoopRecord, path: str | Path) -> None:
 
     rows = "".join(f"{t:.6f},{v:.6f},{w:.9g}\n" for t, v, w in zip(rec.t_s, rec.voltage_v, rec.velocity_rps))
     atomic_write_text(path, "time_s,voltage_v,velocity_rps\n" + rows)
+
+
+# --- the identified model, as a file the controllers load ----------------------------------------
+def static_curve(rec: OpenLoopRecord, edges: tuple[float, float], bin_v: float = 0.1) -> dict[str, list[list[float]]]:
+    """The ramp's steady speed against volts past each deadband edge (thesis Figs. 3.13, 4.5):
+    per side, the mean |speed| in `bin_v` bins (up and down ramps pooled, which averages the
+    hysteresis out), kept where it rises."""
+    out = {}
+    for side, past in (("positive", rec.voltage_v - edges[1]), ("negative", edges[0] - rec.voltage_v)):
+        speed = np.abs(rec.velocity_rps)
+        m = past > 0
+        if not m.any():
+            raise DataError(f"ramp record: no samples past the {side} deadband edge")
+        nbin = int(np.ceil(past[m].max() / bin_v))
+        pts, best = [[0.0, 0.0]], 0.0
+        for i in range(nbin):
+            sel = m & (past > i * bin_v) & (past <= (i + 1) * bin_v)
+            if sel.sum() < 3:
+                continue
+            w = float(np.mean(speed[sel]))
+            if w > best:
+                pts.append([float(np.mean(past[sel])), w])
+                best = w
+        out[side] = pts
+    return out
+
+
+def winch_model(ramp: dict[str, Any], curve: dict[str, list[list[float]]], step: dict[str, Any], source: str) -> dict[str, Any]:
+    """The identified model as a scenario fragment: the deadband correction and the gain lookup
+    table (thesis §4.3.1, built as Fig. 4.5's A → B → C → D: model volts u demand K·u rps; the
+    table gives the volts past the edge that produce it, each side from its own curve) and the MPC's
+    model (eq. 4.14: gain and corner of the first-order fit)."""
+    k = float(step["gain_rps_per_v"])
+    table = [[-w / k, -v] for v, w in reversed(curve["negative"][1:])]
+    table += [[w / k, v] for v, w in curve["positive"]]
+    return {
+        "source": source,
+        "valve": {
+            "deadband": {"lower_edge_v": float(ramp["deadband_low_v"]), "upper_edge_v": float(ramp["deadband_high_v"])},
+            "gain_table": table,
+        },
+        "controller": {"model": {"gain_rps_per_v": k, "corner_rad_s": float(step["pole_rad_s"])}},
+    }
+
+
+def write_model(model: dict[str, Any], path: str | Path) -> None:
+    """Writes the model as TOML (or JSON for a `.json` path), atomically."""
+    from heavecomp.ioutil import atomic_write_text
+
+    path = Path(path)
+    if path.suffix == ".json":
+        atomic_write_text(path, json.dumps(model, indent=1) + "\n")
+        return
+    v, c = model["valve"], model["controller"]["model"]
+    rows = ",\n".join(f"  [{u:.6g}, {x:.6g}]" for u, x in v["gain_table"])
+    text = (
+        f"# heavecomp identified winch model ({model['source']}); load with `heavecomp run --model FILE`\n"
+        f"source = {json.dumps(model['source'])}\n\n"
+        "[valve]\n"
+        f"gain_table = [\n{rows},\n]\n\n"
+        "[valve.deadband]\n"
+        f"lower_edge_v = {v['deadband']['lower_edge_v']:.6g}\n"
+        f"upper_edge_v = {v['deadband']['upper_edge_v']:.6g}\n\n"
+        "[controller.model]\n"
+        f"gain_rps_per_v = {c['gain_rps_per_v']:.6g}\n"
+        f"corner_rad_s = {c['corner_rad_s']:.6g}\n"
+    )
+    atomic_write_text(path, text)
+
+
+def read_model(path: str | Path) -> dict[str, Any]:
+    """Reads a model file written by :func:`write_model` (TOML or JSON)."""
+    import tomllib
+
+    path = Path(path)
+    try:
+        text = path.read_text()
+        model = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
+    except (json.JSONDecodeError, tomllib.TOMLDecodeError) as e:
+        raise DataError(f"{path}: not a model file: {e}") from None
+    for key in ("valve", "controller"):
+        if key not in model:
+            raise DataError(f"{path}: not a model file: no [{key}] table")
+    return model
+
+
+def apply_model(scenario: dict[str, Any], model: dict[str, Any]) -> dict[str, Any]:
+    """The scenario with the model's valve corrections, and its MPC model if the controller is the
+    MPC (the PID has no model)."""
+    s = dict(scenario)
+    valve = dict(s.get("valve", {}))
+    valve.update(model["valve"])
+    s["valve"] = valve
+    ctrl = dict(s.get("controller", {"kind": "mpc"}))
+    if ctrl.get("kind", "mpc") == "mpc":
+        ctrl.setdefault("kind", "mpc")
+        ctrl["model"] = dict(model["controller"]["model"])
+        s["controller"] = ctrl
+    return s
+
