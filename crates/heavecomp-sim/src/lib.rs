@@ -16,6 +16,7 @@ pub mod error;
 pub mod metrics;
 pub mod plant;
 pub mod prediction;
+pub mod preview;
 pub mod reference;
 pub mod runner;
 pub mod scenario;

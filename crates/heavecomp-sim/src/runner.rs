@@ -15,13 +15,12 @@ use crate::error::SimError;
 use crate::metrics::{self, Metrics, SolveTime};
 use crate::plant::hydraulic::HydraulicReport;
 use crate::plant::{AnyPlant, Plant};
+use crate::preview::Previewer;
 use crate::reference::{Drive, ValveProfile};
-use crate::scenario::{PreviewMode, Scenario};
+use crate::scenario::Scenario;
 use crate::trace::Trace;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
-use heavecomp_core::predict::{AnyPredictor, Predictor};
 use heavecomp_core::signals::Observation;
-use heavecomp_core::units::M_PER_REV;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -101,7 +100,7 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let n = (duration / ts + 1e-9).floor() as usize + 1;
     let preview = lp.controller().preview_len();
     let drive = s.reference.build(ts, n + preview)?;
-    let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len())?;
+    let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0)?;
     let timing = Timing {
         n,
         substeps,
@@ -131,65 +130,6 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         controller,
         plant: s.plant.name(),
     })
-}
-
-/// Produces the set-point preview the controller sees at each sample.
-#[allow(clippy::large_enum_variant)] // one per run
-enum Previewer {
-    Exact,
-    Hold,
-    Predicted {
-        predictor: AnyPredictor,
-        buf: Vec<f64>,
-    },
-}
-
-impl Previewer {
-    fn new(mode: &PreviewMode, ts: f64, len: usize) -> Result<Self, SimError> {
-        Ok(match mode {
-            PreviewMode::Exact => Previewer::Exact,
-            PreviewMode::Hold => Previewer::Hold,
-            PreviewMode::Predicted(spec) => {
-                let cfg = spec.resolve()?.with_rate(1.0 / ts);
-                if (len - 1) as f64 * ts > cfg.max_horizon_s() + 1e-9 {
-                    return Err(heavecomp_core::ConfigError::Inconsistent {
-                        field: "preview",
-                        reason: format!(
-                            "the controller previews {} s ahead but the predictor's max_horizon_s is {} s",
-                            (len - 1) as f64 * ts,
-                            cfg.max_horizon_s()
-                        ),
-                    }
-                    .into());
-                }
-                Previewer::Predicted {
-                    predictor: AnyPredictor::new(&cfg)?,
-                    buf: vec![0.0; len],
-                }
-            }
-        })
-    }
-
-    /// r(k), r(k+1) … as the controller is told them.
-    fn window<'a>(&'a mut self, r: &'a [f64], k: usize, len: usize) -> &'a [f64] {
-        match self {
-            Previewer::Exact => &r[k..k + len],
-            Previewer::Hold => &r[k..k + 1],
-            Previewer::Predicted { predictor, buf } => {
-                // the predictor works in metres of heave; the set-point is in motor revolutions
-                predictor.update(r[k] * M_PER_REV);
-                buf[0] = r[k];
-                if predictor.predict(&mut buf[1..]) {
-                    for v in &mut buf[1..] {
-                        *v /= M_PER_REV;
-                    }
-                    &buf[..]
-                } else {
-                    &r[k..k + 1]
-                }
-            }
-        }
-    }
 }
 
 /// The fixed-step loop for one plant type. Stops early if the plant reports a fault.
@@ -222,7 +162,7 @@ fn simulate<P: Plant, C: Controller>(
             Option<&ValveProfile>,
         ) = match drive {
             Drive::SetPoint(r) => {
-                let window = preview.window(r, k, preview_len);
+                let window = preview.window(&r[k..k + preview_len]);
                 let t0 = Instant::now();
                 let out = lp.step(&Observation {
                     position_rev: theta,

@@ -26,7 +26,12 @@ fn hydraulic(torque_nm: f64, cbv: bool) -> HydraulicParams {
 
 /// A 2 rev sine, 20 s, scored from `from_s`, with the thesis simulator's deadband correction
 /// (5.286 / 7.145 V, §5.4).
-fn sine(controller: ControllerConfig, plant: HydraulicParams, freq_hz: f64, from_s: f64) -> RunResult {
+fn sine(
+    controller: ControllerConfig,
+    plant: HydraulicParams,
+    freq_hz: f64,
+    from_s: f64,
+) -> RunResult {
     let mut s = Scenario {
         controller,
         plant: PlantConfig::Hydraulic(Box::new(plant)),
@@ -53,15 +58,25 @@ fn pid() -> ControllerConfig {
 #[test]
 fn thesis_pid_tracks_the_sines_within_20_percent_of_the_thesis_simulator() {
     for (f, thesis) in [(0.1, 0.03011), (0.125, 0.04791), (0.15, 0.07126)] {
-        let e = sine(pid(), hydraulic(0.0, false), f, 2.0).metrics.error_std_rev;
-        assert!((e / thesis - 1.0).abs() < 0.2, "{f} Hz: {e} vs thesis {thesis}");
+        let e = sine(pid(), hydraulic(0.0, false), f, 2.0)
+            .metrics
+            .error_std_rev;
+        assert!(
+            (e / thesis - 1.0).abs() < 0.2,
+            "{f} Hz: {e} vs thesis {thesis}"
+        );
     }
 }
 
 #[test]
 fn without_a_cbv_the_loaded_winch_runs_away_while_lowering() {
     // Fig. 5.27: errors beyond 0.5 rev while the set-point rises (the load's direction)
-    let r = sine(ControllerConfig::default(), hydraulic(1800.0, false), 0.1, 0.0);
+    let r = sine(
+        ControllerConfig::default(),
+        hydraulic(1800.0, false),
+        0.1,
+        0.0,
+    );
     let t = &r.trace;
     let worst = t
         .error_rev
@@ -71,7 +86,10 @@ fn without_a_cbv_the_loaded_winch_runs_away_while_lowering() {
         .map(|(e, _)| *e)
         .fold(f64::NEG_INFINITY, f64::max);
     assert!(worst > 0.5, "worst lowering error {worst} rev");
-    assert!(r.hydraulics.unwrap().cavitation, "the feeding line is sucked empty");
+    assert!(
+        r.hydraulics.unwrap().cavitation,
+        "the feeding line is sucked empty"
+    );
 }
 
 /// Mean error while the set-point falls (the motor hoists the load) [rev].
@@ -101,9 +119,16 @@ fn with_a_cbv_the_mpc_lags_while_lifting_from_leakage_and_the_pid_does_not() {
     tight.motor.internal_leakage_m3_per_s_pa = 0.0;
     let no_leak = sine(mpc, tight, 0.1, 2.0);
     let lag_without = lifting_mean(&no_leak) - lifting_mean(&unloaded);
-    assert!(lag_without.abs() < 0.4 * lag, "without leakage {lag_without} vs {lag} rev");
+    assert!(
+        lag_without.abs() < 0.4 * lag,
+        "without leakage {lag_without} vs {lag} rev"
+    );
     // §5.5.1: the PID's integral removes it
-    let pu = sine(pid(), hydraulic(0.0, false), 0.1, 2.0).metrics.error_std_rev;
-    let pl = sine(pid(), hydraulic(1800.0, true), 0.1, 2.0).metrics.error_std_rev;
+    let pu = sine(pid(), hydraulic(0.0, false), 0.1, 2.0)
+        .metrics
+        .error_std_rev;
+    let pl = sine(pid(), hydraulic(1800.0, true), 0.1, 2.0)
+        .metrics
+        .error_std_rev;
     assert!((pl - pu).abs() < 0.005, "PID loaded {pl} vs unloaded {pu}");
 }

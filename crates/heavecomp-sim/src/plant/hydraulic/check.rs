@@ -3,7 +3,12 @@
 use heavecomp_core::error::ConfigError;
 
 /// `Ok` if `v` is finite and `ok`, else an out-of-range error naming `field` and `bound`.
-pub fn check(field: &'static str, v: f64, ok: bool, bound: &'static str) -> Result<(), ConfigError> {
+pub fn check(
+    field: &'static str,
+    v: f64,
+    ok: bool,
+    bound: &'static str,
+) -> Result<(), ConfigError> {
     if ok && v.is_finite() {
         Ok(())
     } else {

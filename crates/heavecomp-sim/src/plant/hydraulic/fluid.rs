@@ -125,7 +125,8 @@ impl Oil {
             p.cavitation_abs_pa > 0.0 && p.cavitation_abs_pa < P_ATM_PA,
             "in (0, 101325) Pa",
         )?;
-        let nu_cst = walther_viscosity_cst(p.viscosity_40c_cst, p.viscosity_100c_cst, p.temperature_c);
+        let nu_cst =
+            walther_viscosity_cst(p.viscosity_40c_cst, p.viscosity_100c_cst, p.temperature_c);
         let inv_n = 1.0 / p.polytropic_index;
         Ok(Self {
             rho: p.density_kg_m3,
@@ -147,7 +148,7 @@ impl Oil {
         }
         let pabs = (P_ATM_PA + p).max(1.0);
         let r = (P_ATM_PA / pabs).powf(self.inv_n); // (p_a/(p_a+p))^(1/n)
-        // α p_a^(1/n) E_l / (n (p_a+p)^((n+1)/n)) = (α E_l / n) · r / (p_a+p)
+                                                    // α p_a^(1/n) E_l / (n (p_a+p)^((n+1)/n)) = (α E_l / n) · r / (p_a+p)
         let den = 1.0 + self.c_den * r / pabs;
         self.e_l * (1.0 + self.alpha * r) / den
     }

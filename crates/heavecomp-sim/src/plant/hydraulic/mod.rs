@@ -682,9 +682,9 @@ impl HydraulicPlant {
         let xm = 0.5 * (x0 + x.spool.x);
         let o = self.valve.openings(xm);
         let dir = self.valve.direction(xm);
-        let err = self
-            .ros
-            .step(&mut x.y, h, &mut x.jacobian, |y, dy| self.rhs(y, &o, dir, dy));
+        let err = self.ros.step(&mut x.y, h, &mut x.jacobian, |y, dy| {
+            self.rhs(y, &o, dir, dy)
+        });
         match err {
             Some(e) if e <= 1.0 || depth >= MAX_HALVINGS => {}
             Some(_) => {

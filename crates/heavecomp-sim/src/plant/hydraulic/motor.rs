@@ -98,11 +98,23 @@ const SQRT_2E: f64 = 2.331_643_981_597_124;
 impl Motor {
     /// Validates the parameters (paths `plant.motor.*`) at the oil viscosity `nu` [m²/s].
     pub fn new(p: &MotorParams, nu: f64) -> Result<Self, ConfigError> {
-        positive("plant.motor.displacement_l_per_rev", p.displacement_l_per_rev)?;
+        positive(
+            "plant.motor.displacement_l_per_rev",
+            p.displacement_l_per_rev,
+        )?;
         positive("plant.motor.inertia_kg_m2", p.inertia_kg_m2)?;
-        non_negative("plant.motor.internal_leakage_m3_per_s_pa", p.internal_leakage_m3_per_s_pa)?;
-        non_negative("plant.motor.external_leakage_ratio", p.external_leakage_ratio)?;
-        positive("plant.motor.leakage_reference_viscosity_cst", p.leakage_reference_viscosity_cst)?;
+        non_negative(
+            "plant.motor.internal_leakage_m3_per_s_pa",
+            p.internal_leakage_m3_per_s_pa,
+        )?;
+        non_negative(
+            "plant.motor.external_leakage_ratio",
+            p.external_leakage_ratio,
+        )?;
+        positive(
+            "plant.motor.leakage_reference_viscosity_cst",
+            p.leakage_reference_viscosity_cst,
+        )?;
         non_negative("plant.motor.coulomb_nm", p.coulomb_nm)?;
         check(
             "plant.motor.breakaway_nm",
@@ -184,7 +196,10 @@ mod tests {
         let m = motor();
         assert_eq!(m.friction(-2.0, 1e6), -m.friction(2.0, 1e6));
         let peak = m.friction(0.1, 0.0);
-        assert!(peak > m.friction(0.03, 0.0) && peak > m.friction(0.4, 0.0), "{peak}");
+        assert!(
+            peak > m.friction(0.03, 0.0) && peak > m.friction(0.4, 0.0),
+            "{peak}"
+        );
         assert!((peak - 60.0 - 0.1 * 20.3).abs() < 2.0, "{peak}");
     }
 

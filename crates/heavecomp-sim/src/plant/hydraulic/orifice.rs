@@ -110,7 +110,10 @@ mod tests {
         let a = 1e-7;
         let k = RE_CRITICAL * OIL.nu / 0.83;
         let p_cr = 0.5 * OIL.rho * k * k * core::f64::consts::FRAC_PI_4 / a;
-        let (lo, hi) = (sharp.flow(0.83, a, p_cr * (1.0 - 1e-9)), sharp.flow(0.83, a, p_cr));
+        let (lo, hi) = (
+            sharp.flow(0.83, a, p_cr * (1.0 - 1e-9)),
+            sharp.flow(0.83, a, p_cr),
+        );
         assert!((lo - hi).abs() < 1e-6 * hi, "{lo} vs {hi}");
     }
 

@@ -53,7 +53,11 @@ fn inside_the_deadband_the_unloaded_motor_does_not_turn() {
     for v in [5.35, 7.0] {
         let mut x = pl.initial_state();
         hold(&pl, &mut x, v, 1e-3, 3000, |_| {});
-        assert!(pl.position_rev(&x).abs() < 1e-6, "{v} V: {}", pl.position_rev(&x));
+        assert!(
+            pl.position_rev(&x).abs() < 1e-6,
+            "{v} V: {}",
+            pl.position_rev(&x)
+        );
     }
 }
 
@@ -102,7 +106,10 @@ fn every_volume_balances_its_flows() {
                 prev = now;
             });
         }
-        assert!(x.extremes.cavitation_s == 0.0, "the check needs no cavitation");
+        assert!(
+            x.extremes.cavitation_s == 0.0,
+            "the check needs no cavitation"
+        );
         for s in slots {
             let want = stored(&pl, s, y0[s], x.y[s]);
             let through: f64 = 1e-3; // the order of the volume passed [m³]
@@ -133,8 +140,15 @@ fn steady_speed_is_metered_flow_over_displacement_less_leakage() {
     let leak = m.c_im * (p_b - p_a) + m.c_em * p_b;
     let want = -(q_in - leak) / m.d;
     let w = x.y[OMEGA];
-    assert!(leak / q_in > 0.01, "leakage must matter here: {}", leak / q_in);
-    assert!((w - want).abs() < 2e-3 * want.abs(), "ω {w} vs {want} rad/s");
+    assert!(
+        leak / q_in > 0.01,
+        "leakage must matter here: {}",
+        leak / q_in
+    );
+    assert!(
+        (w - want).abs() < 2e-3 * want.abs(),
+        "ω {w} vs {want} rad/s"
+    );
     // and the pressure holds the load and the friction: D (p_B − p_A) = T_L − T_f(ω)
     let torque = (p_b - p_a) * m.d;
     let want = 1800.0 - m.friction(w, p_a - p_b);
@@ -220,9 +234,18 @@ fn without_a_cbv_the_load_runs_away_when_lowered_and_with_one_it_is_metered() {
         hold(&pl, &mut x, 7.6, 1e-3, 3000, |_| {});
         pl.velocity_rps(&x)
     };
-    assert!(free > 3.0 * unloaded, "runaway {free} vs metered {unloaded} rps");
-    assert!(cavitating > 0.0, "the feeding line cavitates while the load overruns the pump");
-    assert!((metered - unloaded).abs() < 0.1 * unloaded, "CBV {metered} vs unloaded {unloaded}");
+    assert!(
+        free > 3.0 * unloaded,
+        "runaway {free} vs metered {unloaded} rps"
+    );
+    assert!(
+        cavitating > 0.0,
+        "the feeding line cavitates while the load overruns the pump"
+    );
+    assert!(
+        (metered - unloaded).abs() < 0.1 * unloaded,
+        "CBV {metered} vs unloaded {unloaded}"
+    );
 }
 
 #[test]
@@ -233,7 +256,10 @@ fn cbv_holds_the_load_against_everything_but_motor_leakage() {
     let creep = pl.position_rev(&x) / 5.0; // rev/s
     let m = pl.motor();
     let leak = (m.c_im + m.c_em) * 1800.0 / m.d / m.d / core::f64::consts::TAU;
-    assert!(creep > 0.0 && creep < 2.0 * leak, "creep {creep} rev/s, leakage {leak}");
+    assert!(
+        creep > 0.0 && creep < 2.0 * leak,
+        "creep {creep} rev/s, leakage {leak}"
+    );
 }
 
 #[test]
@@ -247,7 +273,11 @@ fn dynamic_pump_stands_by_at_the_margin_and_holds_it_under_flow() {
     });
     let mut x = pl.initial_state();
     hold(&pl, &mut x, 6.0, 1e-3, 2000, |_| {});
-    assert!((x.y[P_P] - 20e5).abs() < 0.5e5, "standby {} bar", x.y[P_P] / 1e5);
+    assert!(
+        (x.y[P_P] - 20e5).abs() < 0.5e5,
+        "standby {} bar",
+        x.y[P_P] / 1e5
+    );
     hold(&pl, &mut x, 8.2, 1e-3, 3000, |_| {});
     let margin = x.y[P_P] - x.y[P_A];
     assert!((margin - 20e5).abs() < 1e5, "margin {} bar", margin / 1e5);
@@ -279,7 +309,11 @@ fn elastic_cable_hangs_the_payload_and_never_pushes() {
     hold(&pl, &mut x, 6.0, 1e-3, 1000, &mut each);
     // held (creeping down only at the motor's leakage), the cable carries the payload's weight
     let weight = 903.0 * load::G;
-    assert!((tension(&x) - weight).abs() < 0.02 * weight, "{} N", tension(&x));
+    assert!(
+        (tension(&x) - weight).abs() < 0.02 * weight,
+        "{} N",
+        tension(&x)
+    );
     // a hard stop after fast hoisting throws the payload up: the cable goes slack, not negative
     hold(&pl, &mut x, 3.0, 1e-3, 600, &mut each);
     hold(&pl, &mut x, 6.0, 1e-3, 2000, &mut each);

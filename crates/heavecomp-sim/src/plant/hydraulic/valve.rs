@@ -143,7 +143,12 @@ pub struct Valve {
 impl Valve {
     /// Validates the parameters (paths `plant.valve.*`).
     pub fn new(p: &ValveParams) -> Result<Self, ConfigError> {
-        check("plant.valve.cd", p.cd, p.cd > 0.0 && p.cd <= 1.0, "in (0, 1]")?;
+        check(
+            "plant.valve.cd",
+            p.cd,
+            p.cd > 0.0 && p.cd <= 1.0,
+            "in (0, 1]",
+        )?;
         check(
             "plant.valve.deadband_low_v",
             p.deadband_low_v,
@@ -203,7 +208,10 @@ impl Valve {
 
     /// The spool at rest in neutral.
     pub fn neutral() -> SpoolState {
-        SpoolState { demand: 0.0, x: 0.0 }
+        SpoolState {
+            demand: 0.0,
+            x: 0.0,
+        }
     }
 
     /// The spool at rest at the signal `valve_v` (play and lag settled).
@@ -274,7 +282,15 @@ mod tests {
     #[test]
     fn metering_in_stays_shut_inside_the_deadband_while_tank_paths_open_linearly() {
         let v = valve();
-        assert_eq!(v.openings(0.0), Openings { pa: 1e-12, pb: 1e-12, at: 1e-12, bt: 1e-12 });
+        assert_eq!(
+            v.openings(0.0),
+            Openings {
+                pa: 1e-12,
+                pb: 1e-12,
+                at: 1e-12,
+                bt: 1e-12
+            }
+        );
         for volts in [5.29, 7.14] {
             let o = v.openings((volts - 6.0) / 3.0);
             assert_eq!((o.pa, o.pb), (1e-12, 1e-12), "{volts} V");
@@ -282,7 +298,11 @@ mod tests {
             let want = 0.723e-4 * (volts - 6.0).abs() / 3.0 + 1e-12;
             assert!((tank - want).abs() < 1e-12, "{volts} V: {tank}");
         }
-        let overlapped = Valve::new(&ValveParams { tank_overlap_v: 1.0, ..Default::default() }).unwrap();
+        let overlapped = Valve::new(&ValveParams {
+            tank_overlap_v: 1.0,
+            ..Default::default()
+        })
+        .unwrap();
         assert_eq!(overlapped.openings(-0.3).at, 1e-12);
     }
 
@@ -312,7 +332,11 @@ mod tests {
 
     #[test]
     fn bad_parameters_name_their_field() {
-        let e = Valve::new(&ValveParams { cd: 1.2, ..Default::default() }).unwrap_err();
+        let e = Valve::new(&ValveParams {
+            cd: 1.2,
+            ..Default::default()
+        })
+        .unwrap_err();
         assert!(e.to_string().contains("plant.valve.cd"), "{e}");
         let e = Valve::new(&ValveParams {
             metering_in_cm2: vec![[0.0, 0.0], [1.0, 0.5], [2.0, 0.4]],

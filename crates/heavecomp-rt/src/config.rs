@@ -1,0 +1,321 @@
+//! The runtime's configuration, from a TOML file. Every value is checked at start-up and a bad one
+//! is reported with its field (`motion.bind: ...`, `rate_hz = 2000 is out of range ...`).
+
+use crate::failsafe::FailsafeConfig;
+use heavecomp_core::pipeline::{ControllerConfig, LoopConfig};
+use heavecomp_core::ConfigError;
+use heavecomp_sim::scenario::PreviewMode;
+use serde::{Deserialize, Serialize};
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+
+/// Motion-sensor message format.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionFormat {
+    /// TSS1 (27 bytes, heave in cm, positive up).
+    Tss1,
+    /// Kongsberg Seatex `$PSXN,23` (heave positive down).
+    Psxn23,
+}
+
+/// The motion-sensor input.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotionConfig {
+    /// Address to bind (only this address: default loopback). Default 127.0.0.1:5600.
+    #[serde(default = "default_motion_bind")]
+    pub bind: String,
+    /// Message format.
+    pub format: MotionFormat,
+    /// Sign that makes the sensor's heave positive up. Default: the format's (TSS1 +1, PSXN −1).
+    pub heave_sign: Option<f64>,
+    /// Lever arm from the sensor to the winch's sheave, x forward, y to port [m]: z = ζ + x θ + y φ
+    /// with pitch θ and roll φ in radians (small angles, as the simulator's sea states). Default 0.
+    #[serde(default)]
+    pub lever_arm_m: [f64; 2],
+    /// Sensor-to-valve latency to compensate [s], ≥ 0: the controller's set-point is the heave
+    /// predicted this far ahead (needs a predicted preview). Default 0.
+    #[serde(default)]
+    pub latency_s: f64,
+    /// Highest accepted message rate [Hz]; faster datagrams are dropped and counted. Default 200.
+    #[serde(default = "default_max_rate")]
+    pub max_rate_hz: f64,
+}
+
+/// The plant I/O (see [`crate::protocol`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlantIoConfig {
+    /// Address to bind for feedback. Default 127.0.0.1:5601.
+    #[serde(default = "default_feedback_bind")]
+    pub bind: String,
+    /// Where commands go. Default 127.0.0.1:5602.
+    #[serde(default = "default_command_to")]
+    pub command_to: String,
+}
+
+impl Default for PlantIoConfig {
+    fn default() -> Self {
+        Self {
+            bind: default_feedback_bind(),
+            command_to: default_command_to(),
+        }
+    }
+}
+
+/// Where the JSON-lines telemetry goes.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TelemetryConfig {
+    /// A file (one JSON object per period, then a summary line).
+    pub path: Option<PathBuf>,
+    /// Or a UDP address (one datagram per period).
+    pub udp: Option<String>,
+}
+
+/// The whole runtime configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RtConfig {
+    /// Control rate [Hz], in [1, 1000]. Default 20 (thesis: 50 ms).
+    #[serde(default = "default_rate")]
+    pub rate_hz: f64,
+    /// Stop after this long [s] (default: run until interrupted).
+    #[serde(default)]
+    pub duration_s: Option<f64>,
+    /// Motion sensor.
+    pub motion: MotionConfig,
+    /// Plant I/O.
+    #[serde(default)]
+    pub plant: PlantIoConfig,
+    /// The control loop: the same `controller` and `valve` tables as a scenario's. The
+    /// controller's `ts_s` must be 1/rate_hz.
+    #[serde(default)]
+    pub control: LoopConfig,
+    /// Set-point preview: "hold" or {predicted = "ar"} (the runtime cannot see the future).
+    /// Default hold.
+    #[serde(default = "default_preview")]
+    pub preview: PreviewMode,
+    /// Fail-safe thresholds.
+    #[serde(default)]
+    pub failsafe: FailsafeConfig,
+    /// Telemetry.
+    #[serde(default)]
+    pub telemetry: TelemetryConfig,
+}
+
+fn default_motion_bind() -> String {
+    "127.0.0.1:5600".into()
+}
+fn default_feedback_bind() -> String {
+    "127.0.0.1:5601".into()
+}
+fn default_command_to() -> String {
+    "127.0.0.1:5602".into()
+}
+fn default_rate() -> f64 {
+    20.0
+}
+fn default_max_rate() -> f64 {
+    200.0
+}
+fn default_preview() -> PreviewMode {
+    PreviewMode::Hold
+}
+
+/// A configuration error, with the field it concerns.
+#[derive(Debug, thiserror::Error)]
+pub enum RtConfigError {
+    /// The file cannot be read.
+    #[error("{path}: {source}")]
+    Read {
+        /// File.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// Not valid TOML, or a field of the wrong type or unknown (toml names it).
+    #[error("{path}: {message}")]
+    Parse {
+        /// File.
+        path: PathBuf,
+        /// toml's message (with line and field).
+        message: String,
+    },
+    /// A value out of range or inconsistent.
+    #[error(transparent)]
+    Value(#[from] ConfigError),
+    /// An address that does not parse.
+    #[error("{field} = {value:?}: not an IP:port address")]
+    Address {
+        /// Field.
+        field: &'static str,
+        /// Value.
+        value: String,
+    },
+}
+
+/// Parses `field`'s socket address.
+pub fn address(field: &'static str, value: &str) -> Result<SocketAddr, RtConfigError> {
+    value.parse().map_err(|_| RtConfigError::Address {
+        field,
+        value: value.into(),
+    })
+}
+
+fn range(field: &'static str, v: f64, ok: bool, bound: &'static str) -> Result<(), ConfigError> {
+    if ok && v.is_finite() {
+        Ok(())
+    } else {
+        Err(ConfigError::OutOfRange {
+            field,
+            value: v,
+            bound,
+        })
+    }
+}
+
+impl RtConfig {
+    /// Reads and checks a TOML file.
+    pub fn load(path: &Path) -> Result<Self, RtConfigError> {
+        let text = std::fs::read_to_string(path).map_err(|source| RtConfigError::Read {
+            path: path.into(),
+            source,
+        })?;
+        Self::from_toml(&text).map_err(|e| match e {
+            RtConfigError::Parse { message, .. } => RtConfigError::Parse {
+                path: path.into(),
+                message,
+            },
+            other => other,
+        })
+    }
+
+    /// Parses and checks TOML text.
+    pub fn from_toml(text: &str) -> Result<Self, RtConfigError> {
+        let cfg: RtConfig = toml::from_str(text).map_err(|e| RtConfigError::Parse {
+            path: PathBuf::new(),
+            message: e.to_string(),
+        })?;
+        cfg.check()?;
+        Ok(cfg)
+    }
+
+    /// Every range and consistency check; the controller and predictor check their own fields.
+    pub fn check(&self) -> Result<(), RtConfigError> {
+        range(
+            "rate_hz",
+            self.rate_hz,
+            (1.0..=1000.0).contains(&self.rate_hz),
+            "in [1, 1000] Hz",
+        )?;
+        if let Some(d) = self.duration_s {
+            range("duration_s", d, d > 0.0, "> 0 s")?;
+        }
+        let m = &self.motion;
+        if let Some(s) = m.heave_sign {
+            range("motion.heave_sign", s, s == 1.0 || s == -1.0, "+1 or -1")?;
+        }
+        for v in m.lever_arm_m {
+            range(
+                "motion.lever_arm_m",
+                v,
+                v.abs() <= 500.0,
+                "|x|, |y| <= 500 m",
+            )?;
+        }
+        range(
+            "motion.latency_s",
+            m.latency_s,
+            (0.0..=5.0).contains(&m.latency_s),
+            "in [0, 5] s",
+        )?;
+        range(
+            "motion.max_rate_hz",
+            m.max_rate_hz,
+            m.max_rate_hz >= self.rate_hz,
+            ">= rate_hz",
+        )?;
+        let f = &self.failsafe;
+        range(
+            "failsafe.motion_timeout_s",
+            f.motion_timeout_s,
+            f.motion_timeout_s > 0.0,
+            "> 0 s",
+        )?;
+        range(
+            "failsafe.feedback_timeout_s",
+            f.feedback_timeout_s,
+            f.feedback_timeout_s > 0.0,
+            "> 0 s",
+        )?;
+        range(
+            "failsafe.max_speed_rps",
+            f.max_speed_rps,
+            f.max_speed_rps > 0.0,
+            "> 0",
+        )?;
+        range(
+            "failsafe.frozen_after_s",
+            f.frozen_after_s,
+            f.frozen_after_s > 0.0,
+            "> 0 s",
+        )?;
+        range(
+            "failsafe.resume_after_s",
+            f.resume_after_s,
+            f.resume_after_s >= 0.0,
+            ">= 0 s",
+        )?;
+        if let crate::failsafe::HoldMode::Ramp { rate_v_per_s } = f.hold {
+            range(
+                "failsafe.hold.rate_v_per_s",
+                rate_v_per_s,
+                rate_v_per_s > 0.0,
+                "> 0 V/s",
+            )?;
+        }
+        address("motion.bind", &m.bind)?;
+        address("plant.bind", &self.plant.bind)?;
+        address("plant.command_to", &self.plant.command_to)?;
+        if let Some(u) = &self.telemetry.udp {
+            address("telemetry.udp", u)?;
+        }
+        let ts = match &self.control.controller {
+            ControllerConfig::Mpc(c) => c.ts_s,
+            ControllerConfig::Pid(c) => c.ts_s,
+        };
+        if (ts * self.rate_hz - 1.0).abs() > 1e-9 {
+            return Err(ConfigError::Inconsistent {
+                field: "control.controller.ts_s",
+                reason: format!("{ts} s must be 1/rate_hz = {} s", 1.0 / self.rate_hz),
+            }
+            .into());
+        }
+        match &self.preview {
+            PreviewMode::Exact => {
+                return Err(ConfigError::Inconsistent {
+                    field: "preview",
+                    reason: "\"exact\" needs the future; use \"hold\" or {predicted = \"ar\"}"
+                        .into(),
+                }
+                .into())
+            }
+            PreviewMode::Hold if m.latency_s > 0.0 => {
+                return Err(ConfigError::Inconsistent {
+                    field: "motion.latency_s",
+                    reason: "latency compensation needs a predicted preview".into(),
+                }
+                .into())
+            }
+            _ => {}
+        }
+        Ok(())
+    }
+
+    /// The control period [s].
+    pub fn period_s(&self) -> f64 {
+        1.0 / self.rate_hz
+    }
+}

@@ -1,0 +1,406 @@
+//! The real-time loop: the offline simulator's `ControlLoop` and `Previewer`, unchanged, at a fixed
+//! rate against a motion sensor and a plant over UDP, behind the fail-safe state machine.
+//!
+//! Each period k (deadline t₀ + k·T, drift-free: a late period does not shift the next):
+//!
+//! ```text
+//! wake ≥ deadline_k ─ drain motion datagrams ─ drain plant feedback ─ fail-safe update
+//!   Run:  r(k) = heave / (π·0.4064 m) ─ preview ─ ControlLoop::step ─ valve signal
+//!   Hold: neutral (or ramp)                                 ─ send command ─ telemetry line
+//! ```
+//!
+//! Sockets are non-blocking and bound only to the configured addresses; every datagram is read
+//! into a fixed buffer (no allocation driven by input size) and validated; at most
+//! `max_rate_hz / rate_hz + 1` motion datagrams count per period, the rest are dropped and counted.
+//! Nothing here panics on input: a bad datagram is a counted rejection, a bad state is a hold.
+
+use crate::config::{address, RtConfig, RtConfigError};
+use crate::failsafe::{Failsafe, Mode, Observed, Transition};
+use crate::motion::{Motion, MotionInput};
+use crate::protocol::{Command, Feedback, COMMAND_LEN};
+use heavecomp_core::pipeline::ControlLoop;
+use heavecomp_core::signals::Observation;
+use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
+use heavecomp_sim::preview::Previewer;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::io::{BufWriter, Write};
+use std::net::UdpSocket;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Why the runtime cannot start (configuration or sockets); once running it never fails.
+#[derive(Debug, thiserror::Error)]
+pub enum RtError {
+    /// Bad configuration (names the field).
+    #[error(transparent)]
+    Config(#[from] RtConfigError),
+    /// The controller or preview rejects its configuration.
+    #[error("{0}")]
+    Control(String),
+    /// A socket or the telemetry file cannot be opened.
+    #[error("{what}: {source}")]
+    Io {
+        /// Which (`motion.bind 127.0.0.1:5600`, ...).
+        what: String,
+        /// Why.
+        source: std::io::Error,
+    },
+}
+
+/// One period of telemetry.
+#[derive(Debug, Clone, Serialize)]
+struct Tick {
+    k: u64,
+    t_s: f64,
+    late_us: f64,
+    work_us: f64,
+    #[serde(flatten)]
+    mode: Mode,
+    heave_m: Option<f64>,
+    setpoint_rev: Option<f64>,
+    position_rev: Option<f64>,
+    error_rev: Option<f64>,
+    model_v: Option<f64>,
+    valve_v: f64,
+    status: Option<u8>,
+}
+
+/// What a run did, written as the telemetry's last line.
+#[derive(Debug, Clone, Serialize, PartialEq)]
+pub struct Summary {
+    /// Periods run.
+    pub periods: u64,
+    /// Periods whose work ended after the next deadline.
+    pub missed_deadlines: u64,
+    /// Wake-up lateness against the deadline [µs]: p50, p99, max.
+    pub jitter_us: [f64; 3],
+    /// Work per period [µs]: p50, p99, max.
+    pub work_us: [f64; 3],
+    /// Rejected datagrams by reason (`motion.checksum`, `feedback.crc`, `feedback.out_of_order`, ...).
+    pub rejected: BTreeMap<String, u64>,
+    /// Transitions by target (`hold.motion_silent`, `run`, ...).
+    pub transitions: BTreeMap<String, u64>,
+    /// Periods spent holding.
+    pub hold_periods: u64,
+    /// Tracking error std over the periods in `Run` [rev].
+    pub error_std_rev: f64,
+}
+
+fn bind(field: &'static str, addr: &str) -> Result<UdpSocket, RtError> {
+    let a = address(field, addr)?;
+    let s = UdpSocket::bind(a).map_err(|source| RtError::Io {
+        what: format!("{field} {addr}"),
+        source,
+    })?;
+    s.set_nonblocking(true).map_err(|source| RtError::Io {
+        what: format!("{field} {addr}"),
+        source,
+    })?;
+    Ok(s)
+}
+
+/// Counts by (group, name).
+type Counts = BTreeMap<(&'static str, &'static str), u64>;
+
+fn count(m: &mut Counts, key: (&'static str, &'static str)) {
+    *m.entry(key).or_insert(0) += 1;
+}
+
+/// `group.name` keys for the summary.
+fn named(m: &Counts) -> BTreeMap<String, u64> {
+    m.iter()
+        .map(|((g, n), c)| {
+            (
+                if n.is_empty() {
+                    g.to_string()
+                } else {
+                    format!("{g}.{n}")
+                },
+                *c,
+            )
+        })
+        .collect()
+}
+
+fn percentiles(v: &mut [f64]) -> [f64; 3] {
+    if v.is_empty() {
+        return [f64::NAN; 3];
+    }
+    v.sort_by(|a, b| a.total_cmp(b));
+    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+    [at(0.5), at(0.99), v[v.len() - 1]]
+}
+
+/// Telemetry sink: a file of JSON lines, a UDP peer, or nothing.
+enum Sink {
+    None,
+    File(BufWriter<std::fs::File>),
+    Udp(UdpSocket, Vec<u8>),
+}
+
+impl Sink {
+    fn open(cfg: &RtConfig) -> Result<Self, RtError> {
+        if let Some(p) = &cfg.telemetry.path {
+            let f = std::fs::File::create(p).map_err(|source| RtError::Io {
+                what: format!("telemetry.path {}", p.display()),
+                source,
+            })?;
+            return Ok(Sink::File(BufWriter::new(f)));
+        }
+        if let Some(u) = &cfg.telemetry.udp {
+            let to = address("telemetry.udp", u)?;
+            let local = if to.is_ipv4() {
+                "127.0.0.1:0"
+            } else {
+                "[::1]:0"
+            };
+            let s = UdpSocket::bind(local).map_err(|source| RtError::Io {
+                what: "telemetry socket".into(),
+                source,
+            })?;
+            s.connect(to).map_err(|source| RtError::Io {
+                what: format!("telemetry.udp {u}"),
+                source,
+            })?;
+            return Ok(Sink::Udp(s, Vec::with_capacity(512)));
+        }
+        Ok(Sink::None)
+    }
+
+    /// Writes one record; a failing sink is not a reason to stop controlling (it is dropped).
+    fn write<T: Serialize>(&mut self, rec: &T) {
+        match self {
+            Sink::None => {}
+            Sink::File(w) => {
+                if serde_json::to_writer(&mut *w, rec).is_err() || w.write_all(b"\n").is_err() {
+                    *self = Sink::None;
+                }
+            }
+            Sink::Udp(s, buf) => {
+                buf.clear();
+                if serde_json::to_writer(&mut *buf, rec).is_ok() {
+                    let _ = s.send(buf);
+                }
+            }
+        }
+    }
+
+    fn flush(&mut self) {
+        if let Sink::File(w) = self {
+            let _ = w.flush();
+        }
+    }
+}
+
+/// Sleeps until `deadline`: the OS sleep to within 200 µs, then a short spin.
+fn sleep_until(deadline: Instant) {
+    let now = Instant::now();
+    if deadline > now + Duration::from_micros(200) {
+        std::thread::sleep(deadline - now - Duration::from_micros(200));
+    }
+    while Instant::now() < deadline {
+        std::hint::spin_loop();
+    }
+}
+
+/// Runs until `duration_s` or until `stop` is set. Errors only at start-up.
+pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
+    cfg.check()?;
+    let period = cfg.period_s();
+    let mut lp = ControlLoop::new(&cfg.control).map_err(|e| RtError::Control(e.to_string()))?;
+    let len = heavecomp_core::pipeline::Controller::preview_len(lp.controller());
+    let lead = (cfg.motion.latency_s / period).round() as usize;
+    let mut preview = Previewer::new(&cfg.preview, period, len, lead)
+        .map_err(|e| RtError::Control(e.to_string()))?;
+    let motion_sock = bind("motion.bind", &cfg.motion.bind)?;
+    let plant_sock = bind("plant.bind", &cfg.plant.bind)?;
+    let command_to = address("plant.command_to", &cfg.plant.command_to)?;
+    let mut sink = Sink::open(cfg)?;
+    let input = MotionInput::new(&cfg.motion);
+    let mut failsafe = Failsafe::new(&cfg.failsafe);
+    let edges = {
+        let d = &cfg.control.valve.deadband;
+        (d.lower_edge_v, d.upper_edge_v)
+    };
+    let max_motion = (cfg.motion.max_rate_hz / cfg.rate_hz).ceil() as usize + 1;
+    let n_max = cfg.duration_s.map(|d| (d / period).round() as u64);
+
+    // keys are static names: counting allocates only the first time a reason is seen
+    let mut rejected: Counts = BTreeMap::new();
+    let mut transitions: Counts = BTreeMap::new();
+    let (mut jitter, mut work) = (Vec::new(), Vec::new());
+    let mut buf = [0u8; 512];
+    let mut heave: Option<f64> = None;
+    let mut motion_at: Option<f64> = None;
+    let mut flagged = false;
+    let mut feedback_at: Option<f64> = None;
+    let mut position: Option<f64> = None;
+    let mut last_seq: Option<u32> = None;
+    let mut last_flag = false;
+    let mut last_cmd = VALVE_NEUTRAL_V;
+    let mut overrun = false;
+    let (mut missed, mut holds, mut k) = (0u64, 0u64, 0u64);
+    let (mut e_n, mut e_mean, mut e_m2) = (0u64, 0.0f64, 0.0f64);
+    let mut cmd_seq = 0u32;
+    let t0 = Instant::now() + Duration::from_millis(10);
+
+    while !stop.load(Ordering::Relaxed) && n_max.is_none_or(|n| k < n) {
+        let deadline = t0 + Duration::from_secs_f64(k as f64 * period);
+        sleep_until(deadline);
+        let wake = Instant::now();
+        let now = (wake - t0).as_secs_f64();
+        let late_us = (wake - deadline).as_secs_f64() * 1e6;
+
+        // motion: every datagram read, at most max_motion used
+        let mut used = 0usize;
+        while let Ok(n) = motion_sock.recv(&mut buf) {
+            if used >= max_motion {
+                count(&mut rejected, ("motion", "over_rate"));
+                continue;
+            }
+            used += 1;
+            match input.decode(&buf[..n]) {
+                Motion::Heave(h) => {
+                    heave = Some(h);
+                    motion_at = Some(now);
+                    flagged = false;
+                }
+                Motion::Flagged => {
+                    flagged = true;
+                    count(&mut rejected, ("motion", "flagged_invalid"));
+                }
+                Motion::Rejected(r) => count(&mut rejected, ("motion", r)),
+            }
+        }
+        // plant feedback: the newest in sequence
+        let (mut new_feedback, mut restarted) = (false, false);
+        while let Ok(n) = plant_sock.recv(&mut buf) {
+            match Feedback::decode(&buf[..n]) {
+                Err(b) => count(&mut rejected, ("feedback", b.name())),
+                Ok(f) => {
+                    let restart = f.restarted && (last_seq.is_none_or(|s| f.seq < s) || !last_flag);
+                    if !restart && last_seq.is_some_and(|s| f.seq <= s) {
+                        count(&mut rejected, ("feedback", "out_of_order"));
+                        continue;
+                    }
+                    restarted |= restart;
+                    last_flag = f.restarted;
+                    last_seq = Some(f.seq);
+                    position = Some(f.position_rev);
+                    feedback_at = Some(now);
+                    new_feedback = true;
+                }
+            }
+        }
+        let driving = last_cmd > edges.1 + 0.3 || last_cmd < edges.0 - 0.3;
+        let obs = Observed {
+            now_s: now,
+            motion_at_s: motion_at,
+            motion_flagged: flagged,
+            feedback_at_s: feedback_at,
+            position_rev: position,
+            new_feedback,
+            restarted,
+            overrun,
+            driving,
+        };
+        if let Some(tr) = failsafe.update(&obs) {
+            let Transition { from, to } = tr;
+            let key = match to {
+                Mode::Run => ("run", ""),
+                Mode::Hold(r) => ("hold", r.name()),
+            };
+            count(&mut transitions, key);
+            sink.write(&serde_json::json!({"event": "transition", "k": k, "t_s": now, "from": from, "to": to}));
+            if from != Mode::Run && to == Mode::Run {
+                lp.reset();
+                preview.reset();
+            }
+        }
+        let mut tick = Tick {
+            k,
+            t_s: now,
+            late_us,
+            work_us: 0.0,
+            mode: failsafe.mode(),
+            heave_m: heave,
+            setpoint_rev: heave.map(|h| h / M_PER_REV),
+            position_rev: position,
+            error_rev: None,
+            model_v: None,
+            valve_v: VALVE_NEUTRAL_V,
+            status: None,
+        };
+        let cmd = match (failsafe.mode(), heave, position) {
+            (Mode::Run, Some(h), Some(p)) => {
+                let r = [h / M_PER_REV];
+                let window = preview.window(&r);
+                let out = lp.step(&Observation {
+                    position_rev: p,
+                    reference_rev: window,
+                });
+                tick.error_rev = Some(p - r[0]);
+                tick.model_v = Some(out.model_v);
+                tick.status = Some(out.status.code());
+                let e = p - r[0];
+                e_n += 1;
+                let d = e - e_mean;
+                e_mean += d / e_n as f64;
+                e_m2 += d * (e - e_mean);
+                out.valve_v
+            }
+            _ => {
+                holds += 1;
+                failsafe.hold_command(last_cmd, period)
+            }
+        };
+        let mut dg = [0u8; COMMAND_LEN];
+        Command {
+            hold: failsafe.mode() != Mode::Run,
+            seq: cmd_seq,
+            valve_v: cmd,
+        }
+        .encode(&mut dg);
+        cmd_seq = cmd_seq.wrapping_add(1);
+        let _ = plant_sock.send_to(&dg, command_to);
+        last_cmd = cmd;
+        tick.valve_v = cmd;
+        let done = Instant::now();
+        tick.work_us = (done - wake).as_secs_f64() * 1e6;
+        overrun = done > deadline + Duration::from_secs_f64(period);
+        if overrun {
+            missed += 1;
+        }
+        jitter.push(late_us);
+        work.push(tick.work_us);
+        sink.write(&tick);
+        k += 1;
+    }
+    // leave the valve neutral
+    let mut dg = [0u8; COMMAND_LEN];
+    Command {
+        hold: true,
+        seq: cmd_seq,
+        valve_v: VALVE_NEUTRAL_V,
+    }
+    .encode(&mut dg);
+    let _ = plant_sock.send_to(&dg, command_to);
+    let summary = Summary {
+        periods: k,
+        missed_deadlines: missed,
+        jitter_us: percentiles(&mut jitter),
+        work_us: percentiles(&mut work),
+        rejected: named(&rejected),
+        transitions: named(&transitions),
+        hold_periods: holds,
+        error_std_rev: if e_n > 1 {
+            (e_m2 / (e_n - 1) as f64).sqrt()
+        } else {
+            f64::NAN
+        },
+    };
+    sink.write(&serde_json::json!({ "summary": &summary }));
+    sink.flush();
+    Ok(summary)
+}
