@@ -34,6 +34,25 @@ pub enum ConfigError {
     },
 }
 
+/// `Ok` if `value` is finite and `ok` holds, else an out-of-range error naming `field` and
+/// `bound` (the one check every configuration struct of the workspace uses).
+pub fn check_range(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    bound: &'static str,
+) -> Result<(), ConfigError> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(ConfigError::OutOfRange {
+            field,
+            value,
+            bound,
+        })
+    }
+}
+
 /// Checks that `value` is finite.
 pub(crate) fn finite(field: &'static str, value: f64) -> Result<f64, ConfigError> {
     if value.is_finite() {

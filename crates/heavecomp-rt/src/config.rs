@@ -2,6 +2,7 @@
 //! is reported with its field (`motion.bind: ...`, `rate_hz = 2000 is out of range ...`).
 
 use crate::failsafe::FailsafeConfig;
+use heavecomp_core::error::check_range as range;
 use heavecomp_core::pipeline::{ControllerConfig, LoopConfig};
 use heavecomp_core::ConfigError;
 use heavecomp_sim::scenario::PreviewMode;
@@ -162,18 +163,6 @@ pub fn address(field: &'static str, value: &str) -> Result<SocketAddr, RtConfigE
         field,
         value: value.into(),
     })
-}
-
-fn range(field: &'static str, v: f64, ok: bool, bound: &'static str) -> Result<(), ConfigError> {
-    if ok && v.is_finite() {
-        Ok(())
-    } else {
-        Err(ConfigError::OutOfRange {
-            field,
-            value: v,
-            bound,
-        })
-    }
 }
 
 impl RtConfig {

@@ -49,7 +49,7 @@ pub enum RtError {
 }
 
 /// One period of telemetry.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Copy, Serialize)]
 struct Tick {
     k: u64,
     t_s: f64,
@@ -77,6 +77,8 @@ pub struct Summary {
     pub jitter_us: [f64; 3],
     /// Work per period [µs]: p50, p99, max.
     pub work_us: [f64; 3],
+    /// Telemetry records dropped because the writer fell behind.
+    pub telemetry_dropped: u64,
     /// Rejected datagrams by reason (`motion.checksum`, `feedback.crc`, `feedback.out_of_order`, ...).
     pub rejected: BTreeMap<String, u64>,
     /// Transitions by target (`hold.motion_silent`, `run`, ...).
@@ -132,23 +134,46 @@ fn percentiles(v: &mut [f64]) -> [f64; 3] {
     [at(0.5), at(0.99), v[v.len() - 1]]
 }
 
-/// Telemetry sink: a file of JSON lines, a UDP peer, or nothing.
-enum Sink {
-    None,
-    File(BufWriter<std::fs::File>),
-    Udp(UdpSocket, Vec<u8>),
+/// One telemetry record.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+enum Record {
+    Tick(Tick),
+    Transition {
+        event: &'static str,
+        k: u64,
+        t_s: f64,
+        from: Mode,
+        to: Mode,
+    },
+    Summary {
+        summary: Summary,
+    },
 }
 
-impl Sink {
+/// Telemetry: records go through a bounded channel to a writer thread, so a slow disk or network
+/// never stalls the control period (a full channel drops the record and counts it).
+struct Telemetry {
+    tx: Option<std::sync::mpsc::SyncSender<Record>>,
+    writer: Option<std::thread::JoinHandle<()>>,
+    dropped: u64,
+}
+
+/// Where the writer thread puts the records.
+enum Sink {
+    File(BufWriter<std::fs::File>),
+    Udp(UdpSocket),
+}
+
+impl Telemetry {
     fn open(cfg: &RtConfig) -> Result<Self, RtError> {
-        if let Some(p) = &cfg.telemetry.path {
+        let sink = if let Some(p) = &cfg.telemetry.path {
             let f = std::fs::File::create(p).map_err(|source| RtError::Io {
                 what: format!("telemetry.path {}", p.display()),
                 source,
             })?;
-            return Ok(Sink::File(BufWriter::new(f)));
-        }
-        if let Some(u) = &cfg.telemetry.udp {
+            Some(Sink::File(BufWriter::new(f)))
+        } else if let Some(u) = &cfg.telemetry.udp {
             let to = address("telemetry.udp", u)?;
             let local = if to.is_ipv4() {
                 "127.0.0.1:0"
@@ -163,32 +188,65 @@ impl Sink {
                 what: format!("telemetry.udp {u}"),
                 source,
             })?;
-            return Ok(Sink::Udp(s, Vec::with_capacity(512)));
-        }
-        Ok(Sink::None)
-    }
-
-    /// Writes one record; a failing sink is not a reason to stop controlling (it is dropped).
-    fn write<T: Serialize>(&mut self, rec: &T) {
-        match self {
-            Sink::None => {}
-            Sink::File(w) => {
-                if serde_json::to_writer(&mut *w, rec).is_err() || w.write_all(b"\n").is_err() {
-                    *self = Sink::None;
-                }
-            }
-            Sink::Udp(s, buf) => {
+            Some(Sink::Udp(s))
+        } else {
+            None
+        };
+        let Some(mut sink) = sink else {
+            return Ok(Self {
+                tx: None,
+                writer: None,
+                dropped: 0,
+            });
+        };
+        // two seconds of periods at 1 kHz
+        let (tx, rx) = std::sync::mpsc::sync_channel::<Record>(2048);
+        let writer = std::thread::spawn(move || {
+            let mut buf = Vec::with_capacity(512);
+            for rec in rx {
                 buf.clear();
-                if serde_json::to_writer(&mut *buf, rec).is_ok() {
-                    let _ = s.send(buf);
+                if serde_json::to_writer(&mut buf, &rec).is_err() {
+                    continue;
                 }
+                match &mut sink {
+                    Sink::File(w) => {
+                        buf.push(b'\n');
+                        if w.write_all(&buf).is_err() {
+                            return;
+                        }
+                    }
+                    Sink::Udp(s) => {
+                        let _ = s.send(&buf);
+                    }
+                }
+            }
+            if let Sink::File(w) = &mut sink {
+                let _ = w.flush();
+            }
+        });
+        Ok(Self {
+            tx: Some(tx),
+            writer: Some(writer),
+            dropped: 0,
+        })
+    }
+
+    /// Queues a record without blocking.
+    fn write(&mut self, rec: Record) {
+        if let Some(tx) = &self.tx {
+            if tx.try_send(rec).is_err() {
+                self.dropped += 1;
             }
         }
     }
 
-    fn flush(&mut self) {
-        if let Sink::File(w) = self {
-            let _ = w.flush();
+    /// Sends the last record, waiting for room, and waits for the writer to finish.
+    fn finish(mut self, rec: Record) {
+        if let Some(tx) = self.tx.take() {
+            let _ = tx.send(rec);
+        }
+        if let Some(w) = self.writer.take() {
+            let _ = w.join();
         }
     }
 }
@@ -216,7 +274,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let motion_sock = bind("motion.bind", &cfg.motion.bind)?;
     let plant_sock = bind("plant.bind", &cfg.plant.bind)?;
     let command_to = address("plant.command_to", &cfg.plant.command_to)?;
-    let mut sink = Sink::open(cfg)?;
+    let mut telemetry = Telemetry::open(cfg)?;
     let input = MotionInput::new(&cfg.motion);
     let mut failsafe = Failsafe::new(&cfg.failsafe);
     let edges = {
@@ -312,7 +370,13 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
                 Mode::Hold(r) => ("hold", r.name()),
             };
             count(&mut transitions, key);
-            sink.write(&serde_json::json!({"event": "transition", "k": k, "t_s": now, "from": from, "to": to}));
+            telemetry.write(Record::Transition {
+                event: "transition",
+                k,
+                t_s: now,
+                from,
+                to,
+            });
             if from != Mode::Run && to == Mode::Run {
                 lp.reset();
                 preview.reset();
@@ -374,7 +438,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         }
         jitter.push(late_us);
         work.push(tick.work_us);
-        sink.write(&tick);
+        telemetry.write(Record::Tick(tick));
         k += 1;
     }
     // leave the valve neutral
@@ -391,6 +455,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         missed_deadlines: missed,
         jitter_us: percentiles(&mut jitter),
         work_us: percentiles(&mut work),
+        telemetry_dropped: telemetry.dropped,
         rejected: named(&rejected),
         transitions: named(&transitions),
         hold_periods: holds,
@@ -400,7 +465,8 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
             f64::NAN
         },
     };
-    sink.write(&serde_json::json!({ "summary": &summary }));
-    sink.flush();
+    telemetry.finish(Record::Summary {
+        summary: summary.clone(),
+    });
     Ok(summary)
 }

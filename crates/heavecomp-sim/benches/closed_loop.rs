@@ -5,8 +5,6 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use heavecomp_core::pid::PidConfig;
 use heavecomp_core::pipeline::ControllerConfig;
-use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
-use heavecomp_sim::plant::hydraulic::load::LoadParams;
 use heavecomp_sim::plant::hydraulic::HydraulicParams;
 use heavecomp_sim::plant::PlantConfig;
 use heavecomp_sim::reference::ReferenceConfig;
@@ -29,17 +27,7 @@ fn heave_like() -> ReferenceConfig {
 fn bench_runs(c: &mut Criterion) {
     let mut g = c.benchmark_group("closed_loop_450s");
     g.sample_size(20);
-    let loaded = HydraulicParams {
-        load: LoadParams::Torque {
-            torque_nm: 1800.0,
-            added_inertia_kg_m2: 0.0,
-        },
-        cbv: CbvParams {
-            enabled: true,
-            ..Default::default()
-        },
-        ..Default::default()
-    };
+    let loaded = HydraulicParams::loaded(1800.0, true);
     let hydraulic = |p: HydraulicParams| PlantConfig::Hydraulic(Box::new(p));
     for (name, controller, plant) in [
         ("mpc", ControllerConfig::default(), PlantConfig::default()),

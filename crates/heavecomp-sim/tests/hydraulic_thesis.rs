@@ -3,25 +3,13 @@
 
 use heavecomp_core::pid::PidConfig;
 use heavecomp_core::pipeline::ControllerConfig;
-use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
-use heavecomp_sim::plant::hydraulic::load::LoadParams;
 use heavecomp_sim::plant::hydraulic::HydraulicParams;
 use heavecomp_sim::plant::PlantConfig;
 use heavecomp_sim::reference::ReferenceConfig;
 use heavecomp_sim::{run, RunResult, Scenario};
 
 fn hydraulic(torque_nm: f64, cbv: bool) -> HydraulicParams {
-    HydraulicParams {
-        load: LoadParams::Torque {
-            torque_nm,
-            added_inertia_kg_m2: 0.0,
-        },
-        cbv: CbvParams {
-            enabled: cbv,
-            ..Default::default()
-        },
-        ..Default::default()
-    }
+    HydraulicParams::loaded(torque_nm, cbv)
 }
 
 /// A 2 rev sine, 20 s, scored from `from_s`, with the thesis simulator's deadband correction

@@ -87,24 +87,10 @@ pub struct IdentifiedState {
     pub spool_v: f64,
 }
 
-fn out_of_range(field: &'static str, value: f64, bound: &'static str) -> ConfigError {
-    ConfigError::OutOfRange {
-        field,
-        value,
-        bound,
-    }
-}
-
 impl IdentifiedPlant {
     /// Validates the parameters (paths `plant.*`).
     pub fn new(p: &IdentifiedParams) -> Result<Self, ConfigError> {
-        let check = |field, v: f64, ok: bool, bound| {
-            if ok && v.is_finite() {
-                Ok(())
-            } else {
-                Err(out_of_range(field, v, bound))
-            }
-        };
+        let check = heavecomp_core::error::check_range;
         check(
             "plant.deadband_low_v",
             p.deadband_low_v,

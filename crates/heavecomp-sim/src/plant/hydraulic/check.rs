@@ -2,23 +2,7 @@
 
 use heavecomp_core::error::ConfigError;
 
-/// `Ok` if `v` is finite and `ok`, else an out-of-range error naming `field` and `bound`.
-pub fn check(
-    field: &'static str,
-    v: f64,
-    ok: bool,
-    bound: &'static str,
-) -> Result<(), ConfigError> {
-    if ok && v.is_finite() {
-        Ok(())
-    } else {
-        Err(ConfigError::OutOfRange {
-            field,
-            value: v,
-            bound,
-        })
-    }
-}
+pub use heavecomp_core::error::check_range as check;
 
 /// `v > 0` and finite.
 pub fn positive(field: &'static str, v: f64) -> Result<(), ConfigError> {

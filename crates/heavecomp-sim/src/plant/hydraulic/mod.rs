@@ -119,6 +119,24 @@ impl Default for HydraulicParams {
     }
 }
 
+impl HydraulicParams {
+    /// The defaults with the thesis's kind of load: a constant `torque_nm` on the drum (§5.5.1:
+    /// 1800), with or without the counter-balance valve.
+    pub fn loaded(torque_nm: f64, cbv: bool) -> Self {
+        Self {
+            load: LoadParams::Torque {
+                torque_nm,
+                added_inertia_kg_m2: 0.0,
+            },
+            cbv: CbvParams {
+                enabled: cbv,
+                ..Default::default()
+            },
+            ..Default::default()
+        }
+    }
+}
+
 /// State slots (unused slots stay at their initial value).
 pub mod slot {
     /// Motor angle θ [rad].

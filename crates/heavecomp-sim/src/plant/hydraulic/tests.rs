@@ -10,17 +10,7 @@ fn plant(p: HydraulicParams) -> HydraulicPlant {
 }
 
 fn loaded(torque_nm: f64, cbv: bool) -> HydraulicParams {
-    HydraulicParams {
-        load: LoadParams::Torque {
-            torque_nm,
-            added_inertia_kg_m2: 0.0,
-        },
-        cbv: CbvParams {
-            enabled: cbv,
-            ..Default::default()
-        },
-        ..Default::default()
-    }
+    HydraulicParams::loaded(torque_nm, cbv)
 }
 
 /// Runs `n` steps of `dt` at a constant signal, calling `each` after every step.
