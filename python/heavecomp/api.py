@@ -20,7 +20,7 @@ from heavecomp.errors import ConfigError, DataError
 from heavecomp.io import read_heave, read_rao
 from heavecomp.results import RunResult
 
-CONTROLLERS = ("mpc", "pid")
+CONTROLLERS = ("mpc", "pid", "best")
 PLANTS = ("identified", "hydraulic")
 PREVIEWS = ("exact", "hold", "thesis", "kalman", "ar")  # the last three: predicted by that method
 CASES = ("benchmark", "a", "b", "c")
@@ -85,10 +85,12 @@ def scenario(
     unknown = set(options) - known
     if unknown:
         raise ConfigError(f"unknown option(s): {', '.join(sorted(unknown))}")
+    best = controller == "best"
     if controller is not None:
         _choice("controller", controller, CONTROLLERS)
+        kind = "mpc" if best else controller
         prev = s.get("controller", {})
-        s["controller"] = prev if prev.get("kind") == controller else {"kind": controller}
+        s["controller"] = prev if prev.get("kind") == kind and not best else {"kind": kind}
     mpc_set = {k: v for k, v in mpc.items() if v is not None}
     if mpc_set:
         ctrl = s.setdefault("controller", {"kind": "mpc"})
@@ -106,6 +108,8 @@ def scenario(
         _choice("plant", plant, PLANTS)
         prev = s.get("plant", {})
         s["plant"] = prev if prev.get("kind") == plant else {"kind": plant}
+    if best:
+        s = best_controller(s)
     if load_nm is not None or cbv is not None:
         pl = s.get("plant", {})
         if pl.get("kind") != "hydraulic":
@@ -134,6 +138,40 @@ def scenario(
         _choice("preview", preview, PREVIEWS)
         s["preview"] = preview if preview in ("exact", "hold") else {"predicted": preview}
     return s
+
+
+_BEST_MODELS: dict[str, dict[str, Any]] = {}
+
+
+def best_controller(s: dict[str, Any], model: dict[str, Any] | None = None) -> dict[str, Any]:
+    """The project's recommended controller on the scenario's plant (``--controller best``): the
+    thesis MPC made offset-free by the parallel integral term (§5.5.1) and given the plant's own
+    identified model — deadband edges, a gain lookup table per valve side, and the first-order TF of
+    the steps (thesis ch. 3, ``identify --model-out``). Without ``model`` it is identified on the
+    simulated plant, unloaded (once per plant configuration per process); on a real winch pass the
+    model file identified from its records. The preview is the scenario's (the project's best predictor is
+    ``{"predicted": "ar"}``)."""
+    import json
+
+    from heavecomp import identify as ident
+
+    s = dict(s)
+    ctrl = {k: v for k, v in s.get("controller", {}).items() if k not in ("kind", "model")}
+    s["controller"] = {**ctrl, "kind": "mpc", "integral": ctrl.get("integral") or {}}
+    if model is None:
+        plant = dict(s.get("plant", {"kind": "identified"}))
+        if plant.get("kind") == "hydraulic":
+            # identified unloaded, as the thesis identified its winch (ch. 3)
+            plant.update(load={"kind": "torque", "torque_nm": 0.0}, cbv={"enabled": False})
+        key = json.dumps(plant, sort_keys=True)
+        if key not in _BEST_MODELS:
+            rec = ident._plant_record({"kind": "voltage_ramp"}, 0.01, plant)
+            ramp = ident.identify_ramp(rec)
+            edges = (ramp["deadband_low_v"], ramp["deadband_high_v"])
+            step = ident.identify_steps(ident.plant_experiment("step", plant, edges), edges)
+            _BEST_MODELS[key] = ident.winch_model(ramp, ident.static_curve(rec, edges), step, f"plant:{plant.get('kind')}")
+        model = _BEST_MODELS[key]
+    return ident.apply_model(s, model)
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:

@@ -32,6 +32,7 @@ app = typer.Typer(
 class Controller(str, Enum):
     pid = "pid"
     mpc = "mpc"
+    best = "best"
 
 
 class PlantName(str, Enum):
@@ -214,7 +215,10 @@ def _root(
 @app.command()
 def run(
     controller: Annotated[
-        Controller | None, typer.Option(help="Controller: the thesis MPC or PID. [default: mpc]")
+        Controller | None,
+        typer.Option(
+            help="Controller: the thesis MPC or PID, or best (the MPC with the plant's identified model and an integral term). [default: mpc]"
+        ),
     ] = None,
     plant: Annotated[PlantName | None, typer.Option(help="Plant model. [default: identified]")] = None,
     reference: RefKind = None,

@@ -356,6 +356,49 @@ def _loaded_rows(m: dict[str, dict]) -> list[Row]:
     return rows
 
 
+# --- beyond the thesis: best vs thesis MPC vs thesis PID ------------------------------------------
+def _sea(hs: float, seed: int) -> dict[str, Any]:
+    return {
+        "reference": {"kind": "sea", "spectrum": {"kind": "jonswap", "hs_m": hs, "tp_s": 8.0}, "seed": seed},
+        "duration_s": 450.0,
+        "score_from_s": 120.0,
+    }
+
+
+BEST_CASES: dict[str, dict[str, Any]] = {
+    **{f"sine {f:g} Hz": _sine(f) for f in (0.1, 0.15, 0.2)},
+    **{c: _case(c) for c in ("benchmark", "a", "b", "c")},
+    **{f"{c} + noise": _case(c, True) for c in ("a", "b")},
+    **{f"sea Hs {hs:g} m, seed {seed}": _sea(hs, seed) for hs, seed in ((1.0, 11), (2.0, 12), (3.0, 13), (4.0, 14))},
+}
+
+
+def _best_runs(quick: bool) -> list[Run]:
+    from heavecomp.api import best_controller
+
+    runs = []
+    for load, plant in (("unloaded", HYDRAULIC), ("1800 N·m + CBV", LOADED_CBV)):
+        for name, sc in BEST_CASES.items():
+            # one preview source for every controller: the project's AR predictor (the PID reads r(k)
+            # only); a 20 s sine is over before a predictor has its history, so it is previewed exactly
+            preview = "exact" if name.startswith("sine") else {"predicted": "ar"}
+            base = {**sc, "plant": plant, "preview": preview}
+            runs.append(Run(f"{load}/{name}/mpc", {**base, "controller": MPC}))
+            runs.append(Run(f"{load}/{name}/pid", {**base, "controller": PID}))
+            runs.append(Run(f"{load}/{name}/best", best_controller(base)))
+    return runs
+
+
+def _best_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for load in ("unloaded", "1800 N·m + CBV"):
+        for name in BEST_CASES:
+            e = {c: m[f"{load}/{name}/{c}"]["error_std_rev"] for c in ("best", "mpc", "pid")}
+            rows.append(Row(f"{load}, {name}: best vs thesis MPC", e["best"], e["mpc"]))
+            rows.append(Row(f"{load}, {name}: best vs thesis PID", e["best"], e["pid"]))
+    return rows
+
+
 EXPERIMENTS: dict[str, Experiment] = {
     e.name: e
     for e in [
@@ -415,6 +458,26 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "141 bar takes flow its model does not know about; the PID's integral and the parallel "
                 "integral term remove it (§5.5.1). Leakage is an assumed 2e-12 m³/(s·Pa) (the design-guide "
                 "curve of Fig. 5.3 is not readable), so the lag is smaller than the thesis's."
+            ],
+        ),
+        Experiment(
+            "best",
+            "Beyond the thesis: best vs thesis MPC vs thesis PID on the hydraulic plant",
+            "issue: error std of best ≤ 0.5 × the thesis MPC's and ≤ 0.33 × the thesis PID's on every case",
+            _best_runs,
+            _best_rows,
+            figure="bars",
+            notes=[
+                "The 'thesis' column here is heavecomp's run of the thesis controller on the same case, plant and "
+                "preview (AR predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the thesis MPC with the plant's own "
+                "identified model (deadband, per-side gain table, first-order TF; identify --model-out) and the "
+                "parallel integral term (§5.5.1, Ki = 10). Nothing was tuned on these cases. It meets the issue's "
+                "targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on the sines, the Benchmark, Test Case A and the sea states "
+                "(loaded Hs 1 m: 0.56 / 0.35), not on Test Case B (0.69 × MPC even with exact preview: every "
+                "reversal of its 0.4 Hz component crosses the 1.86 V deadband at the spool's rate limit, a lag no "
+                "gain table removes — the MPC's model has no such delay), Test Case C (≈ 1.0 × MPC, 0.37 × PID), "
+                "and the noisy cases (≈ 0.9 × MPC: the AR preview follows the sensor noise; the prediction issue "
+                "has that open)."
             ],
         ),
         Experiment(

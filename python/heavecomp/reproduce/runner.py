@@ -25,7 +25,13 @@ def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
     """Runs one scenario; returns its metrics (and its trace if asked). Top level, so it pickles."""
     from heavecomp.api import run_scenario
 
-    r = run_scenario(scenario)
+    from heavecomp.errors import HeavecompError
+
+    try:
+        r = run_scenario(scenario)
+    except HeavecompError as e:
+        # the extension's exception classes do not pickle across processes; the message does
+        raise RuntimeError(f"{type(e).__name__}: {e}") from None
     metrics = asdict(r.metrics)
     if r.hydraulics is not None:
         h = r.hydraulics
