@@ -466,7 +466,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             "issue: error std of best ≤ 0.5 × the thesis MPC's and ≤ 0.33 × the thesis PID's on every case",
             _best_runs,
             _best_rows,
-            figure="bars",
+            figure="best",
             notes=[
                 "The 'thesis' column here is heavecomp's run of the thesis controller on the same case, plant and "
                 "preview (AR predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the thesis MPC with the plant's own "

@@ -78,6 +78,35 @@ def _bars(rows: list[dict]):
     return fig
 
 
+def _best_bars(rows: list[dict]):
+    """Per load, per case: best, thesis MPC and thesis PID side by side (rows labelled
+    '<load>, <case>: best vs thesis MPC|PID')."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    table: dict[str, dict[str, dict[str, float]]] = {}
+    for r in rows:
+        head, vs = r["label"].split(": best vs thesis ")
+        load, case = head.split(", ", 1)
+        cell = table.setdefault(load, {}).setdefault(case, {})
+        cell["best"], cell[vs] = r["ours"], r["thesis"]
+    fig, axes = plt.subplots(len(table), 1, figsize=(12, 3.4 * len(table)), constrained_layout=True, squeeze=False)
+    for ax, (load, cases) in zip(axes[:, 0], table.items()):
+        x = np.arange(len(cases))
+        for i, (name, colour) in enumerate((("best", "tab:green"), ("MPC", "tab:blue"), ("PID", "tab:orange"))):
+            ax.bar(x + (i - 1) * 0.27, [c.get(name, np.nan) for c in cases.values()], 0.27, color=colour, label=name if name == "best" else f"thesis {name}")
+        ax.set_xticks(x, list(cases), rotation=25, ha="right", fontsize=8)
+        ax.set_yscale("log")
+        ax.set_ylabel("error std [rev]")
+        _axes_m(ax, "[m]")
+        ax.set_title(f"hydraulic plant, {load}", fontsize=10)
+        ax.legend(fontsize=8)
+    return fig
+
+
 def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | None:
     if kind == "sines":
         pairs = [(f"{k.split('@')[0].upper()}, 0.1 Hz", runs[k]["trace"]) for k in ("mpc@0.1", "pid@0.1")]
@@ -96,6 +125,8 @@ def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | 
         return _png(_trace_figure(pairs))
     if kind == "bars":
         return _png(_bars(exp_result["rows"]))
+    if kind == "best":
+        return _png(_best_bars(exp_result["rows"]))
     return None
 
 
