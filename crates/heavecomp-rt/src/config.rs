@@ -257,6 +257,12 @@ impl RtConfig {
             f.resume_after_s >= 0.0,
             ">= 0 s",
         )?;
+        range(
+            "failsafe.overrun_resume_s",
+            f.overrun_resume_s,
+            f.overrun_resume_s >= 0.0,
+            ">= 0 s",
+        )?;
         if let crate::failsafe::HoldMode::Ramp { rate_v_per_s } = f.hold {
             range(
                 "failsafe.hold.rate_v_per_s",

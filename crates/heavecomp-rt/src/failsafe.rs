@@ -51,6 +51,10 @@ pub struct FailsafeConfig {
     pub frozen_after_s: f64,
     /// Time every check must pass before control resumes [s], ≥ 0. Default 0.5.
     pub resume_after_s: f64,
+    /// The same after a deadline overrun [s], ≥ 0. Default 0: the hold lasts the overrun period
+    /// and control resumes at the next period that is on time (an overrun says nothing about the
+    /// sensors or the plant, and on a shared machine the OS can steal a period).
+    pub overrun_resume_s: f64,
     /// How to hold. Default neutral.
     pub hold: HoldMode,
 }
@@ -63,6 +67,7 @@ impl Default for FailsafeConfig {
             max_speed_rps: 6.0,
             frozen_after_s: 0.5,
             resume_after_s: 0.5,
+            overrun_resume_s: 0.0,
             hold: HoldMode::Neutral,
         }
     }
@@ -127,8 +132,11 @@ pub struct Observed {
     pub motion_flagged: bool,
     /// When the last feedback arrived [s].
     pub feedback_at_s: Option<f64>,
-    /// The newest feedback position [rev], and whether it is new this period.
+    /// The newest feedback position [rev].
     pub position_rev: Option<f64>,
+    /// Its plant time stamp [s] (the encoder-jump check uses the plant's clock, so a burst of
+    /// feedback after a stall is not a jump).
+    pub feedback_time_s: f64,
     /// A feedback this period.
     pub new_feedback: bool,
     /// The plant reported a restart (flag or sequence going back) this period.
@@ -145,6 +153,7 @@ pub struct Failsafe {
     cfg: FailsafeConfig,
     mode: Mode,
     clear_since: Option<f64>,
+    /// The last position and its plant time.
     last_pos: Option<(f64, f64)>,
     still_since: Option<f64>,
 }
@@ -190,17 +199,18 @@ impl Failsafe {
             return Some(Reason::FeedbackSilent);
         }
         if let (true, Some(p)) = (o.new_feedback, o.position_rev) {
+            let tp = o.feedback_time_s;
             if let Some((t0, p0)) = self.last_pos {
-                let allowed = c.max_speed_rps * (now - t0).max(1e-3) + 1e-3;
+                let allowed = c.max_speed_rps * (tp - t0).abs().max(1e-3) + 1e-3;
                 if (p - p0).abs() > allowed {
-                    self.last_pos = Some((now, p));
+                    self.last_pos = Some((tp, p));
                     return Some(Reason::EncoderJump);
                 }
                 if p != p0 {
                     self.still_since = None;
                 }
             }
-            self.last_pos = Some((now, p));
+            self.last_pos = Some((tp, p));
         }
         if o.driving {
             let since = *self.still_since.get_or_insert(now);
@@ -236,7 +246,11 @@ impl Failsafe {
             }
             None => {
                 let since = *self.clear_since.get_or_insert(o.now_s);
-                if from == Mode::Run || o.now_s - since >= self.cfg.resume_after_s {
+                let wait = match from {
+                    Mode::Hold(Reason::DeadlineOverrun) => self.cfg.overrun_resume_s,
+                    _ => self.cfg.resume_after_s,
+                };
+                if from == Mode::Run || o.now_s - since >= wait {
                     self.mode = Mode::Run;
                 }
             }
@@ -269,6 +283,7 @@ mod tests {
             motion_at_s: Some(now),
             feedback_at_s: Some(now),
             position_rev: Some(pos),
+            feedback_time_s: now,
             new_feedback: true,
             ..Default::default()
         }
@@ -388,10 +403,32 @@ mod tests {
     }
 
     #[test]
-    fn a_fault_during_recovery_restarts_the_wait() {
+    fn an_overrun_holds_one_period_and_a_feedback_burst_is_not_a_jump() {
         let mut f = running();
         f.update(&Observed {
             overrun: true,
+            ..ok(0.6, 0.0)
+        });
+        assert_eq!(f.mode(), Mode::Hold(Reason::DeadlineOverrun));
+        assert_eq!(f.update(&ok(0.65, 0.0)).map(|t| t.to), Some(Mode::Run));
+        // 0.1 rev in 20 ms of plant time at 5 rps, seen 1 ms of runtime after the last one
+        let mut f = running();
+        f.update(&Observed {
+            feedback_time_s: 0.6,
+            ..ok(0.6, 0.0)
+        });
+        f.update(&Observed {
+            feedback_time_s: 0.62,
+            ..ok(0.601, 0.1)
+        });
+        assert_eq!(f.mode(), Mode::Run);
+    }
+
+    #[test]
+    fn a_fault_during_recovery_restarts_the_wait() {
+        let mut f = running();
+        f.update(&Observed {
+            motion_flagged: true,
             ..ok(0.6, 0.0)
         });
         f.update(&ok(0.65, 0.0));

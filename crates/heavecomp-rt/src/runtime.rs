@@ -294,6 +294,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let mut flagged = false;
     let mut feedback_at: Option<f64> = None;
     let mut position: Option<f64> = None;
+    let mut plant_time = 0.0f64;
     let mut last_seq: Option<u32> = None;
     let mut last_flag = false;
     let mut last_cmd = VALVE_NEUTRAL_V;
@@ -346,6 +347,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
                     last_flag = f.restarted;
                     last_seq = Some(f.seq);
                     position = Some(f.position_rev);
+                    plant_time = f.time_s;
                     feedback_at = Some(now);
                     new_feedback = true;
                 }
@@ -358,6 +360,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
             motion_flagged: flagged,
             feedback_at_s: feedback_at,
             position_rev: position,
+            feedback_time_s: plant_time,
             new_feedback,
             restarted,
             overrun,
