@@ -6,10 +6,11 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 
 mod numbers_md;
-use heavecomp_core::mpc::MpcConfig;
+use heavecomp_core::mpc::{MpcConfig, ParallelIntegral};
 use heavecomp_core::pid::{Pid, PidConfig};
 use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
 use heavecomp_core::signals::Observation;
+use heavecomp_core::valve::ValveCorrectionConfig;
 use std::hint::black_box;
 
 const AMPLITUDE_REV: f64 = 3.0; // 0.25 Hz × 3 rev needs 4.7 rps: the input bounds saturate
@@ -42,23 +43,51 @@ fn bench_pid_and_loop(c: &mut Criterion) {
             })))
         })
     });
-    let mut lp = ControlLoop::new(&LoopConfig {
-        controller: ControllerConfig::Mpc(MpcConfig::default()),
-        ..Default::default()
-    })
-    .unwrap();
     let table: Vec<f64> = (0..86).map(reference).collect();
-    let mut k = 0usize;
-    c.bench_function("control_loop_step_thesis_mpc", |b| {
-        b.iter(|| {
-            k += 1;
-            let r = &table[k % 80..k % 80 + 6];
-            black_box(lp.step(black_box(&Observation {
-                position_rev: 0.95 * r[0],
-                reference_rev: r,
-            })))
+    // the thesis MPC, and `--controller best`'s shape: + the parallel integral and a 42-point
+    // identified gain table (the model file of an identification on the hydraulic plant)
+    let best_valve = ValveCorrectionConfig {
+        gain_table: (-21..=21)
+            .map(|i| {
+                let u = i as f64 * 0.19;
+                [u, u * (0.8 + 0.1 * u.abs())]
+            })
+            .collect(),
+        ..Default::default()
+    };
+    let configs = [
+        (
+            "control_loop_step_thesis_mpc",
+            MpcConfig::default(),
+            ValveCorrectionConfig::default(),
+        ),
+        (
+            "control_loop_step_best",
+            MpcConfig {
+                integral: Some(ParallelIntegral::default()),
+                ..Default::default()
+            },
+            best_valve,
+        ),
+    ];
+    for (name, mpc, valve) in configs {
+        let mut lp = ControlLoop::new(&LoopConfig {
+            controller: ControllerConfig::Mpc(mpc),
+            valve,
         })
-    });
+        .unwrap();
+        let mut k = 0usize;
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                k += 1;
+                let r = &table[k % 80..k % 80 + 6];
+                black_box(lp.step(black_box(&Observation {
+                    position_rev: 0.95 * r[0],
+                    reference_rev: r,
+                })))
+            })
+        });
+    }
 }
 
 criterion_group!(benches, bench_mpc, bench_pid_and_loop);
