@@ -15,6 +15,10 @@ use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 const RUN_S: f64 = 14.0;
+/// How late after it becomes detectable a fault may be seen: two periods, plus room for the OS to
+/// steal the CPU for a while on a shared CI machine (stalls of 80 ms were measured on this one).
+/// Whatever the delay, the valve must be neutral in the very period the fault is seen.
+const SLACK_S: f64 = 0.1 + 0.15;
 
 fn ports() -> (u16, u16, u16) {
     // distinct per process, so parallel test binaries do not collide
@@ -156,17 +160,17 @@ fn faults_hold_the_valve_neutral_and_the_runtime_recovers() {
         t
     };
     // dropout from 3.0 s: silent for 0.25 s, seen by the next period
-    hold("motion_silent", 3.0, 3.0 + 0.25 + 0.1);
+    hold("motion_silent", 3.0, 3.0 + 0.25 + SLACK_S);
     // garbage from 4.5 s and a NaN heave from 5.9 s: no valid sample, the same timeout
-    hold("motion_silent", 4.5, 4.5 + 0.25 + 0.1);
-    hold("motion_silent", 5.9, 5.9 + 0.25 + 0.1);
+    hold("motion_silent", 4.5, 4.5 + 0.25 + SLACK_S);
+    hold("motion_silent", 5.9, 5.9 + 0.25 + SLACK_S);
     // the sensor's invalid flag: the first flagged message
-    hold("motion_invalid", 7.3, 7.3 + 0.1);
+    hold("motion_invalid", 7.3, 7.3 + SLACK_S);
     // a frozen encoder from 9.0 s while the valve drives: 0.5 s without a count
     // (the last count may land a period after the freeze starts, and the check is strict)
-    hold("encoder_frozen", 9.0, 9.0 + 0.5 + 0.2);
+    hold("encoder_frozen", 9.0, 9.0 + 0.5 + 0.1 + SLACK_S);
     // the plant restarts at 12.0 s
-    hold("plant_restart", 12.0, 12.0 + 0.1);
+    hold("plant_restart", 12.0, 12.0 + SLACK_S);
     // and after each, control resumes
     for after in [3.6, 5.1, 6.5, 7.6, 10.2, 12.0] {
         assert!(
