@@ -1,7 +1,7 @@
 //! The control-loop step allocates nothing (DESIGN.md: allocate in `new`, never in `step`): a
 //! counting global allocator around thousands of steps of every controller configuration.
 #![allow(unsafe_code)] // the counting allocator only
-use heavecomp_core::mpc::MpcConfig;
+use heavecomp_core::mpc::{MpcConfig, ParallelIntegral};
 use heavecomp_core::pid::PidConfig;
 use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
 use heavecomp_core::signals::Observation;
@@ -48,6 +48,11 @@ fn control_loop_step_does_not_allocate() {
             du_max_v: Some(0.5),
             position_min_rev: Some(-2.5),
             position_max_rev: Some(2.5),
+            ..Default::default()
+        }),
+        // `--controller best`'s shape: the parallel integral term
+        ControllerConfig::Mpc(MpcConfig {
+            integral: Some(ParallelIntegral::default()),
             ..Default::default()
         }),
         ControllerConfig::Pid(PidConfig::default()),
