@@ -1,6 +1,6 @@
 """Draws the calibration figures of docs/hydraulic.md from the simulator itself.
 
-    .venv/bin/python docs/make_hydraulic_figures.py      # writes docs/img/hydraulic-*.png
+.venv/bin/python docs/make_hydraulic_figures.py      # writes docs/img/hydraulic-*.png
 """
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt
 import numpy as np
-
 from heavecomp import identify as ident
 from heavecomp.api import run
 from heavecomp.plots import tracking_figure
@@ -38,7 +37,9 @@ def static_curve_and_friction() -> None:
     # unloaded friction from the line pressures, as the thesis did (eq. 5.1): T = D (p_A − p_B)
     torque = D_M3_PER_RAD * (t.pressure_a_bar - t.pressure_b_bar) * 1e5
     moving = np.abs(t.velocity_rps) > 0.02
-    b.plot(np.abs(t.velocity_rps[moving]), np.abs(torque[moving]), ".", ms=1.5, color="tab:blue", label="hydraulic plant")
+    b.plot(
+        np.abs(t.velocity_rps[moving]), np.abs(torque[moving]), ".", ms=1.5, color="tab:blue", label="hydraulic plant"
+    )
     b.plot([4.2], [600], "s", color="tab:red", label="thesis: ≈ 600 N·m at 4.2 rps (Fig. 5.6)")
     b.set_xlabel("|motor speed| [rps]")
     b.set_ylabel("friction torque D·(p_A − p_B) [N·m]")
@@ -54,14 +55,20 @@ def step_and_frequency() -> None:
     k = (rec.t_s >= 0.0) & (rec.t_s < 3.0)
     a.plot(rec.t_s[k], rec.velocity_rps[k], color="tab:blue", lw=1, label="hydraulic plant")
     # the thesis's first-order model (eq. 3.3) on the same steps past the edge
-    u = np.where(rec.voltage_v > EDGES[1], rec.voltage_v - EDGES[1], np.where(rec.voltage_v < EDGES[0], rec.voltage_v - EDGES[0], 0.0))
+    u = np.where(
+        rec.voltage_v > EDGES[1],
+        rec.voltage_v - EDGES[1],
+        np.where(rec.voltage_v < EDGES[0], rec.voltage_v - EDGES[0], 0.0),
+    )
     w, dt = np.zeros_like(u), np.diff(rec.t_s, prepend=0.0)
     for i in range(1, len(u)):
         w[i] = w[i - 1] + dt[i] * (26.6167 * u[i - 1] - 23.78 * w[i - 1])
     a.plot(rec.t_s[k], w[k], color="0.4", ls="--", lw=1, label="thesis TF 26.6167/(s + 23.78)")
     a.set_xlabel("time [s]")
     a.set_ylabel("motor speed [rps]")
-    a.set_title(f"Steps from neutral; first-order fit: {fit['gain_rps_per_v']:.2f} rps/V, pole {fit['pole_rad_s']:.1f} rad/s")
+    a.set_title(
+        f"Steps from neutral; first-order fit: {fit['gain_rps_per_v']:.2f} rps/V, pole {fit['pole_rad_s']:.1f} rad/s"
+    )
     a.legend(fontsize=8)
     for plant, colour in (("hydraulic", "tab:blue"), ("identified", "0.6")):
         edges = EDGES if plant == "hydraulic" else (5.37, 7.125)

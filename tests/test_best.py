@@ -23,5 +23,7 @@ def test_best_is_the_mpc_with_an_identified_model_and_integral():
     # identified on the plant: its valve's 5.286 / 7.145 V overlap
     assert abs(db["lower_edge_v"] - 5.286) < 0.05 and abs(db["upper_edge_v"] - 7.145) < 0.05
     # loaded: identified unloaded, as the thesis did (the same model)
-    s2 = scenario(plant="hydraulic", controller="best", load_nm=1800, cbv=True, reference="sine", freq_hz=0.1, amplitude_rev=2)
+    s2 = scenario(
+        plant="hydraulic", controller="best", load_nm=1800, cbv=True, reference="sine", freq_hz=0.1, amplitude_rev=2
+    )
     assert s2["valve"] == s["valve"]

@@ -8,7 +8,6 @@ import json
 
 import numpy as np
 import pytest
-
 from heavecomp import _core
 from heavecomp import identify as ident
 from heavecomp.api import run
@@ -66,7 +65,19 @@ def _cli_json(capsys, *args):
     return e.value.code, (json.loads(out.out) if out.out.strip() else None), out.err
 
 
-SINE = ["run", "--plant", "hydraulic", "--reference", "sine", "--freq-hz", "0.1", "--amplitude-rev", "2", "--duration-s", "20"]
+SINE = [
+    "run",
+    "--plant",
+    "hydraulic",
+    "--reference",
+    "sine",
+    "--freq-hz",
+    "0.1",
+    "--amplitude-rev",
+    "2",
+    "--duration-s",
+    "20",
+]
 
 
 def test_cli_loaded_run_reports_pressures_and_cavitation_without_a_cbv(capsys):
@@ -107,9 +118,7 @@ def test_unstable_run_stops_with_time_and_state(capsys):
     assert code == 3
     assert out["fault"]["state"] in ("omega_rad_s", "p_b_pa")
     assert "numerically unstable at t =" in err and out["fault"]["state"] in err
-    r = run(
-        plant="hydraulic", load_nm=1e7, reference="sine", freq_hz=0.1, amplitude_rev=2, duration_s=20
-    )
+    r = run(plant="hydraulic", load_nm=1e7, reference="sine", freq_hz=0.1, amplitude_rev=2, duration_s=20)
     assert r.fault is not None and len(r.trace) < 401
     assert np.all(np.isfinite(r.trace.position_rev))
 

@@ -97,7 +97,16 @@ def test_model_out_needs_the_step_experiment_and_ramp_data(tmp_path, capsys):
 
     for args in (
         ["--plant", "hydraulic", "--experiment", "ramp", "--model-out", str(tmp_path / "m.toml")],
-        ["--data", str(tmp_path / "s.csv"), "--experiment", "step", "--deadband", "5.3,7.1", "--model-out", str(tmp_path / "m.toml")],
+        [
+            "--data",
+            str(tmp_path / "s.csv"),
+            "--experiment",
+            "step",
+            "--deadband",
+            "5.3,7.1",
+            "--model-out",
+            str(tmp_path / "m.toml"),
+        ],
     ):
         with pytest.raises(SystemExit) as e:
             main(["identify", *args])

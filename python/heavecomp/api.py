@@ -169,7 +169,9 @@ def best_controller(s: dict[str, Any], model: dict[str, Any] | None = None) -> d
             ramp = ident.identify_ramp(rec)
             edges = (ramp["deadband_low_v"], ramp["deadband_high_v"])
             step = ident.identify_steps(ident.plant_experiment("step", plant, edges), edges)
-            _BEST_MODELS[key] = ident.winch_model(ramp, ident.static_curve(rec, edges), step, f"plant:{plant.get('kind')}")
+            _BEST_MODELS[key] = ident.winch_model(
+                ramp, ident.static_curve(rec, edges), step, f"plant:{plant.get('kind')}"
+            )
         model = _BEST_MODELS[key]
     return ident.apply_model(s, model)
 

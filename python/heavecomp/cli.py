@@ -217,7 +217,8 @@ def run(
     controller: Annotated[
         Controller | None,
         typer.Option(
-            help="Controller: the thesis MPC or PID, or best (the MPC with the plant's identified model and an integral term). [default: mpc]"
+            help="Controller: the thesis MPC or PID, or best (the MPC with the plant's identified model "
+            "and an integral term). [default: mpc]"
         ),
     ] = None,
     plant: Annotated[PlantName | None, typer.Option(help="Plant model. [default: identified]")] = None,
@@ -262,7 +263,9 @@ def run(
     dt_s: Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
     load_nm: Annotated[
         float | None,
-        typer.Option(help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"),
+        typer.Option(
+            help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"
+        ),
     ] = None,
     cbv: Annotated[
         bool | None,
@@ -271,7 +274,9 @@ def run(
     scenario_file: ScenarioFile = None,
     model: Annotated[
         Path | None,
-        typer.Option(help="An identified model (from `heavecomp identify --model-out`): its deadband, gain table and MPC model."),
+        typer.Option(
+            help="An identified model (from `heavecomp identify --model-out`): its deadband, gain table and MPC model."
+        ),
     ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,

@@ -279,7 +279,9 @@ def static_curve(rec: OpenLoopRecord, edges: tuple[float, float], bin_v: float =
     return out
 
 
-def winch_model(ramp: dict[str, Any], curve: dict[str, list[list[float]]], step: dict[str, Any], source: str) -> dict[str, Any]:
+def winch_model(
+    ramp: dict[str, Any], curve: dict[str, list[list[float]]], step: dict[str, Any], source: str
+) -> dict[str, Any]:
     """The identified model as a scenario fragment: the deadband correction and the gain lookup
     table (thesis §4.3.1, built as Fig. 4.5's A → B → C → D: model volts u demand K·u rps; the
     table gives the volts past the edge that produce it, each side from its own curve) and the MPC's
@@ -351,4 +353,3 @@ def apply_model(scenario: dict[str, Any], model: dict[str, Any]) -> dict[str, An
         ctrl["model"] = dict(model["controller"]["model"])
         s["controller"] = ctrl
     return s
-

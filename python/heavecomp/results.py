@@ -126,7 +126,9 @@ class RunResult:
             controller=d["controller"],
             plant=d["plant"],
             scenario=scenario,
-            fault=PlantFault(**{k: _num(v) if k != "state" else v for k, v in d["fault"].items()}) if d["fault"] else None,
+            fault=PlantFault(**{k: _num(v) if k != "state" else v for k, v in d["fault"].items()})
+            if d["fault"]
+            else None,
             hydraulics=_hydraulics(d["hydraulics"]) if d["hydraulics"] else None,
         )
 

@@ -290,7 +290,12 @@ def _ch5_runs(quick: bool) -> list[Run]:
         runs += [
             Run(
                 f"{c['kind']}/{case}",
-                {**_case(case), "controller": c, "plant": HYDRAULIC, "preview": {"predicted": "ar"} if c is MPC else "exact"},
+                {
+                    **_case(case),
+                    "controller": c,
+                    "plant": HYDRAULIC,
+                    "preview": {"predicted": "ar"} if c is MPC else "exact",
+                },
             )
             for case in SIM_CASES
             for c in (MPC, PID)
@@ -330,7 +335,12 @@ def _loaded_runs(quick: bool) -> list[Run]:
             for name, plant in (("unloaded", HYDRAULIC), ("cbv", LOADED_CBV)):
                 for c in (MPC, PID):
                     prev = {"predicted": "ar"} if c is MPC else "exact"
-                    runs.append(Run(f"{c['kind']}/{case}/{name}", {**_case(case), "controller": c, "plant": plant, "preview": prev}))
+                    runs.append(
+                        Run(
+                            f"{c['kind']}/{case}/{name}",
+                            {**_case(case), "controller": c, "plant": plant, "preview": prev},
+                        )
+                    )
     return runs
 
 
@@ -342,7 +352,11 @@ def _loaded_rows(m: dict[str, dict]) -> list[Row]:
         Row("CBV: MPC loaded", std("mpc/cbv"), 0.03201),
         Row("CBV: MPC unloaded", std("mpc/unloaded"), 0.02847),
         Row("CBV: MPC loaded − unloaded", std("mpc/cbv") - std("mpc/unloaded"), 0.00354),
-        Row("CBV: MPC mean-error shift (lag from leakage)", m["mpc/cbv"]["error_mean_rev"] - m["mpc/unloaded"]["error_mean_rev"], None),
+        Row(
+            "CBV: MPC mean-error shift (lag from leakage)",
+            m["mpc/cbv"]["error_mean_rev"] - m["mpc/unloaded"]["error_mean_rev"],
+            None,
+        ),
         Row("CBV: PID loaded − unloaded", std("pid/cbv") - std("pid/unloaded"), 0.0003),
         Row("CBV: MPC + integral loaded − unloaded (§5.5.1 proposal)", std("mpci/cbv") - std("mpci/unloaded"), None),
         Row("CBV: line B peak pressure [bar]", m["mpc/cbv"]["peak_pressure_b_bar"], None, "bar"),
@@ -351,8 +365,12 @@ def _loaded_rows(m: dict[str, dict]) -> list[Row]:
     for case in ("benchmark", "a", "b", "c"):
         if f"mpc/{case}/cbv" in m:
             rows.append(Row(f"{case}: MPC loaded (CBV)", std(f"mpc/{case}/cbv"), thesis_loaded[case]))
-            rows.append(Row(f"{case}: MPC loaded − unloaded", std(f"mpc/{case}/cbv") - std(f"mpc/{case}/unloaded"), None))
-            rows.append(Row(f"{case}: PID loaded − unloaded", std(f"pid/{case}/cbv") - std(f"pid/{case}/unloaded"), None))
+            rows.append(
+                Row(f"{case}: MPC loaded − unloaded", std(f"mpc/{case}/cbv") - std(f"mpc/{case}/unloaded"), None)
+            )
+            rows.append(
+                Row(f"{case}: PID loaded − unloaded", std(f"pid/{case}/cbv") - std(f"pid/{case}/unloaded"), None)
+            )
     return rows
 
 
@@ -469,9 +487,9 @@ EXPERIMENTS: dict[str, Experiment] = {
             figure="best",
             notes=[
                 "The 'thesis' column here is heavecomp's run of the thesis controller on the same case, plant and "
-                "preview (AR predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the thesis MPC with the plant's own "
-                "identified model (deadband, per-side gain table, first-order TF; identify --model-out) and the "
-                "parallel integral term (§5.5.1, Ki = 10). Nothing was tuned on these cases. It meets the issue's "
+                "preview (AR predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the thesis "
+                "MPC with the plant's own identified model (deadband, per-side gain table, first-order TF; "
+                "identify --model-out) and the parallel integral term (§5.5.1, Ki = 10). Nothing was tuned on these cases. It meets the issue's "
                 "targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on the sines, the Benchmark, Test Case A and the sea states "
                 "(loaded Hs 1 m: 0.56 / 0.35), not on Test Case B (0.69 × MPC even with exact preview: every "
                 "reversal of its 0.4 Hz component crosses the 1.86 V deadband at the spool's rate limit, a lag no "

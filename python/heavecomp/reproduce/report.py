@@ -97,7 +97,13 @@ def _best_bars(rows: list[dict]):
     for ax, (load, cases) in zip(axes[:, 0], table.items()):
         x = np.arange(len(cases))
         for i, (name, colour) in enumerate((("best", "tab:green"), ("MPC", "tab:blue"), ("PID", "tab:orange"))):
-            ax.bar(x + (i - 1) * 0.27, [c.get(name, np.nan) for c in cases.values()], 0.27, color=colour, label=name if name == "best" else f"thesis {name}")
+            ax.bar(
+                x + (i - 1) * 0.27,
+                [c.get(name, np.nan) for c in cases.values()],
+                0.27,
+                color=colour,
+                label=name if name == "best" else f"thesis {name}",
+            )
         ax.set_xticks(x, list(cases), rotation=25, ha="right", fontsize=8)
         ax.set_yscale("log")
         ax.set_ylabel("error std [rev]")
@@ -121,7 +127,10 @@ def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | 
         pick = [p for p in pairs if p[0].endswith(" b")] or pairs[:2]
         return _png(_trace_figure(pick))
     if kind == "loaded":
-        pairs = [("MPC, 1800 N·m, no CBV (Fig. 5.27)", runs["mpc/free"]["trace"]), ("MPC, 1800 N·m, CBV (Fig. 5.29)", runs["mpc/cbv"]["trace"])]
+        pairs = [
+            ("MPC, 1800 N·m, no CBV (Fig. 5.27)", runs["mpc/free"]["trace"]),
+            ("MPC, 1800 N·m, CBV (Fig. 5.29)", runs["mpc/cbv"]["trace"]),
+        ]
         return _png(_trace_figure(pairs))
     if kind == "bars":
         return _png(_bars(exp_result["rows"]))

@@ -24,7 +24,6 @@ from heavecomp.reproduce.registry import EXPERIMENTS, Experiment
 def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
     """Runs one scenario; returns its metrics (and its trace if asked). Top level, so it pickles."""
     from heavecomp.api import run_scenario
-
     from heavecomp.errors import HeavecompError
 
     try:
