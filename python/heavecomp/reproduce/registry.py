@@ -487,15 +487,15 @@ EXPERIMENTS: dict[str, Experiment] = {
             figure="best",
             notes=[
                 "The 'thesis' column here is heavecomp's run of the thesis controller on the same case, plant and "
-                "preview (AR predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the thesis "
-                "MPC with the plant's own identified model (deadband, per-side gain table, first-order TF; "
-                "identify --model-out) and the parallel integral term (§5.5.1, Ki = 10). Nothing was tuned on "
-                "these cases. It meets the issue's targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on the sines, the Benchmark, Test Case A and the sea states "
-                "(loaded Hs 1 m: 0.56 / 0.35), not on Test Case B (0.69 × MPC even with exact preview: every "
-                "reversal of its 0.4 Hz component crosses the 1.86 V deadband at the spool's rate limit, a lag no "
-                "gain table removes — the MPC's model has no such delay), Test Case C (≈ 1.0 × MPC, 0.37 × PID), "
-                "and the noisy cases (≈ 0.9 × MPC: the AR preview follows the sensor noise; the prediction issue "
-                "has that open)."
+                "preview (AR predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the thesis MPC "
+                "with the plant's own identified model (deadband, per-side gain table, first-order TF; identify "
+                "--model-out) and the parallel integral term (§5.5.1, Ki = 10). Nothing was tuned on these cases. It "
+                "meets the issue's targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on the sines, the Benchmark, Test Case A and "
+                "the sea states (loaded Hs 1 m: 0.56 / 0.35), not on Test Case B (0.69 × MPC even with exact preview:"
+                " every reversal of its 0.4 Hz component crosses the 1.86 V deadband at the spool's rate limit, a lag"
+                " no gain table removes — the MPC's model has no such delay), Test Case C (≈ 1.0 × MPC, 0.37 × PID), "
+                "and the noisy cases (≈ 0.9 × MPC: the AR preview follows the sensor noise; the prediction issue has "
+                "that open)."
             ],
         ),
         Experiment(
