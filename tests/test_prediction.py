@@ -87,7 +87,7 @@ def test_predict_cli_json_contract(tmp_path):
     p = cli("predict", "--input", str(f), "--method", "all", "--horizons-s", "0.25,1,5", "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
-    assert [o["method"] for o in out] == ["thesis", "kalman", "ar"]
+    assert [o["method"] for o in out] == ["thesis", "kalman", "ar", "ar-aic"]
     for o in out:
         assert set(o) == {"method", "nrmse", "n_scored", "rejected"}
         assert set(o["nrmse"]) == {"0.25", "1", "5"}
@@ -136,6 +136,23 @@ def test_ar_matches_the_reference_ar_on_real_records(shared_data, name):
     # and it is at most half the thesis method's error at 1 and 2 s
     th = res["thesis"].nrmse
     assert ar[1] <= 0.55 * th[1] and ar[2] <= 0.5 * th[2], (ar, th)
+
+
+RECORDS = ("seapath-nbp1406-s330-2014-08-01.nmea.gz", "datawell-2005-07-01-first6h.csv", "cdip067-2020-12-25.csv")
+
+
+@pytest.mark.parametrize("name", RECORDS)
+def test_ar_aic_meets_the_issue_targets_it_claims(shared_data, name):
+    """ar-aic (the best method): within 5 % of the plain AR at every horizon, and at most half the
+    thesis method's error at 1 and 2 s on every record (5 s holds on two of the three; docs)."""
+    horizons = [0.25, 0.5, 1, 2, 5]
+    res = {
+        r.method: r.nrmse
+        for r in predict_record(shared_data / name, ["thesis", "ar", "ar-aic"], horizons, duration_s=1800)
+    }
+    best, ar, th = res["ar-aic"], res["ar"], res["thesis"]
+    assert all(b <= 1.05 * a for b, a in zip(best, ar)), (best, ar)
+    assert best[2] <= 0.5 * th[2] and best[3] <= 0.5 * th[3], (best, th)
 
 
 def test_noise_growth_at_quarter_second_on_the_datawell_record(shared_data):

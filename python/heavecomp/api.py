@@ -22,7 +22,7 @@ from heavecomp.results import RunResult
 
 CONTROLLERS = ("mpc", "pid", "best")
 PLANTS = ("identified", "hydraulic")
-PREVIEWS = ("exact", "hold", "thesis", "kalman", "ar")  # the last three: predicted by that method
+PREVIEWS = ("exact", "hold", *_core.PREDICT_METHODS)  # after "hold": predicted by that method
 CASES = ("benchmark", "a", "b", "c")
 SPECTRA = {"jonswap": "jonswap", "pm": "pierson_moskowitz", "pierson-moskowitz": "pierson_moskowitz"}
 

@@ -19,6 +19,8 @@ from typing import Annotated, Any
 import tomllib
 import typer
 
+from heavecomp import _core
+
 app = typer.Typer(
     name="heavecomp",
     help="Active heave compensation of hydraulic winches: simulate, control, identify, reproduce the thesis.",
@@ -61,12 +63,8 @@ class SpectrumName(str, Enum):
     pm = "pm"
 
 
-class Preview(str, Enum):
-    exact = "exact"
-    hold = "hold"
-    thesis = "thesis"
-    kalman = "kalman"
-    ar = "ar"
+# "exact", "hold", or predicted by one of the core's methods (thesis, kalman, ar, ar-aic)
+Preview = Enum("Preview", {m: m for m in ("exact", "hold", *_core.PREDICT_METHODS)}, type=str)
 
 
 # reference options, shared by `run` and `scenario export`
@@ -368,11 +366,7 @@ def scenario_export(
     typer.echo(f"wrote {len(series['time_s'])} samples to {out}", err=True)
 
 
-class Method(str, Enum):
-    thesis = "thesis"
-    kalman = "kalman"
-    ar = "ar"
-    all = "all"
+Method = Enum("Method", {m: m for m in (*_core.PREDICT_METHODS, "all")}, type=str)
 
 
 @app.command()

@@ -19,7 +19,7 @@ from heavecomp import _core
 from heavecomp.errors import ConfigError
 from heavecomp.motion import MotionRecord, read_record, to_uniform
 
-METHODS = ("thesis", "kalman", "ar")
+METHODS = tuple(_core.PREDICT_METHODS)  # thesis, kalman, ar, ar-aic
 DEFAULT_HORIZONS_S = (0.25, 0.5, 1.0, 2.0, 5.0)
 
 

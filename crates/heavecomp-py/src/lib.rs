@@ -6,7 +6,7 @@
 
 use heavecomp_core::model::PositionModel;
 use heavecomp_core::mru::{nmea, tss1};
-use heavecomp_core::predict::PredictorConfig;
+use heavecomp_core::predict::{self, PredictorConfig};
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::plant::hydraulic::{HydraulicParams, HydraulicPlant};
 use heavecomp_sim::prediction::{self, ScoreOptions};
@@ -203,7 +203,7 @@ fn reference_series<'py>(
     Ok(out)
 }
 
-/// Scores a heave predictor (`method`: thesis, kalman, ar) on `measured` [m] (uniform at `rate_hz`,
+/// Scores a heave predictor (`method`: one of `predict::METHODS`) on `measured` [m] (uniform at `rate_hz`,
 /// NaN = missing): a dict with `nrmse` and `n_scored` (lists per horizon), `skipped_gap` and, if
 /// `snapshot_at_s` is given, `snapshot` (the prediction made then, one value per sample ahead).
 #[pyfunction]
@@ -224,7 +224,8 @@ fn score_prediction<'py>(
     let cfg = PredictorConfig::named(method)
         .ok_or_else(|| {
             ConfigError::new_err(format!(
-                "method = {method:?} is not one of thesis, kalman, ar"
+                "method = {method:?} is not one of {}",
+                predict::METHODS.join(", ")
             ))
         })?
         .with_rate(rate_hz);
@@ -343,6 +344,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(parse_motion, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulic_derivative, m)?)?;
     m.add_function(wrap_pyfunction!(hydraulic_trajectory, m)?)?;
+    m.add("PREDICT_METHODS", predict::METHODS.to_vec())?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     Ok(())
 }

@@ -10,7 +10,13 @@
 //!
 //! with (c, a) the ridge-regularised least-squares fit over the last W decimated samples:
 //! (XᵀX + λ tr(XᵀX)/(p+1) I) θ = Xᵀy, rebuilt every `refit_s` in O(W p + p²) by the shift structure
-//! of the covariance method ([`ArPredictor::normal_equations`]) and solved by Cholesky. Prediction anchors the recursion at the
+//! of the covariance method ([`ArPredictor::normal_equations`]) and solved by Cholesky.
+//!
+//! With [`OrderSelection::Aic`], `order` is the largest order and each refit picks the order k
+//! minimising Akaike's criterion AIC(k) = m ln(RSS_k / m) + 2 (k + 1) over the m rows. The fits of
+//! every order are nested in the one Cholesky factor L of XᵀX (regressors ordered 1, lag 1, lag 2, …):
+//! with z = L⁻¹ Xᵀy, RSS_k = yᵀy − Σ_{i ≤ k} zᵢ², and θ_k solves the leading (k+1)×(k+1) block of
+//! Lᵀ θ = z. Selection therefore costs O(p) on top of the fit. Prediction anchors the recursion at the
 //! newest input sample (lags t, t − D, t − 2D, … of the raw history), iterates it forward in steps
 //! of D samples and interpolates between those points with a Catmull–Rom cubic. Across a missing
 //! sample the recursion coasts on its own one-step predictions (anchored on the last complete
@@ -23,6 +29,17 @@ use alloc::vec;
 use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
 
+/// How the model order is chosen at each refit.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum OrderSelection {
+    /// Always `order` (capped at a third of the fitted rows).
+    #[default]
+    Fixed,
+    /// The order in [2, `order`] with the least AIC (Akaike 1974) on the fitted window.
+    Aic,
+}
+
 /// AR predictor configuration (defaults after numbers.md's reference AR: ~20 s of memory at 4 Hz,
 /// refitted every 60 s on the last 600 s).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -32,8 +49,11 @@ pub struct ArConfig {
     pub rate_hz: f64,
     /// Decimation factor D (the model's step in input samples), in [1, 100]. Default 5 (→ 4 Hz).
     pub decimation: usize,
-    /// Model order p, in [2, 200]. Default 80 (20 s at 4 Hz).
+    /// Model order p (the largest order with [`OrderSelection::Aic`]), in [2, 200]. Default 80
+    /// (20 s at 4 Hz).
     pub order: usize,
+    /// Fixed order, or chosen by AIC at each refit. Default fixed.
+    pub order_selection: OrderSelection,
     /// Fitting window [s], > 0. Default 600.
     pub fit_window_s: f64,
     /// Refit interval [s], > 0. Default 60.
@@ -52,6 +72,7 @@ impl Default for ArConfig {
             rate_hz: 20.0,
             decimation: 5,
             order: 80,
+            order_selection: OrderSelection::Fixed,
             fit_window_s: 600.0,
             refit_s: 60.0,
             ridge: 1e-6,
@@ -62,6 +83,18 @@ impl Default for ArConfig {
 }
 
 impl ArConfig {
+    /// The `ar-aic` method: order chosen by AIC up to 160 (40 s at 4 Hz) on the last 900 s. Longer
+    /// memory pays on long-period seas (the CDIP swell, Tp ≈ 19.5 s) and AIC keeps the order down
+    /// where the extra lags only fit noise; see docs/prediction.md for the measured choice.
+    pub fn aic() -> Self {
+        Self {
+            order: 160,
+            order_selection: OrderSelection::Aic,
+            fit_window_s: 900.0,
+            ..Self::default()
+        }
+    }
+
     fn validate(&self) -> Result<(), ConfigError> {
         positive("predict.rate_hz", self.rate_hz)?;
         if !(1..=100).contains(&self.decimation) {
@@ -135,8 +168,11 @@ pub struct ArPredictor {
     block_n: usize,
     xtx: Vec<f64>,
     xty: Vec<f64>,
+    yty: f64,
     chol: Vec<f64>,
+    z: Vec<f64>, // L⁻¹ Xᵀy
     theta: Vec<f64>,
+    order_used: usize,
     /// a_p … a_1 (reversed, for a contiguous dot product with the newest-last history)
     a_rev: Vec<f64>,
     fitted: bool,
@@ -170,8 +206,11 @@ impl ArPredictor {
             block_n: 0,
             xtx: vec![0.0; q * q],
             xty: vec![0.0; q],
+            yty: 0.0,
             chol: vec![0.0; q * q],
+            z: vec![0.0; q],
             theta: vec![0.0; q],
+            order_used: p,
             a_rev: vec![0.0; p],
             fitted: false,
             since_fit: 0,
@@ -186,9 +225,14 @@ impl ArPredictor {
         })
     }
 
-    /// The fitted (intercept, a₁ … a_p), if fitted.
+    /// The fitted (intercept, a₁ … a_p), if fitted (zero beyond the order in use).
     pub fn coefficients(&self) -> Option<&[f64]> {
         self.fitted.then_some(&self.theta[..])
+    }
+
+    /// The order of the fitted model (chosen by AIC with [`OrderSelection::Aic`]), if fitted.
+    pub fn order_used(&self) -> Option<usize> {
+        self.fitted.then_some(self.order_used)
     }
 
     /// Loads the regressor row whose target is `dec.back(age)` into `phi`; `None` if any is NaN.
@@ -208,49 +252,40 @@ impl ArPredictor {
         Some(y)
     }
 
-    /// Builds the normal equations over the last `w` targets (upper triangle of XᵀX).
+    /// Builds the normal equations over the last `w` targets (upper triangle of XᵀX, Xᵀy, yᵀy);
+    /// returns the number of rows.
     ///
     /// With x(m) the decimated sample m steps back, the regressor of the target at age a is
     /// [1, x(a+1) … x(a+p)], so S(j, k) = Σ_{a<w} x(a+j) x(a+k) obeys the shift recurrence
-    /// S(j+1, k+1) = S(j, k) − x(j) x(k) + x(w+j) x(w+k): only the first row costs O(w p), the rest
+    /// S(j+1, k+1) = S(j, k) − x(j) x(k) + x(w+j) x(w+k): only S(0, k) costs O(w p), the rest
     /// O(p²) (the covariance method's Toeplitz-plus-corrections structure). A window with gaps is
-    /// accumulated row by row instead, skipping rows that touch a gap.
+    /// accumulated row by row instead ([`Self::normal_equations_by_rows`]).
     fn normal_equations(&mut self, w: usize) -> usize {
         let (q, p) = (self.q, self.q - 1);
-        self.xtx.fill(0.0);
-        self.xty.fill(0.0);
-        let clean = self.dec.recent(w + p).all(f64::is_finite);
-        if !clean {
-            let mut rows = 0;
-            for age in 0..w {
-                if let Some(y) = self.load_row(age) {
-                    for i in 0..q {
-                        let pi = self.phi[i];
-                        self.xty[i] += pi * y;
-                        for j in i..q {
-                            self.xtx[i * q + j] += pi * self.phi[j];
-                        }
-                    }
-                    rows += 1;
-                }
-            }
-            return rows;
+        if !self.dec.recent(w + p).all(f64::is_finite) {
+            return self.normal_equations_by_rows(w);
         }
+        self.xtx.fill(0.0);
         // x(m) = xs[m]: the window copied out of the ring once, newest first
         let n = w + p;
         for (m, v) in self.xs[..n].iter_mut().enumerate() {
             *v = self.dec.back(m);
         }
         let xs = &self.xs[..n];
+        // S(0, k) (= Xᵀy and yᵀy) are the only O(w) sums; the column sums T(j) = Σ_a x(a + j) and
+        // the first regressor row S(1, k) follow from them by the same shift recurrence
         self.xtx[0] = w as f64;
         self.xty[0] = xs[..w].iter().sum();
+        self.yty = dot4(&xs[..w], &xs[..w]);
+        let mut col_sum = self.xty[0];
         for j in 1..=p {
             self.xty[j] = dot4(&xs[..w], &xs[j..j + w]);
-            self.xtx[j] = xs[j..j + w].iter().sum();
+            col_sum += xs[w + j - 1] - xs[j - 1];
+            self.xtx[j] = col_sum;
         }
-        // first regressor row S(1, k), then the shift recurrence down the diagonals
         for k in 1..=p {
-            self.xtx[q + k] = dot4(&xs[1..1 + w], &xs[k..k + w]);
+            let s0 = if k == 1 { self.yty } else { self.xty[k - 1] };
+            self.xtx[q + k] = s0 - xs[0] * xs[k - 1] + xs[w] * xs[w + k - 1];
         }
         for j in 1..p {
             for k in j..p {
@@ -261,24 +296,30 @@ impl ArPredictor {
         w
     }
 
-    /// Ridge-regularised least squares by Cholesky; keeps the previous model if it fails.
+    /// Ridge-regularised least squares by Cholesky, with the order fixed or chosen by AIC (module
+    /// doc); keeps the previous model if the factorisation fails or the rows are too few.
     fn fit(&mut self) {
         let q = self.q;
         self.since_fit = 0;
         let w = self.dec.len().saturating_sub(q - 1).min(self.window);
         let rows = self.normal_equations(w);
-        if rows < 3 * q {
+        // parameters the rows support: three rows per parameter
+        let q_max = match self.cfg.order_selection {
+            OrderSelection::Fixed if rows < 3 * q => return,
+            OrderSelection::Fixed => q,
+            OrderSelection::Aic => (rows / 3).min(q),
+        };
+        if q_max < 3 {
             return;
         }
         let tr: f64 = (0..q).map(|i| self.xtx[i * q + i]).sum::<f64>() / q as f64;
         let lam = self.cfg.ridge * tr + 1e-12;
-        for i in 0..q {
+        for i in 0..q_max {
             for k in 0..=i {
                 // XᵀX is kept in its upper triangle: element (i, k), k ≤ i, is stored at (k, i)
-                let mut s = self.xtx[k * q + i] + if i == k { lam } else { 0.0 };
-                for j in 0..k {
-                    s -= self.chol[i * q + j] * self.chol[k * q + j];
-                }
+                let ridge = if i == k { lam } else { 0.0 };
+                let s = self.xtx[k * q + i] + ridge
+                    - dot4(&self.chol[i * q..i * q + k], &self.chol[k * q..k * q + k]);
                 if i == k {
                     if s.is_nan() || s <= 0.0 {
                         return;
@@ -289,32 +330,85 @@ impl ArPredictor {
                 }
             }
         }
-        for i in 0..q {
-            let s = self.xty[i]
-                - (0..i)
-                    .map(|j| self.chol[i * q + j] * self.theta[j])
-                    .sum::<f64>();
-            self.theta[i] = s / self.chol[i * q + i];
+        for i in 0..q_max {
+            let s = self.xty[i] - dot4(&self.chol[i * q..i * q + i], &self.z[..i]);
+            self.z[i] = s / self.chol[i * q + i];
         }
-        for i in (0..q).rev() {
-            let s = self.theta[i]
-                - (i + 1..q)
+        let k = match self.cfg.order_selection {
+            OrderSelection::Fixed => q_max,
+            OrderSelection::Aic => self.aic_parameters(rows, q_max),
+        };
+        for i in (0..k).rev() {
+            let s = self.z[i]
+                - (i + 1..k)
                     .map(|j| self.chol[j * q + i] * self.theta[j])
                     .sum::<f64>();
             self.theta[i] = s / self.chol[i * q + i];
         }
+        self.theta[k..].fill(0.0);
         for (r, a) in self.a_rev.iter_mut().zip(self.theta[1..].iter().rev()) {
             *r = *a;
         }
+        self.order_used = k - 1;
         self.fitted = true;
+    }
+
+    /// The number of parameters (order + 1, at least 3) with the least AIC(k) = m ln(RSS_k/m) + 2k
+    /// over the first `q_max`, from RSS_k = yᵀy − Σ_{i<k} zᵢ².
+    fn aic_parameters(&self, rows: usize, q_max: usize) -> usize {
+        let m = rows as f64;
+        let floor = self.yty * 1e-300 + f64::MIN_POSITIVE; // an exact fit
+        let (mut rss, mut best, mut best_k) = (self.yty, f64::INFINITY, q_max);
+        for (i, zi) in self.z[..q_max].iter().enumerate() {
+            rss -= zi * zi;
+            let k = i + 1;
+            let aic = m * libm::log(rss.max(floor) / m) + 2.0 * k as f64;
+            if k >= 3 && aic < best {
+                (best, best_k) = (aic, k);
+            }
+        }
+        best_k
+    }
+
+    /// The normal equations accumulated row by row, skipping rows that touch a gap.
+    fn normal_equations_by_rows(&mut self, w: usize) -> usize {
+        let q = self.q;
+        self.xtx.fill(0.0);
+        self.xty.fill(0.0);
+        self.yty = 0.0;
+        let mut rows = 0;
+        for age in 0..w {
+            if let Some(y) = self.load_row(age) {
+                self.yty += y * y;
+                for i in 0..q {
+                    let pi = self.phi[i];
+                    self.xty[i] += pi * y;
+                    for j in i..q {
+                        self.xtx[i * q + j] += pi * self.phi[j];
+                    }
+                }
+                rows += 1;
+            }
+        }
+        rows
     }
 
     /// One-step prediction from the filled state.
     fn one_step(&self) -> f64 {
         self.theta[0]
-            + (1..self.q)
+            + (1..=self.order_used)
                 .map(|i| self.theta[i] * self.state.back(i - 1))
                 .sum::<f64>()
+    }
+
+    /// Decimated samples before the first fit: 3 rows per parameter of the full model, or with AIC
+    /// of a model of order min(p, 40).
+    fn first_fit_samples(&self) -> usize {
+        let q = self.q;
+        match self.cfg.order_selection {
+            OrderSelection::Fixed => 4 * q,
+            OrderSelection::Aic => (q - 1) + 3 * q.min(41),
+        }
     }
 
     fn push_decimated(&mut self, v: f64) {
@@ -331,7 +425,7 @@ impl ArPredictor {
         self.since_fit += 1;
         let refit_every =
             (self.cfg.refit_s * self.cfg.rate_hz / self.cfg.decimation as f64).max(1.0) as usize;
-        let enough = self.dec.len() >= 3 * self.q + self.q;
+        let enough = self.dec.len() >= self.first_fit_samples();
         if (!self.fitted && enough && self.since_fit >= self.q)
             || (self.fitted && self.since_fit >= refit_every)
         {
@@ -405,9 +499,10 @@ impl Predictor for ArPredictor {
                 self.state.back(i)
             };
         }
+        let (k, a) = (self.order_used, &self.a_rev[p - self.order_used..]);
         for s in 0..steps {
             let base = p + s;
-            self.work[base] = self.theta[0] + dot4(&self.a_rev, &self.work[base - p..base]);
+            self.work[base] = self.theta[0] + dot4(a, &self.work[base - k..base]);
         }
         if anchored {
             // targets k + 1 samples ahead sit at phase r = (k + 1) mod D between forecast points
@@ -445,5 +540,75 @@ impl Predictor for ArPredictor {
 
     fn dt_s(&self) -> f64 {
         self.dt
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forecasts_follow_the_recursion_from_the_newest_sample() {
+        let cfg = ArConfig {
+            order: 30,
+            order_selection: OrderSelection::Aic,
+            fit_window_s: 60.0,
+            ..ArConfig::default()
+        };
+        let mut p = ArPredictor::new(cfg).unwrap();
+        let f = |k: usize| {
+            let t = k as f64 * 0.05;
+            libm::sin(0.7 * t) + 0.3 * libm::cos(2.3 * t + 0.4) + 0.02 * ((k * 7919) % 13) as f64
+        };
+        let n = 3000;
+        let y: Vec<f64> = (0..n).map(f).collect();
+        for &v in &y {
+            p.update(v);
+        }
+        let mut out = vec![0.0; 200];
+        assert!(p.predict(&mut out));
+        let (theta, k, d) = (p.coefficients().unwrap(), p.order_used().unwrap(), 5);
+        // v[..k]: y(t − (k − 1 − i) D), oldest first; then the forecasts
+        let mut v: Vec<f64> = (0..k).map(|i| y[n - 1 - (k - 1 - i) * d]).collect();
+        for j in 0..40 {
+            let next = theta[0] + (1..=k).map(|l| theta[l] * v[k + j - l]).sum::<f64>();
+            v.push(next);
+            // targets (j + 1) D samples ahead sit exactly on forecast point j
+            let got = out[(j + 1) * d - 1];
+            assert!(
+                (got - next).abs() < 1e-9 * (1.0 + next.abs()),
+                "step {j}: {got} vs {next}"
+            );
+        }
+    }
+
+    #[test]
+    fn shift_recurrence_equals_row_by_row_accumulation() {
+        let mut p = ArPredictor::new(ArConfig {
+            order: 12,
+            fit_window_s: 10.0,
+            ..ArConfig::default()
+        })
+        .unwrap();
+        for k in 0..400 {
+            let t = k as f64 * 0.05;
+            p.update(libm::sin(0.7 * t) + 0.3 * libm::cos(2.3 * t) + 0.01 * (k % 7) as f64);
+        }
+        let w = 30;
+        assert_eq!(p.normal_equations(w), w);
+        let fast = (p.xtx.clone(), p.xty.clone(), p.yty);
+        assert_eq!(p.normal_equations_by_rows(w), w);
+        let q = p.q;
+        for i in 0..q {
+            for j in i..q {
+                let (a, b) = (fast.0[i * q + j], p.xtx[i * q + j]);
+                assert!(
+                    (a - b).abs() < 1e-9 * (1.0 + b.abs()),
+                    "XᵀX[{i},{j}] {a} vs {b}"
+                );
+            }
+            assert!((fast.1[i] - p.xty[i]).abs() < 1e-9 * (1.0 + p.xty[i].abs()));
+        }
+        assert!((fast.2 - p.yty).abs() < 1e-9 * p.yty);
     }
 }

@@ -230,19 +230,25 @@ impl HarmonicPredictor {
 
     /// DFT of the window at angular frequency ω (rad/s): Σ hₙ e^{−iωnΔt}, mean removed.
     fn dft(&self, omega: f64, mean: f64) -> (f64, f64) {
+        self.dft4([omega; 4], mean)[0]
+    }
+
+    /// [`Self::dft`] at four frequencies in one pass over the window (four independent
+    /// rotations, whose latencies overlap).
+    fn dft4(&self, omega: [f64; 4], mean: f64) -> [(f64, f64); 4] {
         let n = self.history.len();
-        let (cs, sn) = (libm::cos(omega * self.dt), libm::sin(omega * self.dt));
-        let (mut c, mut s) = (1.0, 0.0);
-        let (mut re, mut im) = (0.0, 0.0);
+        let rot = omega.map(|w| (libm::cos(w * self.dt), libm::sin(w * self.dt)));
+        let mut cs = [(1.0, 0.0); 4];
+        let mut acc = [(0.0, 0.0); 4];
         for h in self.history.recent(n) {
             let v = h - mean;
-            re += v * c;
-            im -= v * s;
-            let c2 = c * cs - s * sn;
-            s = s * cs + c * sn;
-            c = c2;
+            for ((a, (c, s)), (rc, rs)) in acc.iter_mut().zip(cs.iter_mut()).zip(&rot) {
+                a.0 += v * *c;
+                a.1 -= v * *s;
+                (*c, *s) = (*c * rc - *s * rs, *s * rc + *c * rs);
+            }
         }
-        (re, im)
+        acc
     }
 
     /// Identifies the modes from the (gap-free, full) window and initialises the state (eq. 4.6).
@@ -252,9 +258,14 @@ impl HarmonicPredictor {
         let mean = self.history.recent(n).sum::<f64>() / n as f64;
         let k_lo = libm::ceil(self.cfg.min_freq_hz * t_w).max(1.0) as usize;
         let k_hi = (libm::floor(self.cfg.max_freq_hz * t_w) as usize).min(self.power.len() - 2);
-        for k in k_lo.saturating_sub(1)..=k_hi + 1 {
-            let (re, im) = self.dft(TAU * k as f64 / t_w, mean);
-            self.power[k] = re * re + im * im;
+        let bins = k_lo.saturating_sub(1)..=k_hi + 1;
+        for k0 in bins.clone().step_by(4) {
+            let omega = core::array::from_fn(|j| TAU * (k0 + j) as f64 / t_w);
+            for (j, (re, im)) in self.dft4(omega, mean).into_iter().enumerate() {
+                if bins.contains(&(k0 + j)) {
+                    self.power[k0 + j] = re * re + im * im;
+                }
+            }
         }
         // the N largest local maxima
         let mut chosen = [0.0f64; MAX_MODES];
@@ -276,29 +287,15 @@ impl HarmonicPredictor {
             taken[m] = k;
             let mut kf = k as f64;
             if self.cfg.refine_frequency {
-                // the DFT power peak between the neighbouring bins (golden-section search)
-                let power = |kf: f64| {
-                    let (re, im) = self.dft(TAU * kf / t_w, mean);
-                    re * re + im * im
-                };
-                let g = 0.618_033_988_749_895;
+                // the DFT power peak between the neighbouring bins: four interior points per pass
+                // over the window, keeping the best one's neighbours (the bracket shrinks ×0.4)
                 let (mut a, mut b) = (kf - 0.5, kf + 0.5);
-                let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-                let (mut fc, mut fd) = (power(c), power(d));
-                for _ in 0..16 {
-                    if fc > fd {
-                        b = d;
-                        d = c;
-                        fd = fc;
-                        c = b - g * (b - a);
-                        fc = power(c);
-                    } else {
-                        a = c;
-                        c = d;
-                        fc = fd;
-                        d = a + g * (b - a);
-                        fd = power(d);
-                    }
+                for _ in 0..9 {
+                    let h = (b - a) / 5.0;
+                    let omega = core::array::from_fn(|j| TAU * (a + h * (j + 1) as f64) / t_w);
+                    let power = self.dft4(omega, mean).map(|(re, im)| re * re + im * im);
+                    let best = (0..4).fold(0, |m, j| if power[j] > power[m] { j } else { m });
+                    (a, b) = (a + h * best as f64, a + h * (best + 2) as f64);
                 }
                 kf = 0.5 * (a + b);
             }
@@ -479,17 +476,24 @@ impl Predictor for HarmonicPredictor {
         }
         let len = out.len().min(self.horizon_max);
         let out = &mut out[..len];
-        out.fill(self.x[2 * self.n_modes]);
-        for i in 0..self.n_modes {
-            let (c, s) = self.rot[i];
-            let w = self.omega[i];
-            let (mut p, mut q) = (self.x[2 * i], self.x[2 * i + 1]);
-            for o in out.iter_mut() {
-                *o += p;
-                let p2 = c * p + s / w * q;
-                q = -w * s * p + c * q;
-                p = p2;
+        // eq. 4.13 as Φʲ: each mode's (p, q) rotates by its exact discretisation; the modes'
+        // recurrences are independent, so they advance together (their latencies overlap)
+        let m = self.n_modes;
+        let mut pq = [(0.0, 0.0); MAX_MODES];
+        let mut coef = [(0.0, 0.0, 0.0); MAX_MODES]; // (cos, sin/ω, −ω sin)
+        for i in 0..m {
+            let ((c, s), w) = (self.rot[i], self.omega[i]);
+            pq[i] = (self.x[2 * i], self.x[2 * i + 1]);
+            coef[i] = (c, s / w, -w * s);
+        }
+        let offset = self.x[2 * m];
+        for o in out.iter_mut() {
+            let mut acc = offset;
+            for ((p, q), (c, sw, ws)) in pq[..m].iter_mut().zip(&coef[..m]) {
+                acc += *p;
+                (*p, *q) = (*c * *p + *sw * *q, *ws * *p + *c * *q);
             }
+            *o = acc;
         }
         true
     }

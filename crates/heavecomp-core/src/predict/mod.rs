@@ -3,7 +3,8 @@
 //! * [`harmonic`] — the thesis predictor (FFT of the last 120 s → dominant modes → harmonic
 //!   observer with the eq. 4.9 gains, eqs. 4.2–4.13), and the same harmonic model with a
 //!   steady-state Kalman gain from explicit process and measurement noise (future work 6);
-//! * [`ar`] — a least-squares autoregressive predictor on a sliding window (Fusco & Ringwood 2010).
+//! * [`ar`] — a least-squares autoregressive predictor on a sliding window (Fusco & Ringwood 2010),
+//!   of fixed order (`ar`) or with the order chosen by AIC at each refit (`ar-aic`).
 //!
 //! Every predictor takes one sample per tick at its rate ([`Predictor::update`]; NaN marks a missing
 //! sample) and fills a caller-owned horizon buffer ([`Predictor::predict`]) with h(t + i·dt),
@@ -18,7 +19,10 @@ mod ring;
 use crate::error::{positive, ConfigError};
 use serde::{Deserialize, Serialize};
 
-pub use ar::{ArConfig, ArPredictor};
+pub use ar::{ArConfig, ArPredictor, OrderSelection};
+
+/// The named methods of [`PredictorConfig::named`].
+pub const METHODS: [&str; 4] = ["thesis", "kalman", "ar", "ar-aic"];
 pub use harmonic::{HarmonicConfig, HarmonicGain, HarmonicPredictor};
 
 /// What a predictor does with a missing sample.
@@ -82,7 +86,7 @@ pub enum PredictorConfig {
     Ar(ArConfig),
 }
 
-/// A predictor by name (`"thesis"`, `"kalman"`, `"ar"`) or in full.
+/// A predictor by name (one of [`METHODS`]) or in full.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum PredictorSpec {
@@ -100,7 +104,7 @@ impl PredictorSpec {
             PredictorSpec::Named(n) => {
                 PredictorConfig::named(n).ok_or_else(|| ConfigError::Inconsistent {
                     field: "predictor",
-                    reason: alloc::format!("{n:?} is not one of thesis, kalman, ar"),
+                    reason: alloc::format!("{n:?} is not one of {}", METHODS.join(", ")),
                 })
             }
         }
@@ -125,12 +129,13 @@ impl PredictorConfig {
         }
     }
 
-    /// The named method with its defaults (`thesis`, `kalman`, `ar`).
+    /// The named method with its defaults (one of [`METHODS`]).
     pub fn named(name: &str) -> Option<Self> {
         match name {
             "thesis" => Some(PredictorConfig::Harmonic(HarmonicConfig::thesis())),
             "kalman" => Some(PredictorConfig::Harmonic(HarmonicConfig::kalman())),
             "ar" => Some(PredictorConfig::Ar(ArConfig::default())),
+            "ar-aic" => Some(PredictorConfig::Ar(ArConfig::aic())),
             _ => None,
         }
     }

@@ -114,3 +114,81 @@ fn noise_variance_of_white_noise() {
     assert!((v - 16.0 * 0.01 / 6.0).abs() < 1e-12);
     assert!(noise_variance((0..1000).map(|k| k as f64 * 0.01)) < 1e-20);
 }
+
+/// A deterministic AR(2) process at the model's rate (x = 1.6 x₋₁ − 0.8 x₋₂ + e, e uniform from an
+/// LCG), held for D = 5 input samples so that the decimated series is exactly that process.
+fn ar2_record(n_dec: usize) -> impl Iterator<Item = f64> {
+    let (mut x1, mut x2, mut seed) = (0.0, 0.0, 12345u64);
+    (0..n_dec).flat_map(move |_| {
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        let e = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        let x = 1.6 * x1 - 0.8 * x2 + e;
+        (x2, x1) = (x1, x);
+        core::iter::repeat_n(x, 5)
+    })
+}
+
+#[test]
+fn aic_finds_the_order_of_an_ar2_process_and_fixed_keeps_its_own() {
+    // refitted at every decimated sample, so that every model's last fit sees the same window
+    let fit = |sel, order| {
+        let mut p = ArPredictor::new(ArConfig {
+            order,
+            order_selection: sel,
+            refit_s: 0.25,
+            fit_window_s: 150.0,
+            ..ArConfig::default()
+        })
+        .unwrap();
+        for h in ar2_record(800) {
+            p.update(h);
+        }
+        p
+    };
+    let p = fit(OrderSelection::Aic, 60);
+    let k = p.order_used().unwrap();
+    assert!((2..=5).contains(&k), "AIC chose order {k}");
+    let a = p.coefficients().unwrap();
+    assert!(
+        (a[1] - 1.6).abs() < 0.1 && (a[2] + 0.8).abs() < 0.1,
+        "{:?}",
+        &a[..3]
+    );
+    assert!(a[k + 1..].iter().all(|&c| c == 0.0));
+    // the nested fit of order k is the order-k least-squares fit on the same rows (the window is
+    // full, so both use its last W targets; only the ridge's trace scaling differs)
+    let fixed_k = fit(OrderSelection::Fixed, k);
+    for (x, y) in a[..=k].iter().zip(fixed_k.coefficients().unwrap()) {
+        assert!(
+            (x - y).abs() < 1e-6,
+            "{:?} vs {:?}",
+            &a[..=k],
+            fixed_k.coefficients()
+        );
+    }
+    assert_eq!(fit(OrderSelection::Fixed, 60).order_used(), Some(60));
+}
+
+#[test]
+fn aic_model_predicts_as_the_fixed_model_on_two_tones() {
+    let mut p = AnyPredictor::new(&PredictorConfig::named("ar-aic").unwrap()).unwrap();
+    let e = worst_error(&mut p, two_tone, 400.0);
+    assert!(e < 0.02, "ar-aic: worst 5 s error {e}");
+}
+
+#[test]
+fn aic_fits_early_on_few_rows() {
+    // order up to 160 needs 4 × 161 decimated samples fixed; AIC fits once an order-40 model can
+    // be fitted, before the 120 s warm-up of the scoring rule
+    let mut p = ArPredictor::new(ArConfig::aic()).unwrap();
+    let mut ready_at = None;
+    for k in 0..20 * 200 {
+        if p.update(two_tone(k as f64 * 0.05)) == PredictStatus::Ready && ready_at.is_none() {
+            ready_at = Some(k as f64 * 0.05);
+        }
+    }
+    let t = ready_at.expect("never ready");
+    assert!(t < 120.0, "first ready at {t} s");
+}
