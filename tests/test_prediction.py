@@ -87,7 +87,7 @@ def test_predict_cli_json_contract(tmp_path):
     p = cli("predict", "--input", str(f), "--method", "all", "--horizons-s", "0.25,1,5", "--json")
     assert p.returncode == 0, p.stderr
     out = json.loads(p.stdout)
-    assert [o["method"] for o in out] == ["thesis", "kalman", "ar", "ar-aic"]
+    assert [o["method"] for o in out] == ["thesis", "kalman", "ar", "ar-aic", "ar-adaptive"]
     for o in out:
         assert set(o) == {"method", "nrmse", "n_scored", "rejected"}
         assert set(o["nrmse"]) == {"0.25", "1", "5"}
@@ -142,17 +142,27 @@ RECORDS = ("seapath-nbp1406-s330-2014-08-01.nmea.gz", "datawell-2005-07-01-first
 
 
 @pytest.mark.parametrize("name", RECORDS)
-def test_ar_aic_meets_the_issue_targets_it_claims(shared_data, name):
-    """ar-aic (the best method): within 5 % of the plain AR at every horizon, and at most half the
-    thesis method's error at 1 and 2 s on every record (5 s holds on two of the three; docs)."""
+def test_the_best_methods_meet_the_issue_targets_they_claim(shared_data, name):
+    """ar-aic and ar-adaptive (the best method): within 5 % of the plain AR at every horizon, and at
+    most half the thesis method's error at 1 and 2 s on every record (5 s holds on two of the three;
+    docs/prediction.md)."""
     horizons = [0.25, 0.5, 1, 2, 5]
-    res = {
-        r.method: r.nrmse
-        for r in predict_record(shared_data / name, ["thesis", "ar", "ar-aic"], horizons, duration_s=1800)
-    }
-    best, ar, th = res["ar-aic"], res["ar"], res["thesis"]
-    assert all(b <= 1.05 * a for b, a in zip(best, ar)), (best, ar)
-    assert best[2] <= 0.5 * th[2] and best[3] <= 0.5 * th[3], (best, th)
+    methods = ["thesis", "ar", "ar-aic", "ar-adaptive"]
+    res = {r.method: r.nrmse for r in predict_record(shared_data / name, methods, horizons, duration_s=1800)}
+    ar, th = res["ar"], res["thesis"]
+    for m in ("ar-aic", "ar-adaptive"):
+        best = res[m]
+        assert all(b <= 1.05 * a for b, a in zip(best, ar)), (m, best, ar)
+        assert best[2] <= 0.5 * th[2] and best[3] <= 0.5 * th[3], (m, best, th)
+
+
+def test_adaptive_pair_follows_a_drifting_sea():
+    """Test Case C (a swell plus a chirp): the AR models fitted on long windows predict it badly
+    (NRMSE > 1 at 1 s, docs/prediction.md); the adaptive pair's short model takes over."""
+    s = heavecomp.reference_series(reference="case", case="c")
+    rec = MotionRecord(s["time_s"], s["heave_m"], {}, "case c")
+    res = {r.method: r.nrmse for r in predict_record(rec, ["ar", "ar-aic", "ar-adaptive"], [0.25, 1.0])}
+    assert res["ar-adaptive"][0] < 0.1 * res["ar"][0] and res["ar-adaptive"][1] < 0.3, res
 
 
 def test_noise_growth_at_quarter_second_on_the_datawell_record(shared_data):

@@ -9,6 +9,7 @@ its target are free of gaps. With ``noise_peak_m`` the predictor sees the record
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -47,7 +48,7 @@ class PredictionResult:
 
 def predict_record(
     record: MotionRecord | str | Path,
-    methods: tuple[str, ...] | list[str] = METHODS,
+    methods: tuple[str | dict, ...] | list[str | dict] = METHODS,
     horizons_s: tuple[float, ...] | list[float] = DEFAULT_HORIZONS_S,
     rate_hz: float = 20.0,
     warmup_s: float = 120.0,
@@ -58,11 +59,14 @@ def predict_record(
     heave_sign: float | None = None,
     progress=None,
 ) -> list[PredictionResult]:
-    """Scores each method on the record (a file path or a :class:`MotionRecord`)."""
+    """Scores each method on the record (a file path or a :class:`MotionRecord`). A method is a name
+    (:data:`METHODS`) or a full predictor configuration, e.g. ``{"kind": "ar", "order": 120}``
+    (fields: ``heavecomp_core::predict``'s ``ArConfig`` / ``HarmonicConfig``); its result is labelled
+    with the configuration's JSON."""
     rec = record if isinstance(record, MotionRecord) else read_record(record, heave_sign)
     for m in methods:
-        if m not in METHODS:
-            raise ConfigError(f"method = {m!r} is not one of {', '.join(METHODS)}")
+        if not isinstance(m, dict) and m not in METHODS:
+            raise ConfigError(f"method = {m!r} is not one of {', '.join(METHODS)} (or a configuration dict)")
     if not (np.isfinite(rate_hz) and 0 < rate_hz <= 1000):
         raise ConfigError(f"rate_hz = {rate_hz} is out of range: must be in (0, 1000]")
     u, n_gap = to_uniform(rec, rate_hz)
@@ -79,7 +83,8 @@ def predict_record(
             m, np.ascontiguousarray(u), rate_hz, [float(h) for h in horizons_s], warmup_s, warmup_s,
             noise_peak_m, seed, snapshot_at_s,
         )  # fmt: skip
-        out.append(PredictionResult(m, s["horizons_s"], s["nrmse"], s["n_scored"], rejected, s["snapshot"]))
+        label = m if isinstance(m, str) else json.dumps(m, sort_keys=True)
+        out.append(PredictionResult(label, s["horizons_s"], s["nrmse"], s["n_scored"], rejected, s["snapshot"]))
         if progress is not None:
             progress()
     return out

@@ -85,8 +85,8 @@ fn control_loop_step_does_not_allocate() {
 
 #[test]
 fn predictor_update_and_predict_do_not_allocate() {
-    use heavecomp_core::predict::{AnyPredictor, Predictor, PredictorConfig};
-    for name in ["thesis", "kalman", "ar"] {
+    use heavecomp_core::predict::{AnyPredictor, Predictor, PredictorConfig, METHODS};
+    for name in METHODS {
         let mut p = AnyPredictor::new(&PredictorConfig::named(name).unwrap()).unwrap();
         let mut out = vec![0.0; 100];
         // warm up past identification and the first fits (these reuse buffers too)

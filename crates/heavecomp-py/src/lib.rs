@@ -6,7 +6,7 @@
 
 use heavecomp_core::model::PositionModel;
 use heavecomp_core::mru::{nmea, tss1};
-use heavecomp_core::predict::{self, PredictorConfig};
+use heavecomp_core::predict::{self, PredictorSpec};
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::plant::hydraulic::{HydraulicParams, HydraulicPlant};
 use heavecomp_sim::prediction::{self, ScoreOptions};
@@ -203,7 +203,8 @@ fn reference_series<'py>(
     Ok(out)
 }
 
-/// Scores a heave predictor (`method`: one of `predict::METHODS`) on `measured` [m] (uniform at `rate_hz`,
+/// Scores a heave predictor (`method`: one of `predict::METHODS`, or a full predictor
+/// configuration as a dict, e.g. `{"kind": "ar", "order": 120}`) on `measured` [m] (uniform at `rate_hz`,
 /// NaN = missing): a dict with `nrmse` and `n_scored` (lists per horizon), `skipped_gap` and, if
 /// `snapshot_at_s` is given, `snapshot` (the prediction made then, one value per sample ahead).
 #[pyfunction]
@@ -211,7 +212,7 @@ fn reference_series<'py>(
 #[allow(clippy::too_many_arguments)]
 fn score_prediction<'py>(
     py: Python<'py>,
-    method: &str,
+    method: &Bound<'py, PyAny>,
     measured: PyReadonlyArray1<'py, f64>,
     rate_hz: f64,
     horizons_s: Vec<f64>,
@@ -221,13 +222,9 @@ fn score_prediction<'py>(
     seed: u64,
     snapshot_at_s: Option<f64>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let cfg = PredictorConfig::named(method)
-        .ok_or_else(|| {
-            ConfigError::new_err(format!(
-                "method = {method:?} is not one of {}",
-                predict::METHODS.join(", ")
-            ))
-        })?
+    let cfg = parse::<PredictorSpec>("method", method)?
+        .resolve()
+        .map_err(|e| ConfigError::new_err(e.to_string()))?
         .with_rate(rate_hz);
     let data = measured.as_slice()?.to_vec();
     let opt = ScoreOptions {

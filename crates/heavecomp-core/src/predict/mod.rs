@@ -4,7 +4,9 @@
 //!   observer with the eq. 4.9 gains, eqs. 4.2–4.13), and the same harmonic model with a
 //!   steady-state Kalman gain from explicit process and measurement noise (future work 6);
 //! * [`ar`] — a least-squares autoregressive predictor on a sliding window (Fusco & Ringwood 2010),
-//!   of fixed order (`ar`) or with the order chosen by AIC at each refit (`ar-aic`).
+//!   of fixed order (`ar`) or with the order chosen by AIC at each refit (`ar-aic`);
+//! * [`adaptive`] — `ar-adaptive`: the AIC model paired with a short, fast-refitting AR that takes
+//!   over the horizons where the long model's realised error is the larger by a set ratio.
 //!
 //! Every predictor takes one sample per tick at its rate ([`Predictor::update`]; NaN marks a missing
 //! sample) and fills a caller-owned horizon buffer ([`Predictor::predict`]) with h(t + i·dt),
@@ -12,6 +14,7 @@
 //! Across a gap a predictor coasts on its model or resets, as configured ([`GapPolicy`]), and says
 //! which in its [`PredictStatus`].
 
+pub mod adaptive;
 pub mod ar;
 pub mod harmonic;
 mod ring;
@@ -19,10 +22,11 @@ mod ring;
 use crate::error::{positive, ConfigError};
 use serde::{Deserialize, Serialize};
 
+pub use adaptive::{AdaptiveConfig, AdaptivePredictor};
 pub use ar::{ArConfig, ArPredictor, OrderSelection};
 
 /// The named methods of [`PredictorConfig::named`].
-pub const METHODS: [&str; 4] = ["thesis", "kalman", "ar", "ar-aic"];
+pub const METHODS: [&str; 5] = ["thesis", "kalman", "ar", "ar-aic", "ar-adaptive"];
 pub use harmonic::{HarmonicConfig, HarmonicGain, HarmonicPredictor};
 
 /// What a predictor does with a missing sample.
@@ -84,6 +88,8 @@ pub enum PredictorConfig {
     Harmonic(HarmonicConfig),
     /// Least-squares autoregression.
     Ar(ArConfig),
+    /// A long and a short AR model, switched per horizon on their realised errors.
+    Adaptive(AdaptiveConfig),
 }
 
 /// A predictor by name (one of [`METHODS`]) or in full.
@@ -117,6 +123,7 @@ impl PredictorConfig {
         match &mut self {
             PredictorConfig::Harmonic(c) => c.rate_hz = rate_hz,
             PredictorConfig::Ar(c) => c.rate_hz = rate_hz,
+            PredictorConfig::Adaptive(c) => *c = c.with_rate(rate_hz),
         }
         self
     }
@@ -126,6 +133,7 @@ impl PredictorConfig {
         match self {
             PredictorConfig::Harmonic(c) => c.max_horizon_s,
             PredictorConfig::Ar(c) => c.max_horizon_s,
+            PredictorConfig::Adaptive(c) => c.max_horizon_s(),
         }
     }
 
@@ -136,6 +144,7 @@ impl PredictorConfig {
             "kalman" => Some(PredictorConfig::Harmonic(HarmonicConfig::kalman())),
             "ar" => Some(PredictorConfig::Ar(ArConfig::default())),
             "ar-aic" => Some(PredictorConfig::Ar(ArConfig::aic())),
+            "ar-adaptive" => Some(PredictorConfig::Adaptive(AdaptiveConfig::default())),
             _ => None,
         }
     }
@@ -149,6 +158,8 @@ pub enum AnyPredictor {
     Harmonic(HarmonicPredictor),
     /// Autoregressive.
     Ar(ArPredictor),
+    /// The adaptive AR pair.
+    Adaptive(AdaptivePredictor),
 }
 
 impl AnyPredictor {
@@ -157,6 +168,7 @@ impl AnyPredictor {
         Ok(match cfg {
             PredictorConfig::Harmonic(c) => AnyPredictor::Harmonic(HarmonicPredictor::new(*c)?),
             PredictorConfig::Ar(c) => AnyPredictor::Ar(ArPredictor::new(*c)?),
+            PredictorConfig::Adaptive(c) => AnyPredictor::Adaptive(AdaptivePredictor::new(*c)?),
         })
     }
 }
@@ -166,24 +178,28 @@ impl Predictor for AnyPredictor {
         match self {
             AnyPredictor::Harmonic(p) => p.update(h_m),
             AnyPredictor::Ar(p) => p.update(h_m),
+            AnyPredictor::Adaptive(p) => p.update(h_m),
         }
     }
     fn predict(&mut self, out: &mut [f64]) -> bool {
         match self {
             AnyPredictor::Harmonic(p) => p.predict(out),
             AnyPredictor::Ar(p) => p.predict(out),
+            AnyPredictor::Adaptive(p) => p.predict(out),
         }
     }
     fn reset(&mut self) {
         match self {
             AnyPredictor::Harmonic(p) => p.reset(),
             AnyPredictor::Ar(p) => p.reset(),
+            AnyPredictor::Adaptive(p) => p.reset(),
         }
     }
     fn dt_s(&self) -> f64 {
         match self {
             AnyPredictor::Harmonic(p) => p.dt_s(),
             AnyPredictor::Ar(p) => p.dt_s(),
+            AnyPredictor::Adaptive(p) => p.dt_s(),
         }
     }
 }

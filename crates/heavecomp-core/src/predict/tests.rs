@@ -192,3 +192,73 @@ fn aic_fits_early_on_few_rows() {
     let t = ready_at.expect("never ready");
     assert!(t < 120.0, "first ready at {t} s");
 }
+
+#[test]
+fn adaptive_pair_predicts_as_its_long_model_on_a_stationary_sea() {
+    let mut pair = AdaptivePredictor::new(AdaptiveConfig::default()).unwrap();
+    let mut long = ArPredictor::new(ArConfig::aic()).unwrap();
+    let (mut a, mut b) = (vec![0.0; 100], vec![0.0; 100]);
+    for k in 0..20 * 400 {
+        let h = two_tone(k as f64 * 0.05);
+        pair.update(h);
+        long.update(h);
+        if k > 20 * 200 && k % 97 == 0 {
+            assert!(pair.predict(&mut a) && long.predict(&mut b));
+            assert_eq!(a, b, "at sample {k}");
+            assert_eq!(pair.short_in_charge(), [false; 5]);
+        }
+    }
+}
+
+#[test]
+fn adaptive_pair_hands_over_when_the_sea_drifts() {
+    // a swell plus a tone whose frequency sweeps 0.5 → 0.8 Hz over 450 s (Test Case C's shape):
+    // the long model (900 s window, refitted every 60 s) predicts the tone at a stale frequency;
+    // the short one refits on the last 60 s every 5 s
+    let f = |t: f64| {
+        let phase = TAU * (0.5 * t + 0.3 * t * t / (2.0 * 450.0));
+        libm::sin(TAU * 0.1 * t) + 0.5 * libm::sin(phase)
+    };
+    let mut pair = AdaptivePredictor::new(AdaptiveConfig::default()).unwrap();
+    let mut long = ArPredictor::new(ArConfig::aic()).unwrap();
+    let (mut a, mut b) = (vec![0.0; 20], vec![0.0; 20]);
+    let (mut err_pair, mut err_long) = (0.0, 0.0);
+    for k in 0..20 * 450 {
+        let t = k as f64 * 0.05;
+        pair.update(f(t));
+        long.update(f(t));
+        if t > 200.0 && k % 10 == 0 {
+            assert!(pair.predict(&mut a) && long.predict(&mut b));
+            let truth = f(t + 20.0 * 0.05);
+            err_pair += (a[19] - truth).powi(2);
+            err_long += (b[19] - truth).powi(2);
+        }
+    }
+    assert!(
+        pair.short_in_charge()[2],
+        "{:?} {:?}",
+        pair.short_in_charge(),
+        pair.realised_mse()
+    );
+    assert!(
+        err_pair < 0.25 * err_long,
+        "pair {err_pair} vs long {err_long}"
+    );
+}
+
+#[test]
+fn adaptive_configuration_errors_are_named() {
+    let e = AdaptivePredictor::new(AdaptiveConfig {
+        switch_ratio: 0.5,
+        ..AdaptiveConfig::default()
+    })
+    .unwrap_err();
+    assert!(
+        e.to_string().starts_with("predict.switch_ratio = 0.5"),
+        "{e}"
+    );
+    let mut cfg = AdaptiveConfig::default();
+    cfg.short.rate_hz = 10.0;
+    let e = AdaptivePredictor::new(cfg).unwrap_err();
+    assert!(e.to_string().contains("predict.short.rate_hz"), "{e}");
+}
