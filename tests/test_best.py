@@ -1,16 +1,21 @@
-"""`--controller best`: the thesis MPC with the plant's identified model and the parallel integral
-term. On the hydraulic plant it must beat the thesis MPC and PID by the issue's margins where the
-reproduce table says it does (Test Case A, unloaded, one AR preview for all)."""
+"""`--controller best`: the thesis MPC with the plant's identified model, the parallel integral term
+and the recorded tuned values. On the hydraulic plant it must beat the thesis MPC and PID by the
+issue's margins where the reproduce table says it does (one predicted preview for all)."""
 
+import pytest
 from heavecomp.api import run, scenario
 
 
-def _err(controller: str) -> float:
-    return run(plant="hydraulic", controller=controller, reference="case", case="a", preview="ar").metrics.error_std_rev
+def _err(controller: str, case: str, preview: str) -> float:
+    return run(
+        plant="hydraulic", controller=controller, reference="case", case=case, preview=preview
+    ).metrics.error_std_rev
 
 
-def test_best_beats_the_thesis_controllers_on_case_a():
-    best, mpc, pid = _err("best"), _err("mpc"), _err("pid")
+@pytest.mark.parametrize(("case", "preview"), [("a", "ar"), ("b", "ar-adaptive")])
+def test_best_beats_the_thesis_controllers(case, preview):
+    # (B was out of reach before tuning: 0.69 × the MPC)
+    best, mpc, pid = (_err(c, case, preview) for c in ("best", "mpc", "pid"))
     assert best <= 0.5 * mpc, (best, mpc)
     assert best <= 0.33 * pid, (best, pid)
 

@@ -63,6 +63,7 @@ def scenario(
     preview: str | None = None,
     load_nm: float | None = None,
     cbv: bool | None = None,
+    tuned: dict[str, Any] | None = None,
     **options: Any,
 ) -> dict[str, Any]:
     """Builds a scenario dict (the layout of the Rust ``Scenario``) from options.
@@ -76,7 +77,8 @@ def scenario(
     dict), ``lever_arm_m`` (x, y, z), ``speed_mps``, ``heading_deg``, ``components``.
 
     ``load_nm`` (a constant torque on the drum, thesis §5.5.1: 1800) and ``cbv`` (fit the
-    counter-balance valve) apply to the hydraulic plant.
+    counter-balance valve) apply to the hydraulic plant. ``tuned`` (``controller="best"`` only) replaces
+    the recorded tuned values (:func:`heavecomp.tune.read_tuned`).
     """
     s: dict[str, Any] = copy.deepcopy(base) if base else {}
     mpc = {k: options.pop(k) for k in MPC_OPTIONS if k in options}
@@ -108,8 +110,10 @@ def scenario(
         _choice("plant", plant, PLANTS)
         prev = s.get("plant", {})
         s["plant"] = prev if prev.get("kind") == plant else {"kind": plant}
+    if tuned is not None and not best:
+        raise ConfigError("tuned values (--tuned) apply to controller best only")
     if best:
-        s = best_controller(s)
+        s = best_controller(s, tuned=tuned)
     if load_nm is not None or cbv is not None:
         pl = s.get("plant", {})
         if pl.get("kind") != "hydraulic":
@@ -143,17 +147,22 @@ def scenario(
 _BEST_MODELS: dict[str, dict[str, Any]] = {}
 
 
-def best_controller(s: dict[str, Any], model: dict[str, Any] | None = None) -> dict[str, Any]:
+def best_controller(
+    s: dict[str, Any], model: dict[str, Any] | None = None, tuned: dict[str, Any] | None = None
+) -> dict[str, Any]:
     """The project's recommended controller on the scenario's plant (``--controller best``): the
     thesis MPC made offset-free by the parallel integral term (§5.5.1) and given the plant's own
     identified model — deadband edges, a gain lookup table per valve side, and the first-order TF of
-    the steps (thesis ch. 3, ``identify --model-out``). Without ``model`` it is identified on the
-    simulated plant, unloaded (once per plant configuration per process); on a real winch pass the
-    model file identified from its records. The preview is the scenario's (the project's best predictor is
-    ``{"predicted": "ar"}``)."""
+    the steps (thesis ch. 3, ``identify --model-out``) — with the values ``heavecomp tune`` found
+    (``tuned``: a dict as :func:`heavecomp.tune.read_tuned` returns; default the recorded
+    ``heavecomp/best_tuned.toml``). Without ``model`` it is identified on the simulated plant, unloaded
+    (once per plant configuration per process); on a real winch pass the model file identified from
+    its records. The preview is the scenario's (the project's best predictor is
+    ``{"predicted": "ar-adaptive"}``)."""
     import json
 
     from heavecomp import identify as ident
+    from heavecomp import tune
 
     s = dict(s)
     ctrl = {k: v for k, v in s.get("controller", {}).items() if k not in ("kind", "model")}
@@ -173,7 +182,8 @@ def best_controller(s: dict[str, Any], model: dict[str, Any] | None = None) -> d
                 ramp, ident.static_curve(rec, edges), step, f"plant:{plant.get('kind')}"
             )
         model = _BEST_MODELS[key]
-    return ident.apply_model(s, model)
+    user_set = set(ctrl) | set(ctrl.get("integral") or {})  # the user's MPC options stay
+    return tune.apply(ident.apply_model(s, model), tune.RECORDED if tuned is None else tuned, keep=user_set)
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:

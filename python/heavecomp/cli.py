@@ -276,12 +276,17 @@ def run(
             help="An identified model (from `heavecomp identify --model-out`): its deadband, gain table and MPC model."
         ),
     ] = None,
+    tuned: Annotated[
+        Path | None,
+        typer.Option(help="--controller best: tuned values from `heavecomp tune --out`. [default: the recorded ones]"),
+    ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
 ) -> None:
     """Run one closed-loop simulation and print its tracking metrics."""
     from heavecomp.api import run_scenario, scenario
+    from heavecomp.tune import read_tuned
 
     base = _load_scenario_file(scenario_file) if scenario_file else {}
     ref, opts = _reference_options(reference, base, **{k: v for k, v in locals().items() if k in REFERENCE_KEYS})
@@ -302,6 +307,7 @@ def run(
         integral=integral,
         load_nm=load_nm,
         cbv=cbv,
+        tuned=None if tuned is None else read_tuned(tuned),
         **opts,
     )
     if model is not None:
@@ -543,6 +549,51 @@ def reproduce(
             t.add_row(escape(r["label"]), fmt(r["ours"]), fmt(r["thesis"]), fmt(r["ratio"]))
         console.print(t)
     console.print(f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)")
+
+
+@app.command()
+def tune(
+    trials: Annotated[int, typer.Option(help="Optuna trials (the first is the untuned controller).")] = 40,
+    seed: Annotated[int, typer.Option(help="Seed of Optuna's TPE sampler.")] = 0,
+    parallel: Annotated[int, typer.Option(help="Trials evaluated together (one batch of runs).")] = 2,
+    out: Annotated[Path, typer.Option(help="TOML file for the tuned values and their provenance.")] = Path(
+        "best-tuned.toml"
+    ),
+    workers: Annotated[int | None, typer.Option(help="Local worker processes. [default: the CPU count]")] = None,
+    dask_scheduler: Annotated[
+        str | None, typer.Option(help="Run on a Dask cluster instead, e.g. tcp://127.0.0.1:8786.")
+    ] = None,
+) -> None:
+    """Tune --controller best with Optuna on the tuning ensemble (hydraulic plant); write the values."""
+    from rich.console import Console
+    from rich.markup import escape
+    from rich.progress import Progress
+    from rich.table import Table
+
+    from heavecomp.reproduce.registry import TUNING_CASES
+    from heavecomp.tune import tune as run_tune
+    from heavecomp.tune import write_tuned
+
+    if workers is not None and workers < 1:
+        raise typer.BadParameter(f"--workers {workers}: must be at least 1")
+    runs = len(TUNING_CASES) * (trials + 2)
+    with Progress(transient=True) as bar:
+        task = bar.add_task(f"{trials} trials × {len(TUNING_CASES)} cases", total=runs)
+        res = run_tune(None, trials, seed, parallel, workers, dask_scheduler, progress=lambda: bar.advance(task))
+    command = "heavecomp tune " + " ".join(sys.argv[2:]) if len(sys.argv) > 1 else "heavecomp tune"
+    write_tuned(out, res, command)
+    console = Console()
+    t = Table(title="best vs thesis MPC on the tuning cases (error std ratio)", title_justify="left")
+    for col in ("case", "ratio"):
+        t.add_column(col, justify="left" if col == "case" else "right")
+    for name, ratio in res.ratios.items():
+        t.add_row(escape(name), f"{ratio:.3f}")
+    console.print(t)
+    console.print(
+        f"objective {res.objective:.4f} (untuned {res.untuned_objective:.4f}); "
+        + ", ".join(f"{k} = {v:.4g}" for k, v in res.params.items())
+    )
+    console.print(f"wrote {out}")
 
 
 def _title(res) -> str:

@@ -391,15 +391,37 @@ BEST_CASES: dict[str, dict[str, Any]] = {
 }
 
 
+# the ensemble `heavecomp tune` tunes `best` on (every other case of BEST_CASES is held out: the
+# sines at 0.1 and 0.2 Hz, the noisy cases, the seas of seeds 11 and 13, and all loaded cases but A)
+TUNING_CASES: dict[str, dict[str, Any]] = {
+    "unloaded/sine 0.15 Hz": {**_sine(0.15), "plant": HYDRAULIC, "preview": "exact"},
+    **{
+        f"unloaded/{name}": {**BEST_CASES[name], "plant": HYDRAULIC, "preview": {"predicted": "ar-adaptive"}}
+        for name in ("benchmark", "a", "b", "c", "sea Hs 2 m, seed 12", "sea Hs 4 m, seed 14")
+    },
+    "1800 N·m + CBV/a": {**_case("a"), "plant": LOADED_CBV, "preview": {"predicted": "ar-adaptive"}},
+}
+
+
+def _recorded_summary() -> str:
+    from heavecomp.tune import RECORDED as t
+
+    return (
+        f"model corner ×{t['corner_scale']:.3g}, gain ×{t['gain_scale']:.3g}, R {t['r']:.2g}, Np {t['np']}, "
+        f"Nc {t['nc']}, Ki {t['ki_v_per_rev_s']:.3g}"
+    )
+
+
 def _best_runs(quick: bool) -> list[Run]:
     from heavecomp.api import best_controller
 
     runs = []
     for load, plant in (("unloaded", HYDRAULIC), ("1800 N·m + CBV", LOADED_CBV)):
         for name, sc in BEST_CASES.items():
-            # one preview source for every controller: the project's AR predictor (the PID reads r(k)
-            # only); a 20 s sine is over before a predictor has its history, so it is previewed exactly
-            preview = "exact" if name.startswith("sine") else {"predicted": "ar"}
+            # one preview source for every controller: the project's best predictor, ar-adaptive (the
+            # PID reads r(k) only); a 20 s sine is over before a predictor has its history, so it is
+            # previewed exactly
+            preview = "exact" if name.startswith("sine") else {"predicted": "ar-adaptive"}
             base = {**sc, "plant": plant, "preview": preview}
             runs.append(Run(f"{load}/{name}/mpc", {**base, "controller": MPC}))
             runs.append(Run(f"{load}/{name}/pid", {**base, "controller": PID}))
@@ -487,15 +509,15 @@ EXPERIMENTS: dict[str, Experiment] = {
             figure="best",
             notes=[
                 "The 'thesis' column here is heavecomp's run of the thesis controller on the same case, plant and "
-                "preview (AR predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the thesis MPC "
-                "with the plant's own identified model (deadband, per-side gain table, first-order TF; identify "
-                "--model-out) and the parallel integral term (§5.5.1, Ki = 10). Nothing was tuned on these cases. It "
-                "meets the issue's targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on the sines, the Benchmark, Test Case A and "
-                "the sea states (loaded Hs 1 m: 0.56 / 0.35), not on Test Case B (0.69 × MPC even with exact preview:"
-                " every reversal of its 0.4 Hz component crosses the 1.86 V deadband at the spool's rate limit, a lag"
-                " no gain table removes — the MPC's model has no such delay), Test Case C (≈ 1.0 × MPC, 0.37 × PID), "
-                "and the noisy cases (≈ 0.9 × MPC: the AR preview follows the sensor noise; the prediction issue has "
-                "that open)."
+                "preview (ar-adaptive predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the "
+                "thesis MPC with the plant's own identified model (deadband, per-side gain table, first-order TF; "
+                "identify --model-out), the parallel integral term (§5.5.1), and the values `heavecomp tune` found "
+                "on TUNING_CASES (8 of these cases; recorded with their provenance in heavecomp/best_tuned.toml): "
+                f"{_recorded_summary()}. Held out of the tuning: the 0.1 and 0.2 Hz sines, "
+                "the noisy cases, the seas of seeds 11 and 13, and every loaded case but A. It meets the issue's "
+                "targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on every case but the noisy ones (0.85–1.01 × MPC). There no "
+                "controller can: the error is scored against the noisy set-point, so its variance is at least the "
+                "noise's, (0.05 m)²/3 = (0.0226 rev)², which is 0.77 × (A) and 0.66 × (B) the thesis MPC's error."
             ],
         ),
         Experiment(

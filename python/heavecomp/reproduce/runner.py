@@ -55,7 +55,11 @@ def select(only: Iterable[str] | None, quick: bool) -> list[Experiment]:
     return [e for e in EXPERIMENTS.values() if e.quick or not quick]
 
 
-def _execute(jobs: list[tuple[dict, bool]], workers: int | None, dask_scheduler: str | None, advance) -> list[dict]:
+def _execute(
+    jobs: list[tuple[dict, bool]], workers: int | None, dask_scheduler: str | None, advance, fn=run_one
+) -> list:
+    """``fn(scenario, keep_trace)`` for every job, in order, on a Dask cluster, a local process pool
+    or (one worker) in this process; ``advance()`` after each."""
     scenarios = [j[0] for j in jobs]
     keeps = [j[1] for j in jobs]
     if dask_scheduler:
@@ -64,7 +68,7 @@ def _execute(jobs: list[tuple[dict, bool]], workers: int | None, dask_scheduler:
         except ImportError:
             raise ConfigError("--dask-scheduler needs dask.distributed (pip install 'heavecomp[dask]')") from None
         with Client(dask_scheduler, timeout=30) as client:
-            futures = client.map(run_one, scenarios, keeps, pure=False)
+            futures = client.map(fn, scenarios, keeps, pure=False)
             index = {f.key: i for i, f in enumerate(futures)}
             results: list[dict] = [{}] * len(futures)
             for f in as_completed(futures):
@@ -75,11 +79,11 @@ def _execute(jobs: list[tuple[dict, bool]], workers: int | None, dask_scheduler:
     if n <= 1:
         out = []
         for s, k in jobs:
-            out.append(run_one(s, k))
+            out.append(fn(s, k))
             advance()
         return out
     with ProcessPoolExecutor(max_workers=n) as pool:
-        futures = [pool.submit(run_one, s, k) for s, k in jobs]
+        futures = [pool.submit(fn, s, k) for s, k in jobs]
         out = []
         for f in futures:
             out.append(f.result())

@@ -1,0 +1,68 @@
+"""`heavecomp tune`: the tuned values' checks, their file, how they apply to `best`, and the search."""
+
+import math
+
+import pytest
+from heavecomp import ConfigError, DataError, tune
+from heavecomp.api import best_controller, scenario
+
+
+def test_tuned_values_are_checked_by_name_and_range():
+    assert tune.check_params({}) == tune.UNTUNED
+    with pytest.raises(ConfigError, match="tuned value.*bogus"):
+        tune.check_params({"bogus": 1.0})
+    with pytest.raises(ConfigError, match=r"tuned.r = 99 is out of range"):
+        tune.check_params({"r": 99})
+    with pytest.raises(ConfigError, match=r"tuned.np = 2 is out of range: must be in \[3, 8\]"):
+        tune.check_params({"np": 2})
+
+
+def test_tuned_values_scale_the_identified_model_and_keep_user_options():
+    s = scenario(plant="identified", reference="sine", freq_hz=0.1, amplitude_rev=2)
+    untuned = best_controller(s, tuned=tune.UNTUNED)
+    tuned = best_controller(s, tuned={"corner_scale": 2.0, "r": 0.2, "np": 6, "ki_v_per_rev_s": 3.0})
+    c0, c1 = untuned["controller"], tuned["controller"]
+    assert c1["model"]["corner_rad_s"] == pytest.approx(2.0 * c0["model"]["corner_rad_s"])
+    assert c1["model"]["gain_rps_per_v"] == pytest.approx(c0["model"]["gain_rps_per_v"])
+    assert (c1["r"], c1["np"], c1["nc"], c1["integral"]["ki_v_per_rev_s"]) == (0.2, 6, 1, 3.0)
+    # options the user gave stay theirs
+    mine = scenario(plant="identified", controller="best", np=4, integral=7.0, reference="sine", freq_hz=0.1,
+                    amplitude_rev=2, tuned={"np": 8, "ki_v_per_rev_s": 30.0})  # fmt: skip
+    assert mine["controller"]["np"] == 4 and mine["controller"]["integral"]["ki_v_per_rev_s"] == 7.0
+    with pytest.raises(ConfigError, match="best only"):
+        scenario(controller="mpc", tuned={"np": 8})
+
+
+def test_tuned_file_round_trip_and_errors(tmp_path):
+    res = tune.TuneResult({**tune.UNTUNED, "r": 0.25}, 0.4, {'case "a"': 0.5, "b": 0.3}, [], ["a"], 3, 0.6)
+    f = tmp_path / "t.toml"
+    tune.write_tuned(f, res, "heavecomp tune --trials 1")
+    assert tune.read_tuned(f)["r"] == 0.25
+    assert "seed = 3" in f.read_text()
+    with pytest.raises(DataError, match="no such file"):
+        tune.read_tuned(tmp_path / "missing.toml")
+    (tmp_path / "bad.toml").write_text("[tuned\n")
+    with pytest.raises(DataError, match="not TOML"):
+        tune.read_tuned(tmp_path / "bad.toml")
+    (tmp_path / "empty.toml").write_text("x = 1\n")
+    with pytest.raises(DataError, match=r"no \[tuned\] table"):
+        tune.read_tuned(tmp_path / "empty.toml")
+
+
+def test_the_recorded_values_are_valid_and_used_by_default():
+    assert tune.check_params(tune.RECORDED) == tune.RECORDED
+    s = scenario(plant="identified", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2)
+    assert s["controller"]["np"] == tune.RECORDED["np"]
+
+
+def test_search_starts_from_the_untuned_controller_and_never_ends_worse():
+    pytest.importorskip("optuna")
+    sine = {"reference": {"kind": "sine", "freq_hz": 0.15, "amplitude_rev": 2.0}, "duration_s": 8.0}
+    cases = {"sine": {**sine, "plant": {"kind": "identified"}, "preview": "exact"}}
+    res = tune.tune(cases, trials=4, seed=1, parallel=2, workers=1)
+    assert len(res.trials) == 4 and res.trials[0]["params"] == tune.UNTUNED
+    assert math.isfinite(res.objective) and res.objective <= res.untuned_objective
+    assert res.trials[0]["objective"] == pytest.approx(res.untuned_objective)
+    assert set(res.ratios) == {"sine"}
+    with pytest.raises(ConfigError, match="trials"):
+        tune.tune(cases, trials=0)
