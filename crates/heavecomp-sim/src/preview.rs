@@ -12,11 +12,8 @@ use heavecomp_core::units::M_PER_REV;
 /// Produces r(k), r(k+1) … r(k+len−1) for the controller.
 #[allow(clippy::large_enum_variant)] // one per run
 pub enum Previewer {
-    /// The exact future (offline only), starting `lead` samples ahead.
-    Exact {
-        /// Samples the window starts ahead of now.
-        lead: usize,
-    },
+    /// The exact future (offline only).
+    Exact,
     /// No preview: the current set-point.
     Hold,
     /// A heave predictor fed with the set-point as it arrives.
@@ -32,11 +29,11 @@ pub enum Previewer {
 
 impl Previewer {
     /// A previewer for a controller sampled every `ts` [s] that reads `len` samples; `lead`
-    /// shifts the window that many samples ahead (the runtime's latency compensation, or the
-    /// scenario's `preview_lead_s`). A held preview ignores it.
+    /// shifts a predicted window that many samples ahead (the runtime's latency compensation; 0
+    /// offline).
     pub fn new(mode: &PreviewMode, ts: f64, len: usize, lead: usize) -> Result<Self, SimError> {
         Ok(match mode {
-            PreviewMode::Exact => Previewer::Exact { lead },
+            PreviewMode::Exact => Previewer::Exact,
             PreviewMode::Hold => Previewer::Hold,
             PreviewMode::Predicted(spec) => {
                 let cfg = spec.resolve()?.with_rate(1.0 / ts);
@@ -60,20 +57,12 @@ impl Previewer {
         })
     }
 
-    /// Samples the window starts ahead of now.
-    pub fn lead(&self) -> usize {
-        match self {
-            Previewer::Exact { lead } | Previewer::Predicted { lead, .. } => *lead,
-            Previewer::Hold => 0,
-        }
-    }
-
     /// The window, given `upcoming` = r(k), r(k+1) … as far as the caller knows them (offline:
-    /// at least the controller's horizon plus the lead for `Exact`; online: r(k) alone). Until a
-    /// predictor is ready it holds r(k). Allocation-free.
+    /// at least the controller's horizon for `Exact`; online: r(k) alone). Until a predictor is
+    /// ready it holds r(k). Allocation-free.
     pub fn window<'a>(&'a mut self, upcoming: &'a [f64]) -> &'a [f64] {
         match self {
-            Previewer::Exact { lead } => &upcoming[*lead..],
+            Previewer::Exact => upcoming,
             Previewer::Hold => &upcoming[..1],
             Previewer::Predicted {
                 predictor,

@@ -98,10 +98,9 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let duration = s.duration()?;
     let (from, to) = s.score_window(duration)?;
     let n = (duration / ts + 1e-9).floor() as usize + 1;
-    let lead = s.preview_lead(ts)?;
     let preview = lp.controller().preview_len();
-    let drive = s.reference.build(ts, n + preview + lead)?;
-    let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), lead)?;
+    let drive = s.reference.build(ts, n + preview)?;
+    let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0)?;
     let timing = Timing {
         n,
         substeps,
@@ -163,7 +162,7 @@ fn simulate<P: Plant, C: Controller>(
             Option<&ValveProfile>,
         ) = match drive {
             Drive::SetPoint(r) => {
-                let window = preview.window(&r[k..k + preview_len + preview.lead()]);
+                let window = preview.window(&r[k..k + preview_len]);
                 let t0 = Instant::now();
                 let out = lp.step(&Observation {
                     position_rev: theta,

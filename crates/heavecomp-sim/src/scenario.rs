@@ -45,11 +45,6 @@ pub struct Scenario {
     pub reference: ReferenceConfig,
     /// Set-point preview given to the controller. Default exact.
     pub preview: PreviewMode,
-    /// How far ahead of now the previewed window starts [s], in [0, 1], rounded to controller
-    /// samples: the controller then tracks r(t + lead), leading the set-point by that much to make
-    /// up for actuator lag the controller's model lacks (the valve's deadband crossing at the spool's
-    /// rate limit, §5.2). Needs an exact or predicted preview. Default 0 (the thesis).
-    pub preview_lead_s: f64,
     /// Run length [s], in (0, 86 400]. Default: the reference's own length (heave record, ramp),
     /// else 20 s.
     pub duration_s: Option<f64>,
@@ -79,7 +74,6 @@ impl Default for Scenario {
             score_from_s: None,
             score_to_s: None,
             record_dt_s: None,
-            preview_lead_s: 0.0,
         }
     }
 }
@@ -108,28 +102,6 @@ impl Scenario {
             .into());
         }
         Ok(d)
-    }
-
-    /// The preview lead in controller samples of `ts_s` (checked: in [0, 1] s, and not with a held
-    /// preview).
-    pub fn preview_lead(&self, ts_s: f64) -> Result<usize, SimError> {
-        let lead = self.preview_lead_s;
-        if !(lead.is_finite() && (0.0..=1.0).contains(&lead)) {
-            return Err(ConfigError::OutOfRange {
-                field: "preview_lead_s",
-                value: lead,
-                bound: "in [0, 1] s",
-            }
-            .into());
-        }
-        if lead > 0.0 && self.preview == PreviewMode::Hold {
-            return Err(ConfigError::Inconsistent {
-                field: "preview_lead_s",
-                reason: "a held preview has no future to lead with".into(),
-            }
-            .into());
-        }
-        Ok((lead / ts_s).round() as usize)
     }
 
     /// Plant sub-steps per controller sample, validating `dt_s` against the sample time `ts_s`.
