@@ -4,6 +4,10 @@ cleanly on a fresh clone."""
 from __future__ import annotations
 
 import os
+import shutil
+import socket
+import subprocess
+import time
 from pathlib import Path
 
 import pytest
@@ -29,3 +33,29 @@ def heave_csv(tmp_path):
         return p
 
     return write
+
+
+@pytest.fixture(scope="session")
+def dask_cluster():
+    """A Dask scheduler and two one-thread workers on 127.0.0.1; yields the scheduler address."""
+    pytest.importorskip("dask.distributed")
+    dask = shutil.which("dask") or pytest.skip("no dask command")
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    addr = f"tcp://127.0.0.1:{port}"
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    procs = [
+        subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **quiet)
+    ]
+    try:
+        time.sleep(2)
+        for _ in range(2):
+            worker = [dask, "worker", addr, "--host", "127.0.0.1", "--nthreads", "1", "--no-dashboard"]
+            procs.append(subprocess.Popen(worker, **quiet))
+        yield addr
+    finally:
+        for p in procs:
+            p.terminate()
+        for p in procs:
+            p.wait(timeout=20)

@@ -3,10 +3,8 @@ browser."""
 
 import json
 import shutil
-import socket
 import subprocess
 import sys
-import time
 
 import pytest
 from heavecomp import ConfigError
@@ -71,43 +69,13 @@ def test_an_interrupted_run_leaves_no_half_written_report(tmp_path, monkeypatch)
     assert not list(tmp_path.glob(".*.tmp"))
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def test_dask_cluster_gives_the_same_tables_as_the_local_pool(tmp_path):
-    pytest.importorskip("dask.distributed")
-    dask = shutil.which("dask") or pytest.skip("no dask command")
-    port = _free_port()
-    addr = f"tcp://127.0.0.1:{port}"
-    procs = [
-        subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"],
-                         stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    ]  # fmt: skip
-    try:
-        time.sleep(2)
-        for _ in range(2):
-            procs.append(
-                subprocess.Popen(
-                    [dask, "worker", addr, "--host", "127.0.0.1", "--nthreads", "1", "--no-dashboard"],
-                    stdout=subprocess.DEVNULL,
-                    stderr=subprocess.DEVNULL,
-                )  # fmt: skip
-            )
-        local = reproduce(only=["table-4.4", "noise"], out_dir=tmp_path / "local", progress=False, workers=2)
-        remote = reproduce(only=["table-4.4", "noise"], out_dir=tmp_path / "dask", progress=False, dask_scheduler=addr)
-        assert _tables(local) == _tables(remote)
-        assert json.loads((tmp_path / "dask" / "results.json").read_text())["experiments"].keys() == {
-            "table-4.4",
-            "noise",
-        }
-    finally:
-        for p in procs:
-            p.terminate()
-        for p in procs:
-            p.wait(timeout=20)
+def test_dask_cluster_gives_the_same_tables_as_the_local_pool(tmp_path, dask_cluster):
+    local = reproduce(only=["table-4.4", "noise"], out_dir=tmp_path / "local", progress=False, workers=2)
+    remote = reproduce(
+        only=["table-4.4", "noise"], out_dir=tmp_path / "dask", progress=False, dask_scheduler=dask_cluster
+    )
+    assert _tables(local) == _tables(remote)
+    assert json.loads((tmp_path / "dask" / "results.json").read_text())["experiments"].keys() == {"table-4.4", "noise"}
 
 
 def test_report_renders_in_headless_chromium(tmp_path):

@@ -66,3 +66,13 @@ def test_search_starts_from_the_untuned_controller_and_never_ends_worse():
     assert set(res.ratios) == {"sine"}
     with pytest.raises(ConfigError, match="trials"):
         tune.tune(cases, trials=0)
+
+
+def test_search_on_dask_gives_the_local_result(dask_cluster):
+    pytest.importorskip("optuna")
+    sine = {"reference": {"kind": "sine", "freq_hz": 0.15, "amplitude_rev": 2.0}, "duration_s": 8.0}
+    cases = {"sine": {**sine, "plant": {"kind": "identified"}, "preview": "exact"}}
+    local = tune.tune(cases, trials=4, seed=2, parallel=2, workers=1)
+    remote = tune.tune(cases, trials=4, seed=2, parallel=2, dask_scheduler=dask_cluster)
+    assert [t["params"] for t in remote.trials] == [t["params"] for t in local.trials]
+    assert remote.objective == local.objective
