@@ -44,8 +44,10 @@ fn bench_pid_and_loop(c: &mut Criterion) {
         })
     });
     let table: Vec<f64> = (0..86).map(reference).collect();
-    // the thesis MPC, and `--controller best`'s shape: + the parallel integral and a 42-point
-    // identified gain table (the model file of an identification on the hydraulic plant)
+    // the thesis MPC, and `--controller best`'s shape: the tuned horizons and weight
+    // (python/heavecomp/best_tuned.toml: Np = 3, Nc = 3, R = 0.067, so the QP path), the parallel
+    // integral and a 42-point identified gain table (the model file of an identification on the
+    // hydraulic plant)
     let best_valve = ValveCorrectionConfig {
         gain_table: (-21..=21)
             .map(|i| {
@@ -64,7 +66,13 @@ fn bench_pid_and_loop(c: &mut Criterion) {
         (
             "control_loop_step_best",
             MpcConfig {
-                integral: Some(ParallelIntegral::default()),
+                np: 3,
+                nc: 3,
+                r: 0.067,
+                integral: Some(ParallelIntegral {
+                    ki_v_per_rev_s: 20.6,
+                    ..Default::default()
+                }),
                 ..Default::default()
             },
             best_valve,

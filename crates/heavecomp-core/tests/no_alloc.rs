@@ -50,8 +50,11 @@ fn control_loop_step_does_not_allocate() {
             position_max_rev: Some(2.5),
             ..Default::default()
         }),
-        // `--controller best`'s shape: the parallel integral term
+        // `--controller best`'s shape: the tuned horizons (QP path) and the parallel integral term
         ControllerConfig::Mpc(MpcConfig {
+            np: 3,
+            nc: 3,
+            r: 0.067,
             integral: Some(ParallelIntegral::default()),
             ..Default::default()
         }),
