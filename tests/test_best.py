@@ -24,6 +24,9 @@ def test_best_is_the_mpc_with_an_identified_model_and_integral():
     s = scenario(plant="hydraulic", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2)
     c = s["controller"]
     assert c["kind"] == "mpc" and "integral" in c and c["model"]["corner_rad_s"] > 0
+    # the Kalman velocity estimate, its position noise the encoder's quantisation (57 600 counts/rev)
+    kf = c["velocity_estimate"]["kalman"]
+    assert kf["position_noise_rev"] == pytest.approx(1 / (57_600 * 12**0.5)) and kf["input_noise_v"] > 0
     db = s["valve"]["deadband"]
     # identified on the plant: its valve's 5.286 / 7.145 V overlap
     assert abs(db["lower_edge_v"] - 5.286) < 0.05 and abs(db["upper_edge_v"] - 7.145) < 0.05

@@ -151,9 +151,10 @@ def best_controller(
     s: dict[str, Any], model: dict[str, Any] | None = None, tuned: dict[str, Any] | None = None
 ) -> dict[str, Any]:
     """The project's recommended controller on the scenario's plant (``--controller best``): the
-    thesis MPC made offset-free by the parallel integral term (§5.5.1) and given the plant's own
-    identified model — deadband edges, a gain lookup table per valve side, and the first-order TF of
-    the steps (thesis ch. 3, ``identify --model-out``) — with the values ``heavecomp tune`` found
+    thesis MPC made offset-free by the parallel integral term (§5.5.1), with a Kalman velocity
+    estimate (instead of the open-loop model's), and given the plant's own identified model —
+    deadband edges, a gain lookup table per valve side, and the first-order TF of the steps (thesis
+    ch. 3, ``identify --model-out``) — with the values ``heavecomp tune`` found
     (``tuned``: a dict as :func:`heavecomp.tune.read_tuned` returns; default the recorded
     ``heavecomp/best_tuned.toml``). Without ``model`` it is identified on the simulated plant, unloaded
     (once per plant configuration per process); on a real winch pass the model file identified from
@@ -166,7 +167,12 @@ def best_controller(
 
     s = dict(s)
     ctrl = {k: v for k, v in s.get("controller", {}).items() if k not in ("kind", "model")}
-    s["controller"] = {**ctrl, "kind": "mpc", "integral": ctrl.get("integral") or {}}
+    s["controller"] = {
+        **ctrl,
+        "kind": "mpc",
+        "integral": ctrl.get("integral") or {},
+        "velocity_estimate": ctrl.get("velocity_estimate") or _best_velocity_estimate(s.get("plant", {})),
+    }
     if model is None:
         plant = dict(s.get("plant", {"kind": "identified"}))
         if plant.get("kind") == "hydraulic":
@@ -184,6 +190,19 @@ def best_controller(
         model = _BEST_MODELS[key]
     user_set = set(ctrl) | set(ctrl.get("integral") or {})  # the user's MPC options stay
     return tune.apply(ident.apply_model(s, model), tune.RECORDED if tuned is None else tuned, keep=user_set)
+
+
+# σ_u of best's Kalman velocity estimate [model V] (assumed: the error std on Test Cases A–C moves
+# by < 1 % over 0.1–1 V on the hydraulic plant)
+BEST_INPUT_NOISE_V = 0.3
+ENCODER_COUNTS_PER_REV = 57_600.0  # the testbed's encoder (thesis §3.3), the plants' default
+
+
+def _best_velocity_estimate(plant: dict[str, Any]) -> dict[str, Any]:
+    """best's velocity estimate: the MPC's Kalman filter (heavecomp_core::mpc), with the encoder's
+    quantisation step / √12 as the position noise."""
+    counts = float(plant.get("encoder_counts_per_rev", ENCODER_COUNTS_PER_REV)) or 1e9  # 0: not quantised
+    return {"kalman": {"input_noise_v": BEST_INPUT_NOISE_V, "position_noise_rev": 1.0 / (counts * 12**0.5)}}
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:

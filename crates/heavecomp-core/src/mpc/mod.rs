@@ -16,9 +16,22 @@
 //! solved exactly by [`crate::qp::DenseQp`]. Only the first input is applied (receding horizon).
 //!
 //! State estimate: θ(k) is the measured position; the velocity, which the testbed does not measure,
-//! is either the model's own prediction ω(k) = Φ₂₂ ω(k−1) + Γ₂ u(k−1) ([`VelocityEstimate::Model`],
-//! default) or the backward difference of the measured position ([`VelocityEstimate::Difference`]).
-//! The thesis does not say which its LabVIEW MPC used.
+//! is the model's own prediction ω(k) = Φ₂₂ ω(k−1) + Γ₂ u(k−1) ([`VelocityEstimate::Model`],
+//! default), the backward difference of the measured position ([`VelocityEstimate::Difference`]), or
+//! a steady-state Kalman filter on the same model ([`VelocityEstimate::Kalman`]), which corrects the
+//! model's prediction with the encoder instead of trusting either alone:
+//!
+//! ```text
+//! x⁻ = Φ x̂(k−1) + Γ u(k−1),   x̂(k) = x⁻ + K (θ_meas(k) − x⁻₁),   x = [θ, ω]
+//! K = P⁻Cᵀ / (C P⁻ Cᵀ + σ_θ²),  P⁻ the fixed point of P⁻ = Φ (I − K C) P⁻ Φᵀ + Γ Γᵀ σ_u²,  C = [1 0]
+//! ```
+//!
+//! (σ_u: the input the model does not see — a gain error, the valve's non-linearity — as a white
+//! disturbance on u; σ_θ: the encoder's noise, its quantisation step / √12.) On the model with a
+//! 10 % gain error and a coarse 100 counts/rev encoder it estimates the velocity 12 % better than
+//! differencing and 55 % better than the open-loop model; with a 30 % gain error and 1000 counts/rev,
+//! 55 % better than differencing (`mpc/tests.rs`). The thesis does not say which velocity its
+//! LabVIEW MPC used.
 
 use crate::error::{finite, non_negative, positive, ConfigError};
 use crate::model::{Discrete, PositionModel};
@@ -35,7 +48,7 @@ pub const NP_MAX: usize = 400;
 pub const NC_MAX: usize = 60;
 
 /// How the MPC estimates the motor velocity, which is not measured.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum VelocityEstimate {
     /// Propagate the model's velocity with the applied input (an open-loop observer).
@@ -43,6 +56,53 @@ pub enum VelocityEstimate {
     Model,
     /// Backward difference of the measured position over one sample.
     Difference,
+    /// A steady-state Kalman filter on the model (module doc).
+    Kalman {
+        /// σ_u: the input the model does not see, as a white disturbance per sample [model V], > 0.
+        input_noise_v: f64,
+        /// σ_θ: position measurement noise [rev], > 0 (an encoder of N counts/rev: 1/(N √12)).
+        position_noise_rev: f64,
+    },
+}
+
+/// The steady-state Kalman gain of [`VelocityEstimate::Kalman`] for the discretised model, by
+/// iterating the Riccati recursion from P⁻ = diag(σ_θ², σ_u²) to its fixed point.
+fn kalman_gain(d: &Discrete, input_noise_v: f64, position_noise_rev: f64) -> [f64; 2] {
+    let (q, r) = (
+        input_noise_v * input_noise_v,
+        position_noise_rev * position_noise_rev,
+    );
+    let mut p = [[r, 0.0], [0.0, q]];
+    let mut k = [0.0; 2];
+    for _ in 0..100_000 {
+        let s = p[0][0] + r;
+        k = [p[0][0] / s, p[1][0] / s];
+        // P = (I − K C) P⁻, then P⁻ ← Φ P Φᵀ + Q
+        let post = [
+            [p[0][0] - k[0] * p[0][0], p[0][1] - k[0] * p[0][1]],
+            [p[1][0] - k[1] * p[0][0], p[1][1] - k[1] * p[0][1]],
+        ];
+        let mut next = mat2_mul(mat2_mul(d.phi, post), transpose2(d.phi));
+        // the process noise enters as an input disturbance: Q = Γ Γᵀ σ_u²
+        for i in 0..2 {
+            for j in 0..2 {
+                next[i][j] += d.gamma[i] * d.gamma[j] * q;
+            }
+        }
+        let change = (0..2)
+            .flat_map(|i| (0..2).map(move |j| (i, j)))
+            .map(|(i, j)| libm::fabs(next[i][j] - p[i][j]))
+            .fold(0.0, f64::max);
+        p = next;
+        if change <= 1e-15 * (libm::fabs(p[0][0]) + libm::fabs(p[1][1])) {
+            break;
+        }
+    }
+    k
+}
+
+fn transpose2(a: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+    [[a[0][0], a[1][0]], [a[0][1], a[1][1]]]
 }
 
 /// The integral term the thesis proposes to run in parallel with the MPC (§5.5.1: "an integral
@@ -179,6 +239,17 @@ impl MpcConfig {
         if let Some(hi) = self.position_max_rev {
             finite("mpc.position_max_rev", hi)?;
         }
+        if let VelocityEstimate::Kalman {
+            input_noise_v,
+            position_noise_rev,
+        } = self.velocity_estimate
+        {
+            positive("mpc.velocity_estimate.kalman.input_noise_v", input_noise_v)?;
+            positive(
+                "mpc.velocity_estimate.kalman.position_noise_rev",
+                position_noise_rev,
+            )?;
+        }
         if let Some(i) = self.integral {
             positive("mpc.integral.ki_v_per_rev_s", i.ki_v_per_rev_s)?;
             positive("mpc.integral.limit_v", i.limit_v)?;
@@ -230,6 +301,10 @@ pub struct Mpc {
     u_prev: f64,
     omega: f64,
     theta_prev: f64,
+    /// the Kalman filter's position estimate (its innovation is against the measured θ)
+    theta_hat: f64,
+    /// steady-state Kalman gain ([`VelocityEstimate::Kalman`]; zero otherwise)
+    kalman: [f64; 2],
     started: bool,
     last_active: usize,
     last_iterations: usize,
@@ -346,6 +421,14 @@ impl Mpc {
             u_prev: 0.0,
             omega: 0.0,
             theta_prev: 0.0,
+            theta_hat: 0.0,
+            kalman: match cfg.velocity_estimate {
+                VelocityEstimate::Kalman {
+                    input_noise_v,
+                    position_noise_rev,
+                } => kalman_gain(&disc, input_noise_v, position_noise_rev),
+                _ => [0.0; 2],
+            },
             started: false,
             last_active: 0,
             last_iterations: 0,
@@ -402,13 +485,22 @@ impl Mpc {
         // state estimate
         if !self.started {
             self.omega = 0.0;
+            self.theta_hat = theta;
             self.started = true;
         } else {
+            let (phi, gamma) = (self.disc.phi, self.disc.gamma);
+            let omega_model = phi[1][1] * self.omega + gamma[1] * self.u_prev;
             self.omega = match self.cfg.velocity_estimate {
-                VelocityEstimate::Model => {
-                    self.disc.phi[1][1] * self.omega + self.disc.gamma[1] * self.u_prev
-                }
+                VelocityEstimate::Model => omega_model,
                 VelocityEstimate::Difference => (theta - self.theta_prev) / self.cfg.ts_s,
+                VelocityEstimate::Kalman { .. } => {
+                    let theta_model = phi[0][0] * self.theta_hat
+                        + phi[0][1] * self.omega
+                        + gamma[0] * self.u_prev;
+                    let innovation = theta - theta_model;
+                    self.theta_hat = theta_model + self.kalman[0] * innovation;
+                    omega_model + self.kalman[1] * innovation
+                }
             };
         }
         self.theta_prev = theta;
@@ -549,6 +641,7 @@ impl Mpc {
         self.u_prev = 0.0;
         self.omega = 0.0;
         self.theta_prev = 0.0;
+        self.theta_hat = 0.0;
         self.started = false;
         self.u.fill(0.0);
         self.last_active = 0;

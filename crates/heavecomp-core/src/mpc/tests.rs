@@ -431,3 +431,98 @@ proptest! {
         }
     }
 }
+
+/// RMS error of the MPC's velocity estimate [rev/s] tracking a previewed 0.2 Hz sine on a plant
+/// whose gain is `gain_error` above the model's, read through an encoder of `counts` per rev.
+fn velocity_estimate_rms(estimate: VelocityEstimate, gain_error: f64, counts: f64) -> f64 {
+    let cfg = MpcConfig {
+        velocity_estimate: estimate,
+        ..Default::default()
+    };
+    let mut mpc = Mpc::new(cfg).unwrap();
+    let plant = PositionModel {
+        gain_rps_per_v: (1.0 + gain_error) * cfg.model.gain_rps_per_v,
+        ..cfg.model
+    }
+    .discretize(cfg.ts_s);
+    let (mut x, mut sq, mut n) = ([0.0, 0.0], 0.0, 0);
+    for k in 0..800 {
+        let r: Vec<f64> = (0..=cfg.np)
+            .map(|i| 2.0 * libm::sin(core::f64::consts::TAU * 0.2 * (k + i) as f64 * 0.05))
+            .collect();
+        let (u, _) = mpc.step(&Observation {
+            position_rev: libm::round(x[0] * counts) / counts,
+            reference_rev: &r,
+        });
+        if k > 100 {
+            sq += (mpc.state().0[1] - x[1]).powi(2);
+            n += 1;
+        }
+        x = [
+            plant.phi[0][0] * x[0] + plant.phi[0][1] * x[1] + plant.gamma[0] * u,
+            plant.phi[1][1] * x[1] + plant.gamma[1] * u,
+        ];
+    }
+    libm::sqrt(sq / n as f64)
+}
+
+#[test]
+fn kalman_velocity_beats_the_open_loop_model_and_differencing_on_a_coarse_encoder() {
+    // a 100 counts/rev encoder: differencing carries its 0.2 rev/s quantum over 50 ms; the model's
+    // open-loop prediction carries a 10 % gain error; the filter weighs the two (measured: 0.073
+    // against 0.083 and 0.160 rev/s)
+    let rms = |e| velocity_estimate_rms(e, 0.1, 100.0);
+    let (model, diff) = (
+        rms(VelocityEstimate::Model),
+        rms(VelocityEstimate::Difference),
+    );
+    let kalman = rms(VelocityEstimate::Kalman {
+        input_noise_v: 0.1,
+        position_noise_rev: 0.01 / libm::sqrt(12.0),
+    });
+    assert!(
+        kalman < 0.92 * diff && kalman < 0.5 * model,
+        "kalman {kalman}, model {model}, difference {diff}"
+    );
+}
+
+#[test]
+fn kalman_velocity_beats_both_on_a_fine_encoder_and_a_poor_model() {
+    // a 30 % gain error and a 1000 counts/rev encoder: the input-disturbance noise model lets the
+    // position innovation correct the velocity within the step (measured: 0.021 against 0.045
+    // and 0.41 rev/s)
+    let rms = |e| velocity_estimate_rms(e, 0.3, 1000.0);
+    let kalman = rms(VelocityEstimate::Kalman {
+        input_noise_v: 0.3,
+        position_noise_rev: 1e-3 / libm::sqrt(12.0),
+    });
+    let (d, m) = (
+        rms(VelocityEstimate::Difference),
+        rms(VelocityEstimate::Model),
+    );
+    assert!(
+        kalman < 0.6 * d && kalman < 0.1 * m,
+        "difference {d}, kalman {kalman}, model {m}"
+    );
+}
+
+#[test]
+fn kalman_gain_follows_the_noise_ratio() {
+    let d = PositionModel::default().discretize(0.05);
+    // a precise encoder: the filter follows it; a noisy one: the model
+    let sharp = kalman_gain(&d, 0.05, 1e-7);
+    let blunt = kalman_gain(&d, 1e-4, 0.05);
+    assert!(sharp[0] > 0.99 && blunt[0] < 0.1, "{sharp:?} {blunt:?}");
+    assert!(sharp[1] > blunt[1], "{sharp:?} {blunt:?}");
+    let e = Mpc::new(MpcConfig {
+        velocity_estimate: VelocityEstimate::Kalman {
+            input_noise_v: 0.0,
+            position_noise_rev: 1e-4,
+        },
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(e
+        .to_string()
+        .starts_with("mpc.velocity_estimate.kalman.input_noise_v = 0"));
+}
