@@ -55,12 +55,14 @@ def test_the_recorded_values_are_valid_and_used_by_default():
     assert s["controller"]["np"] == tune.RECORDED["np"]
 
 
-def test_search_starts_from_the_untuned_controller_and_never_ends_worse():
+def test_search_starts_from_the_untuned_and_recorded_values_and_never_ends_worse():
     pytest.importorskip("optuna")
     sine = {"reference": {"kind": "sine", "freq_hz": 0.15, "amplitude_rev": 2.0}, "duration_s": 8.0}
     cases = {"sine": {**sine, "plant": {"kind": "identified"}, "preview": "exact"}}
-    res = tune.tune(cases, trials=4, seed=1, parallel=2, workers=1)
-    assert len(res.trials) == 4 and res.trials[0]["params"] == tune.UNTUNED
+    start = {**tune.UNTUNED, "r": 0.2, "nc": 2}
+    res = tune.tune(cases, trials=4, seed=1, parallel=2, workers=1, start=start)
+    assert len(res.trials) == 4 and res.trials[0]["params"] == tune.UNTUNED and res.trials[1]["params"] == start
+    assert res.objective <= res.trials[1]["objective"]
     assert math.isfinite(res.objective) and res.objective <= res.untuned_objective
     assert res.trials[0]["objective"] == pytest.approx(res.untuned_objective)
     assert set(res.ratios) == {"sine"}

@@ -571,15 +571,15 @@ def tune(
     from rich.table import Table
 
     from heavecomp.reproduce.registry import TUNING_CASES
+    from heavecomp.tune import RECORDED, write_tuned
     from heavecomp.tune import tune as run_tune
-    from heavecomp.tune import write_tuned
 
     if workers is not None and workers < 1:
         raise typer.BadParameter(f"--workers {workers}: must be at least 1")
     runs = len(TUNING_CASES) * (trials + 2)
     with Progress(transient=True) as bar:
         task = bar.add_task(f"{trials} trials × {len(TUNING_CASES)} cases", total=runs)
-        res = run_tune(None, trials, seed, parallel, workers, dask_scheduler, progress=lambda: bar.advance(task))
+        res = run_tune(None, trials, seed, parallel, workers, dask_scheduler, lambda: bar.advance(task), start=RECORDED)
     command = "heavecomp tune " + " ".join(sys.argv[2:]) if len(sys.argv) > 1 else "heavecomp tune"
     write_tuned(out, res, command)
     console = Console()

@@ -129,9 +129,12 @@ def tune(
     workers: int | None = None,
     dask_scheduler: str | None = None,
     progress=None,
+    start: dict[str, Any] | None = None,
 ) -> TuneResult:
     """Tunes ``best`` on ``cases`` (name → scenario with plant and preview set; default the
-    registry's ``TUNING_CASES``): the baseline runs the thesis MPC on each, the trials ``best``."""
+    registry's ``TUNING_CASES``): the baseline runs the thesis MPC on each, the trials ``best``.
+    The search starts from the untuned values and then ``start`` (the CLI passes the recorded
+    values)."""
     try:
         import optuna
     except ImportError:
@@ -164,7 +167,11 @@ def tune(
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(seed=seed))
-    study.enqueue_trial(dict(UNTUNED))  # the untuned controller is the first point
+    # the untuned controller is the first point, the recorded values (the last tuning) the second:
+    # a retuning never ends worse than either on the ensemble
+    study.enqueue_trial(dict(UNTUNED))
+    if start is not None and check_params(start) != UNTUNED:
+        study.enqueue_trial(check_params(start))
     history: list[dict[str, Any]] = []
     done = 0
     while done < trials:

@@ -6,7 +6,7 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 
 mod numbers_md;
-use heavecomp_core::mpc::{MpcConfig, ParallelIntegral};
+use heavecomp_core::mpc::{MpcConfig, ParallelIntegral, VelocityEstimate};
 use heavecomp_core::pid::{Pid, PidConfig};
 use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
 use heavecomp_core::signals::Observation;
@@ -45,7 +45,8 @@ fn bench_pid_and_loop(c: &mut Criterion) {
     });
     let table: Vec<f64> = (0..86).map(reference).collect();
     // the thesis MPC, and `--controller best`'s shape: the tuned horizons and weight
-    // (python/heavecomp/best_tuned.toml: Np = 3, Nc = 3, R = 0.067, so the QP path), the parallel
+    // (python/heavecomp/best_tuned.toml: Np = 3, Nc = 2, R = 0.109, so the QP path; the Kalman
+    // velocity estimate), the parallel
     // integral and a 42-point identified gain table (the model file of an identification on the
     // hydraulic plant)
     let best_valve = ValveCorrectionConfig {
@@ -67,10 +68,14 @@ fn bench_pid_and_loop(c: &mut Criterion) {
             "control_loop_step_best",
             MpcConfig {
                 np: 3,
-                nc: 3,
-                r: 0.067,
+                nc: 2,
+                r: 0.109,
+                velocity_estimate: VelocityEstimate::Kalman {
+                    input_noise_v: 0.3,
+                    position_noise_rev: 5.0e-6,
+                },
                 integral: Some(ParallelIntegral {
-                    ki_v_per_rev_s: 20.6,
+                    ki_v_per_rev_s: 42.0,
                     ..Default::default()
                 }),
                 ..Default::default()

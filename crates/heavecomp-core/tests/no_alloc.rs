@@ -1,7 +1,7 @@
 //! The control-loop step allocates nothing (DESIGN.md: allocate in `new`, never in `step`): a
 //! counting global allocator around thousands of steps of every controller configuration.
 #![allow(unsafe_code)] // the counting allocator only
-use heavecomp_core::mpc::{MpcConfig, ParallelIntegral};
+use heavecomp_core::mpc::{MpcConfig, ParallelIntegral, VelocityEstimate};
 use heavecomp_core::pid::PidConfig;
 use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
 use heavecomp_core::signals::Observation;
@@ -50,11 +50,16 @@ fn control_loop_step_does_not_allocate() {
             position_max_rev: Some(2.5),
             ..Default::default()
         }),
-        // `--controller best`'s shape: the tuned horizons (QP path) and the parallel integral term
+        // `--controller best`'s shape: the tuned horizons (QP path), the Kalman velocity estimate and
+        // the parallel integral term
         ControllerConfig::Mpc(MpcConfig {
             np: 3,
-            nc: 3,
-            r: 0.067,
+            nc: 2,
+            r: 0.109,
+            velocity_estimate: VelocityEstimate::Kalman {
+                input_noise_v: 0.3,
+                position_noise_rev: 5.0e-6,
+            },
             integral: Some(ParallelIntegral::default()),
             ..Default::default()
         }),
