@@ -61,10 +61,10 @@ impl Default for AdaptiveConfig {
 }
 
 impl AdaptiveConfig {
-    /// Sets both models' sample rate [Hz].
+    /// Both models at sample rate `rate_hz` [Hz] ([`ArConfig::with_rate`]).
     pub fn with_rate(mut self, rate_hz: f64) -> Self {
-        self.long.rate_hz = rate_hz;
-        self.short.rate_hz = rate_hz;
+        self.long = self.long.with_rate(rate_hz);
+        self.short = self.short.with_rate(rate_hz);
         self
     }
 

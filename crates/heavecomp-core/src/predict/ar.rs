@@ -47,7 +47,7 @@ pub enum OrderSelection {
 pub struct ArConfig {
     /// Input sample rate [Hz], > 0. Default 20.
     pub rate_hz: f64,
-    /// Decimation factor D (the model's step in input samples), in [1, 100]. Default 5 (→ 4 Hz).
+    /// Decimation factor D (the model's step in input samples), in [1, 1000]. Default 5 (→ 4 Hz).
     pub decimation: usize,
     /// Model order p (the largest order with [`OrderSelection::Aic`]), in [2, 200]. Default 80
     /// (20 s at 4 Hz).
@@ -83,6 +83,20 @@ impl Default for ArConfig {
 }
 
 impl ArConfig {
+    /// The same model at input rate `rate_hz`: the decimation is rescaled so that the model's own
+    /// rate (rate_hz / D, 4 Hz by default) and so its memory in seconds stay as they were — the
+    /// named methods are defined at 20 Hz and a 200 Hz controller previews with the same 4 Hz model.
+    pub fn with_rate(mut self, rate_hz: f64) -> Self {
+        let scaled = libm::round(self.decimation as f64 * rate_hz / self.rate_hz);
+        self.decimation = if scaled.is_finite() && scaled >= 1.0 {
+            scaled as usize
+        } else {
+            1
+        };
+        self.rate_hz = rate_hz;
+        self
+    }
+
     /// The `ar-aic` method: order chosen by AIC up to 160 (40 s at 4 Hz) on the last 900 s. Longer
     /// memory pays on long-period seas (the CDIP swell, Tp ≈ 19.5 s) and AIC keeps the order down
     /// where the extra lags only fit noise; see docs/prediction.md for the measured choice.
@@ -97,11 +111,11 @@ impl ArConfig {
 
     fn validate(&self) -> Result<(), ConfigError> {
         positive("predict.rate_hz", self.rate_hz)?;
-        if !(1..=100).contains(&self.decimation) {
+        if !(1..=1000).contains(&self.decimation) {
             return Err(ConfigError::OutOfRange {
                 field: "predict.decimation",
                 value: self.decimation as f64,
-                bound: "in [1, 100]",
+                bound: "in [1, 1000]",
             });
         }
         if !(2..=200).contains(&self.order) {

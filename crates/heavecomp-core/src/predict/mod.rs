@@ -118,11 +118,12 @@ impl PredictorSpec {
 }
 
 impl PredictorConfig {
-    /// Sets the sample rate [Hz] of whichever predictor this is.
+    /// Sets the sample rate [Hz] of whichever predictor this is, keeping its time scales (an AR's
+    /// model rate: [`ArConfig::with_rate`]).
     pub fn with_rate(mut self, rate_hz: f64) -> Self {
         match &mut self {
             PredictorConfig::Harmonic(c) => c.rate_hz = rate_hz,
-            PredictorConfig::Ar(c) => c.rate_hz = rate_hz,
+            PredictorConfig::Ar(c) => *c = c.with_rate(rate_hz),
             PredictorConfig::Adaptive(c) => *c = c.with_rate(rate_hz),
         }
         self

@@ -262,3 +262,26 @@ fn adaptive_configuration_errors_are_named() {
     let e = AdaptivePredictor::new(cfg).unwrap_err();
     assert!(e.to_string().contains("predict.short.rate_hz"), "{e}");
 }
+
+#[test]
+fn ar_keeps_its_time_scales_at_a_faster_controller_rate() {
+    // the named methods are defined at 20 Hz; at 200 Hz the AR keeps its 4 Hz model (D = 50)
+    let cfg = PredictorConfig::named("ar").unwrap().with_rate(200.0);
+    let PredictorConfig::Ar(ar) = cfg else {
+        panic!("not an AR: {cfg:?}")
+    };
+    assert_eq!((ar.decimation, ar.rate_hz), (50, 200.0));
+    let mut p = AnyPredictor::new(&cfg).unwrap();
+    let n = 200 * 300;
+    let mut out = vec![0.0; 1000];
+    for k in 0..n {
+        p.update(two_tone(k as f64 / 200.0));
+    }
+    assert!(p.predict(&mut out));
+    let worst = out
+        .iter()
+        .enumerate()
+        .map(|(i, o)| (o - two_tone((n + i) as f64 / 200.0)).abs())
+        .fold(0.0, f64::max);
+    assert!(worst < 0.02, "worst 5 s error at 200 Hz: {worst}");
+}
