@@ -60,7 +60,7 @@ fn not_ready_while_warming_up() {
 
 #[test]
 fn gaps_coast_or_reset_as_configured() {
-    for name in ["kalman", "ar"] {
+    for name in ["kalman", "ar", "ar-aic", "ar-adaptive"] {
         let mut p = AnyPredictor::new(&PredictorConfig::named(name).unwrap()).unwrap();
         for k in 0..6000 {
             p.update(two_tone(k as f64 * 0.05));
