@@ -64,7 +64,6 @@ def test_search_starts_from_the_untuned_and_recorded_values_and_never_ends_worse
     assert len(res.trials) == 4 and res.trials[0]["params"] == tune.UNTUNED and res.trials[1]["params"] == start
     assert res.objective <= res.trials[1]["objective"]
     assert math.isfinite(res.objective) and res.objective <= res.untuned_objective
-    assert res.trials[0]["objective"] == pytest.approx(res.untuned_objective)
     assert set(res.ratios) == {"sine"}
     with pytest.raises(ConfigError, match="trials"):
         tune.tune(cases, trials=0)

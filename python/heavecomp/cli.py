@@ -576,7 +576,7 @@ def tune(
 
     if workers is not None and workers < 1:
         raise typer.BadParameter(f"--workers {workers}: must be at least 1")
-    runs = len(TUNING_CASES) * (trials + 2)
+    runs = len(TUNING_CASES) * (trials + 1)  # the thesis MPC's baseline, then the trials
     with Progress(transient=True) as bar:
         task = bar.add_task(f"{trials} trials × {len(TUNING_CASES)} cases", total=runs)
         res = run_tune(None, trials, seed, parallel, workers, dask_scheduler, lambda: bar.advance(task), start=RECORDED)

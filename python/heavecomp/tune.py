@@ -43,7 +43,8 @@ SPACE: dict[str, tuple[float, float, str]] = {
     "ki_v_per_rev_s": (1.0, 50.0, "log"),
 }
 
-# the values `best` uses when no tuning file is given: the untuned controller of session 2
+# the untuned controller (the thesis MPC's weights and horizons, the identified model as it is,
+# Ki = 10): the search's first point, and what `best` uses if the package has no best_tuned.toml
 UNTUNED: dict[str, float] = {"corner_scale": 1.0, "gain_scale": 1.0, "r": 0.5, "np": 5, "nc": 1, "ki_v_per_rev_s": 10.0}
 
 
@@ -103,14 +104,16 @@ class TuneResult:
 
 
 def score_one(scenario: dict[str, Any], _keep: bool = False) -> float:
-    """Error std [rev] of one run, +∞ if it faults or fails (top level, so it pickles)."""
+    """Error std [rev] of one run, +∞ if the plant's integration fails (top level, so it pickles).
+    Any other error is the caller's and is raised (every point of SPACE is a valid controller)."""
     from heavecomp.api import run_scenario
     from heavecomp.errors import HeavecompError
 
     try:
         r = run_scenario(scenario)
-    except HeavecompError:
-        return math.inf
+    except HeavecompError as e:
+        # the extension's exception classes do not pickle across processes; the message does
+        raise RuntimeError(f"{type(e).__name__}: {e}") from None
     return math.inf if r.fault is not None else float(r.metrics.error_std_rev)
 
 
@@ -163,7 +166,6 @@ def tune(
     if not all(math.isfinite(b) for b in baseline):
         bad = [n for n, b in zip(names, baseline) if not math.isfinite(b)]
         raise DataError(f"the thesis MPC faults on {', '.join(bad)}: no baseline to tune against")
-    untuned, _ = _objective(run_all([apply(bests[n], UNTUNED) for n in names]), baseline)
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(seed=seed))
@@ -194,6 +196,7 @@ def tune(
             history.append({"number": t.number, "params": p, "objective": obj, "ratios": dict(zip(names, ratios))})
         done += len(batch)
     best = min(history, key=lambda h: h["objective"])
+    untuned = history[0]["objective"]  # trial 0 is the untuned controller
     return TuneResult(check_params(best["params"]), best["objective"], best["ratios"], history, names, seed, untuned)
 
 
