@@ -1,6 +1,6 @@
 #!/bin/bash
 # the HIL acceptance run: 10 minutes of the Seapath log at real time, 20 Hz and 200 Hz
-# usage: examples/rt/hil-acceptance.sh OUT_DIR   (from the repository root, after
+# usage: [RATES="20 200"] examples/rt/hil-acceptance.sh OUT_DIR   (from the repository root, after
 #        cargo build --release -p heavecomp-rt; needs ../shared/data)
 set -e
 ROOT=$(pwd)
@@ -10,7 +10,7 @@ mkdir -p "$1" && cd "$1"
 # real-time priority for the controller and the plant (needs root or CAP_SYS_NICE; else plain)
 FIFO="chrt -f"
 chrt -f 50 true 2>/dev/null || FIFO=""
-for rate in 20 200; do
+for rate in ${RATES:-20 200}; do
   ${FIFO:+$FIFO 70} $RT hil-plant --config $ROOT/examples/rt/hil-hydraulic.toml --duration-s 602 > hil-$rate.json &
   sleep 0.3
   $RT replay --input $LOG --format psxn23 --rate-hz $rate --duration-s 600 2> replay-$rate.err &
