@@ -82,6 +82,14 @@ impl AdaptiveConfig {
                 bound: "≥ 1",
             });
         }
+        let last = ANCHORS_S[N_ANCHORS - 1];
+        if self.max_horizon_s() < last {
+            return Err(ConfigError::OutOfRange {
+                field: "predict.max_horizon_s",
+                value: self.max_horizon_s(),
+                bound: ">= 5 s (the longest horizon the two models are scored at)",
+            });
+        }
         if self.long.rate_hz != self.short.rate_hz {
             return Err(ConfigError::Inconsistent {
                 field: "predict.short.rate_hz",
@@ -129,9 +137,8 @@ impl Member {
             } else {
                 f64::NAN
             };
-            let full = ring.len() == ring.capacity();
-            let target = ring.push(made);
-            if let Some(e) = target.filter(|_| full).map(|p| p - h_m) {
+            // once the ring is full, the forecast it evicts is the one made H samples ago for now
+            if let Some(e) = ring.push(made).map(|p| p - h_m) {
                 if e.is_finite() {
                     let e2 = e * e;
                     self.mse[j] = if self.mse[j].is_nan() {

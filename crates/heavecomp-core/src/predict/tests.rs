@@ -258,6 +258,13 @@ fn adaptive_configuration_errors_are_named() {
         "{e}"
     );
     let mut cfg = AdaptiveConfig::default();
+    cfg.long.max_horizon_s = 2.0;
+    let e = AdaptivePredictor::new(cfg).unwrap_err();
+    assert!(
+        e.to_string().starts_with("predict.max_horizon_s = 2"),
+        "{e}"
+    );
+    let mut cfg = AdaptiveConfig::default();
     cfg.short.rate_hz = 10.0;
     let e = AdaptivePredictor::new(cfg).unwrap_err();
     assert!(e.to_string().contains("predict.short.rate_hz"), "{e}");
