@@ -77,10 +77,17 @@ def test_mpc_beats_pid_on_every_case_and_b_c_hurt_pid_most(pid_on_cases):
     assert pid_on_cases["b"].error_std_rev / mpc["b"] > pid_on_cases["a"].error_std_rev / mpc["a"]
 
 
-def test_noise_adds_error():
-    clean = heavecomp.run(controller="pid", reference="case", case="a").metrics.error_std_rev
-    noisy = heavecomp.run(controller="pid", reference="case", case="a", noise=True).metrics.error_std_rev
-    assert noisy > clean + 0.005
+def test_noise_adds_error_and_the_true_heave_scores_the_load_motion():
+    clean = heavecomp.run(controller="pid", reference="case", case="a")
+    noisy = heavecomp.run(controller="pid", reference="case", case="a", noise=True)
+    assert clean.true_metrics is None and "true_metrics" not in clean.summary()
+    assert noisy.metrics.error_std_rev > clean.metrics.error_std_rev + 0.005
+    # against the true heave the noise is not in the error: var(sensor-scored) = var(true) + var(noise)
+    noise_rev = 0.05 / math.sqrt(3) / (math.pi * 0.4064)
+    true = noisy.true_metrics.error_std_rev
+    assert true < noisy.metrics.error_std_rev
+    assert math.hypot(true, noise_rev) == pytest.approx(noisy.metrics.error_std_rev, rel=0.05)
+    assert noisy.summary()["true_metrics"]["error_std_rev"] == true
 
 
 def test_sea_state_options_reach_the_simulation():

@@ -104,7 +104,11 @@ class HydraulicReport:
 
 @dataclass(frozen=True)
 class RunResult:
-    """Everything one run produced, plus the fully resolved scenario that produced it."""
+    """Everything one run produced, plus the fully resolved scenario that produced it.
+
+    ``metrics`` score against the set-point the controller was given; for a noisy reference (a thesis
+    case with sensor noise, as the thesis scored it) ``true_metrics`` score the same run against the
+    noise-free set-point: the load's own motion."""
 
     trace: Trace
     metrics: Metrics
@@ -115,12 +119,13 @@ class RunResult:
     scenario: dict[str, Any] = field(repr=False)
     fault: PlantFault | None = None
     hydraulics: HydraulicReport | None = None
+    true_metrics: Metrics | None = None
 
     @classmethod
     def _from_core(cls, d: dict[str, Any], scenario: dict[str, Any]) -> RunResult:
         return cls(
             trace=Trace(**d["trace"]),
-            metrics=Metrics(**{k: _num(v) for k, v in d["metrics"].items()}),
+            metrics=_metrics(d["metrics"]),
             solve_time=SolveTime(**{k: _num(v) for k, v in d["solve_time"].items()}),
             wall_time_s=d["wall_time_s"],
             controller=d["controller"],
@@ -130,6 +135,7 @@ class RunResult:
             if d["fault"]
             else None,
             hydraulics=_hydraulics(d["hydraulics"]) if d["hydraulics"] else None,
+            true_metrics=_metrics(d["true_metrics"]) if d.get("true_metrics") else None,
         )
 
     def summary(self) -> dict[str, Any]:
@@ -144,10 +150,16 @@ class RunResult:
             STATUS_NAMES.get(int(c), str(int(c))): int(n)
             for c, n in zip(*np.unique(self.trace.status, return_counts=True))
         }
+        if self.true_metrics is not None:
+            out["true_metrics"] = asdict(self.true_metrics)
         if self.hydraulics is not None:
             out["hydraulics"] = asdict(self.hydraulics)
         out["fault"] = asdict(self.fault) if self.fault else None
         return out
+
+
+def _metrics(d: dict[str, Any]) -> Metrics:
+    return Metrics(**{k: _num(v) for k, v in d.items()})
 
 
 def _hydraulics(d: dict[str, Any]) -> HydraulicReport:

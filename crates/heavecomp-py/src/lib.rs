@@ -66,6 +66,7 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
     trace.set_item("pressure_b_bar", t.pressure_b_bar.into_pyarray(py))?;
     out.set_item("trace", trace)?;
     out.set_item("metrics", pythonize::pythonize(py, &r.metrics)?)?;
+    out.set_item("true_metrics", pythonize::pythonize(py, &r.true_metrics)?)?;
     out.set_item("solve_time", pythonize::pythonize(py, &r.solve_time)?)?;
     out.set_item("wall_time_s", r.wall_time_s)?;
     out.set_item("controller", r.controller)?;
@@ -76,7 +77,8 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
 }
 
 /// Runs one scenario (a dict in the layout of `heavecomp_sim::Scenario`; missing fields take their
-/// defaults) and returns a dict with `trace` (NumPy arrays), `metrics`, `solve_time`, `wall_time_s`,
+/// defaults) and returns a dict with `trace` (NumPy arrays), `metrics`, `true_metrics` (a noisy
+/// reference's, against the noise-free set-point; else None), `solve_time`, `wall_time_s`,
 /// `controller` and `plant`. Releases the GIL while simulating.
 #[pyfunction]
 fn run_scenario<'py>(

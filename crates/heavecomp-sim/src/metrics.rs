@@ -30,11 +30,27 @@ pub struct Metrics {
 
 /// Tracking metrics of the samples with `from ≤ t ≤ to` and a finite error.
 pub fn tracking(trace: &Trace, from_s: f64, to_s: f64) -> Metrics {
-    let tol = 1e-9;
-    let errs = trace
-        .time_s
+    error_stats(&trace.time_s, &trace.error_rev, from_s, to_s)
+}
+
+/// The same statistics of the error against another set-point `r` (sampled as the trace): r − θ.
+/// For a noisy reference ([`crate::reference::ReferenceConfig::noise_free`]) this is the error
+/// against the true heave, i.e. the load's own motion, where `tracking` scores against what the
+/// sensor said.
+pub fn tracking_against(trace: &Trace, r: &[f64], from_s: f64, to_s: f64) -> Metrics {
+    let e: Vec<f64> = r
         .iter()
-        .zip(&trace.error_rev)
+        .zip(&trace.position_rev)
+        .map(|(r, p)| r - p)
+        .collect();
+    error_stats(&trace.time_s[..e.len()], &e, from_s, to_s)
+}
+
+fn error_stats(time_s: &[f64], error_rev: &[f64], from_s: f64, to_s: f64) -> Metrics {
+    let tol = 1e-9;
+    let errs = time_s
+        .iter()
+        .zip(error_rev)
         .filter(|(t, e)| **t >= from_s - tol && **t <= to_s + tol && e.is_finite())
         .map(|(_, e)| *e);
     let (mut n, mut mean, mut m2, mut max_abs) = (0usize, 0.0, 0.0, 0.0f64);

@@ -332,6 +332,18 @@ impl ReferenceConfig {
         }
     }
 
+    /// The same reference without its sensor noise, if it has any (a noisy thesis case): what the
+    /// heave really was, against which the load's own motion is scored.
+    pub fn noise_free(&self) -> Option<ReferenceConfig> {
+        match self {
+            ReferenceConfig::Case { case, noise: true } => Some(ReferenceConfig::Case {
+                case: *case,
+                noise: false,
+            }),
+            _ => None,
+        }
+    }
+
     /// Whether the reference drives the valve directly (no controller).
     pub fn is_open_loop(&self) -> bool {
         matches!(

@@ -31,6 +31,9 @@ pub struct RunResult {
     pub trace: Trace,
     /// Tracking metrics over the scoring window.
     pub metrics: Metrics,
+    /// For a noisy reference, the same against the noise-free set-point: the load's own motion
+    /// ([`metrics::tracking_against`]). `None` otherwise.
+    pub true_metrics: Option<Metrics>,
     /// Control-step wall time.
     pub solve_time: SolveTime,
     /// Wall time of the whole run [s].
@@ -120,10 +123,18 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         (_, heavecomp_core::pipeline::ControllerConfig::Mpc(_)) => "mpc",
         (_, heavecomp_core::pipeline::ControllerConfig::Pid(_)) => "pid",
     };
+    let true_metrics = match s.reference.noise_free() {
+        Some(clean) => match clean.build(ts, trace.len())? {
+            Drive::SetPoint(r) => Some(metrics::tracking_against(&trace, &r, from, to)),
+            Drive::Valve(_) => None,
+        },
+        None => None,
+    };
     Ok(RunResult {
         fault,
         hydraulics,
         metrics: metrics::tracking(&trace, from, to),
+        true_metrics,
         solve_time: metrics::solve_time(&trace),
         trace,
         wall_time_s: start.elapsed().as_secs_f64(),
@@ -268,6 +279,37 @@ mod tests {
         })
         .unwrap();
         assert!(r.metrics.error_max_abs_rev < 0.01, "{:?}", r.metrics);
+    }
+
+    #[test]
+    fn a_noisy_case_is_also_scored_against_the_true_heave() {
+        use crate::cases::{ThesisCase, NOISE_PEAK_M};
+        use heavecomp_core::units::M_PER_REV;
+        let case = |noise| {
+            run(&Scenario {
+                controller: ControllerConfig::Pid(PidConfig::default()),
+                reference: ReferenceConfig::Case {
+                    case: ThesisCase::A,
+                    noise,
+                },
+                ..Default::default()
+            })
+            .unwrap()
+        };
+        assert!(case(false).true_metrics.is_none());
+        let r = case(true);
+        let t = r.true_metrics.unwrap();
+        assert_eq!(t.n_scored, r.metrics.n_scored);
+        // the noise n(k) is white and the loop causal, so θ(k) does not depend on n(k): the error
+        // against the sensor is the true error plus the noise, var(e) = var(e_true) + var(n)
+        let noise_rev = NOISE_PEAK_M / 3f64.sqrt() / M_PER_REV;
+        let predicted = (t.error_std_rev.powi(2) + noise_rev.powi(2)).sqrt();
+        assert!(
+            (r.metrics.error_std_rev / predicted - 1.0).abs() < 0.05,
+            "sensor-scored {} vs √(true² + noise²) = {predicted}",
+            r.metrics.error_std_rev
+        );
+        assert!(t.error_std_rev < r.metrics.error_std_rev);
     }
 
     #[test]

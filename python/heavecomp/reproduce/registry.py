@@ -436,6 +436,9 @@ def _best_rows(m: dict[str, dict]) -> list[Row]:
             e = {c: m[f"{load}/{name}/{c}"]["error_std_rev"] for c in ("best", "mpc", "pid")}
             rows.append(Row(f"{load}, {name}: best vs thesis MPC", e["best"], e["mpc"]))
             rows.append(Row(f"{load}, {name}: best vs thesis PID", e["best"], e["pid"]))
+            if "true_error_std_rev" in m[f"{load}/{name}/best"]:
+                t = {c: m[f"{load}/{name}/{c}"]["true_error_std_rev"] for c in ("best", "mpc")}
+                rows.append(Row(f"{load}, {name}: best vs thesis MPC, against the true heave", t["best"], t["mpc"]))
     return rows
 
 
@@ -518,7 +521,10 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "the noisy cases, the seas of seeds 11 and 13, and every loaded case but A. It meets the issue's "
                 "targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on every case but the noisy ones (0.85–1.05 × MPC). There no "
                 "controller can: the error is scored against the noisy set-point, so its variance is at least the "
-                "noise's, (0.05 m)²/3 = (0.0226 rev)², which is 0.77 × (A) and 0.66 × (B) the thesis MPC's error."
+                "noise's, (0.05 m)²/3 = (0.0226 rev)², which is 0.77 × (A) and 0.66 × (B) the thesis MPC's error. "
+                "Against the true heave (the load's own motion; the 'against the true heave' rows) half the MPC's "
+                "is out of reach too: no causal estimate of the heave from the noisy sensor is better than "
+                "0.013 rev (docs/analysis/noisy_case_floor.py), about ½ × MPC on B and 1.4 × on A."
             ],
         ),
         Experiment(

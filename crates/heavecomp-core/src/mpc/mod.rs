@@ -4,8 +4,10 @@
 //! u_j (j = 0…Nc−1) the future inputs in model volts, held at u_{Nc−1} from step Nc to Np − 1:
 //!
 //! ```text
-//! minimise  J = Σ_{i=1..Np} Q (θ(k+i) − r(k+i))²  +  Σ_{j=0..Nc−1} [ P u_j²  +  R Δu_j² ]      (eq. 4.1)
+//! minimise  J = Σ_{i=1..Np} Qᵢ (θ(k+i) − r(k+i))²  +  Σ_{j=0..Nc−1} [ P u_j²  +  R Δu_j² ]     (eq. 4.1)
 //!           Δu_j = u_j − u_{j−1},  u_{−1} = the input applied at k−1
+//!           Qᵢ = Q (the thesis), or Q·exp(−i·ts/τ) with a preview decay τ (beyond the thesis: the
+//!           predicted set-point grows less certain with the horizon, so far errors weigh less)
 //! subject to   u_min ≤ u_j ≤ u_max,   |Δu_j| ≤ Δu_max (optional),
 //!              θ_min ≤ θ(k+i) ≤ θ_max (optional)
 //! ```
@@ -169,6 +171,9 @@ pub struct MpcConfig {
     pub velocity_estimate: VelocityEstimate,
     /// Optional parallel integral term (§5.5.1). Default none (the thesis MPC).
     pub integral: Option<ParallelIntegral>,
+    /// Optional preview decay τ [s], > 0: Qᵢ = Q·exp(−i·ts/τ) (module doc). Default none: Qᵢ = Q
+    /// (the thesis).
+    pub preview_decay_s: Option<f64>,
 }
 
 impl Default for MpcConfig {
@@ -188,11 +193,20 @@ impl Default for MpcConfig {
             position_max_rev: None,
             velocity_estimate: VelocityEstimate::Model,
             integral: None,
+            preview_decay_s: None,
         }
     }
 }
 
 impl MpcConfig {
+    /// The tracking weight Qᵢ of the predicted error i samples ahead (i = 1…Np).
+    pub fn q_at(&self, i: usize) -> f64 {
+        match self.preview_decay_s {
+            None => self.q,
+            Some(tau) => self.q * libm::exp(-(i as f64) * self.ts_s / tau),
+        }
+    }
+
     /// Checks every field (paths `mpc.*`).
     pub fn validate(&self) -> Result<(), ConfigError> {
         if self.np < 1 || self.np > NP_MAX {
@@ -250,6 +264,9 @@ impl MpcConfig {
                 position_noise_rev,
             )?;
         }
+        if let Some(tau) = self.preview_decay_s {
+            positive("mpc.preview_decay_s", tau)?;
+        }
         if let Some(i) = self.integral {
             positive("mpc.integral.ki_v_per_rev_s", i.ki_v_per_rev_s)?;
             positive("mpc.integral.limit_v", i.limit_v)?;
@@ -286,6 +303,8 @@ pub struct Mpc {
     f_rows: Vec<[f64; 2]>,
     /// G, Np × Nc row-major: effect of u_j on θ(k+i+1).
     g: Vec<f64>,
+    /// Qᵢ, i = 1…Np.
+    q_rows: Vec<f64>,
     /// H (halved) for Nc = 1.
     h11: f64,
     qp: Option<DenseQp>,
@@ -344,14 +363,13 @@ impl Mpc {
             }
         }
         // H = GᵀQG + P I + R DᵀD
+        let q_rows: Vec<f64> = (1..=np).map(|i| cfg.q_at(i)).collect();
         let mut h = vec![0.0; nc * nc];
         for a in 0..nc {
             for c in 0..nc {
-                let mut s = 0.0;
-                for i in 0..np {
-                    s += g[i * nc + a] * g[i * nc + c];
-                }
-                h[a * nc + c] = cfg.q * s;
+                h[a * nc + c] = (0..np)
+                    .map(|i| q_rows[i] * g[i * nc + a] * g[i * nc + c])
+                    .sum();
             }
         }
         for a in 0..nc {
@@ -409,6 +427,7 @@ impl Mpc {
             disc,
             f_rows,
             g,
+            q_rows,
             h11,
             qp,
             layout,
@@ -513,9 +532,9 @@ impl Mpc {
         for j in 0..nc {
             let mut s = 0.0;
             for i in 0..np {
-                s += self.g[i * nc + j] * self.e[i];
+                s += self.q_rows[i] * self.g[i * nc + j] * self.e[i];
             }
-            self.f[j] = self.cfg.q * s;
+            self.f[j] = s;
         }
         self.f[0] -= self.cfg.r * self.u_prev;
 

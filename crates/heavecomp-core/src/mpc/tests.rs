@@ -36,14 +36,21 @@ fn clarabel_u0(cfg: &MpcConfig, x: [f64; 2], u_prev: f64, r: &[f64]) -> f64 {
             })
         })
         .collect();
-    // J = Q|free + G U − r|² + P|U|² + R|D U − e0 u_prev|², as ½UᵀHU + fᵀU
+    // J = Σ Qᵢ (free + G U − r)ᵢ² + P|U|² + R|D U − e0 u_prev|², as ½UᵀHU + fᵀU
+    let q = |i: usize| match cfg.preview_decay_s {
+        None => cfg.q,
+        Some(tau) => cfg.q * (-((i + 1) as f64) * cfg.ts_s / tau).exp(),
+    };
     let mut h = vec![vec![0.0; nc]; nc];
     let mut f = vec![0.0; nc];
     for a in 0..nc {
         for c in 0..nc {
-            h[a][c] = 2.0 * cfg.q * (0..np).map(|i| cols[a][i] * cols[c][i]).sum::<f64>();
+            h[a][c] = 2.0 * (0..np).map(|i| q(i) * cols[a][i] * cols[c][i]).sum::<f64>();
         }
-        f[a] = 2.0 * cfg.q * (0..np).map(|i| cols[a][i] * (free[i] - r[i])).sum::<f64>();
+        f[a] = 2.0
+            * (0..np)
+                .map(|i| q(i) * cols[a][i] * (free[i] - r[i]))
+                .sum::<f64>();
         h[a][a] += 2.0 * cfg.p;
     }
     // Δu terms: rows of D
@@ -208,6 +215,70 @@ fn position_bounds_match_clarabel() {
         };
         compare_with_clarabel(cfg, 160);
     }
+}
+
+#[test]
+fn preview_decay_weights_match_clarabel_and_change_the_input() {
+    for (np, nc) in [(12, 1), (20, 4)] {
+        let cfg = MpcConfig {
+            np,
+            nc,
+            preview_decay_s: Some(0.2),
+            ..thesis_shaped()
+        };
+        compare_with_clarabel(cfg, 160);
+        // Qᵢ = Q e^{−i ts/τ}: i = 4 at ts 0.05 s, τ 0.2 s is Q/e
+        assert!((cfg.q_at(4) - cfg.q / core::f64::consts::E).abs() < 1e-12);
+        // the far errors weigh less, so the first input differs from the uniform weighting's
+        let r: Vec<f64> = (0..=np).map(|i| 0.1 * i as f64).collect();
+        let obs = Observation {
+            position_rev: 0.0,
+            reference_rev: &r,
+        };
+        let (u_decay, _) = Mpc::new(cfg).unwrap().step(&obs);
+        let (u_flat, _) = Mpc::new(MpcConfig {
+            preview_decay_s: None,
+            ..cfg
+        })
+        .unwrap()
+        .step(&obs);
+        assert!((u_decay - u_flat).abs() > 1e-3, "{u_decay} vs {u_flat}");
+    }
+}
+
+/// The preview is the MPC's velocity feed-forward: on a ramp r = v t, at steady state the first
+/// input is v / K (the set-point's velocity through the model's static gain) and the error is zero,
+/// where without preview (r held over the horizon) the winch lags.
+#[test]
+fn the_preview_feeds_forward_the_set_point_velocity() {
+    let cfg = MpcConfig::default();
+    let v = 1.5; // rev/s
+    let run = |preview: bool| {
+        let mut mpc = Mpc::new(cfg).unwrap();
+        let d = mpc.discrete_model();
+        let mut x = [0.0, 0.0];
+        let mut last = (0.0, 0.0);
+        for k in 0..400 {
+            let r: Vec<f64> = (0..=cfg.np)
+                .map(|i| v * (k + if preview { i } else { 0 }) as f64 * cfg.ts_s)
+                .collect();
+            let (u, _) = mpc.step(&Observation {
+                position_rev: x[0],
+                reference_rev: &r,
+            });
+            last = (u, r[0] - x[0]);
+            x = [
+                d.phi[0][0] * x[0] + d.phi[0][1] * x[1] + d.gamma[0] * u,
+                d.phi[1][1] * x[1] + d.gamma[1] * u,
+            ];
+        }
+        last
+    };
+    let (u, e) = run(true);
+    assert!((u - v / cfg.model.gain_rps_per_v).abs() < 1e-6, "u = {u}");
+    assert!(e.abs() < 1e-6, "error {e} rev");
+    let (_, lag) = run(false);
+    assert!(lag > 0.05, "without preview the lag is {lag} rev");
 }
 
 #[test]
@@ -389,6 +460,15 @@ fn configuration_errors_name_field_and_bound() {
     })
     .unwrap_err();
     assert!(e.to_string().starts_with("mpc.q = 0"), "{e}");
+    let e = Mpc::new(MpcConfig {
+        preview_decay_s: Some(-0.1),
+        ..Default::default()
+    })
+    .unwrap_err();
+    assert!(
+        e.to_string().starts_with("mpc.preview_decay_s = -0.1"),
+        "{e}"
+    );
     let e = Mpc::new(MpcConfig {
         model: PositionModel {
             corner_rad_s: -1.0,
