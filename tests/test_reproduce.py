@@ -91,3 +91,16 @@ def test_report_renders_in_headless_chromium(tmp_path):
     )  # fmt: skip
     assert p.returncode == 0, p.stderr
     assert shot.stat().st_size > 20_000
+
+
+def test_best_bars_show_the_thesis_metric_not_the_true_heave_rows():
+    from heavecomp.reproduce.report import _best_bars
+
+    rows = [
+        {"label": "unloaded, a + noise: best vs thesis MPC", "ours": 0.031, "thesis": 0.029},
+        {"label": "unloaded, a + noise: best vs thesis PID", "ours": 0.031, "thesis": 0.033},
+        {"label": "unloaded, a + noise: best vs thesis MPC, against the true heave", "ours": 0.020, "thesis": 0.019},
+    ]
+    ax = _best_bars(rows).axes[0]
+    heights = sorted(round(p.get_height(), 6) for p in ax.patches)
+    assert heights == [0.029, 0.031, 0.033]

@@ -80,7 +80,8 @@ def _bars(rows: list[dict]):
 
 def _best_bars(rows: list[dict]):
     """Per load, per case: best, thesis MPC and thesis PID side by side (rows labelled
-    '<load>, <case>: best vs thesis MPC|PID')."""
+    '<load>, <case>: best vs thesis MPC|PID'; the noisy cases' rows against the true heave are
+    left to the table, so that every bar is scored as the thesis scored it)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -90,6 +91,8 @@ def _best_bars(rows: list[dict]):
     table: dict[str, dict[str, dict[str, float]]] = {}
     for r in rows:
         head, vs = r["label"].split(": best vs thesis ")
+        if vs not in ("MPC", "PID"):
+            continue
         load, case = head.split(", ", 1)
         cell = table.setdefault(load, {}).setdefault(case, {})
         cell["best"], cell[vs] = r["ours"], r["thesis"]
