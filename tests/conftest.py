@@ -58,4 +58,8 @@ def dask_cluster():
         for p in procs:
             p.terminate()
         for p in procs:
-            p.wait(timeout=20)
+            try:
+                p.wait(timeout=20)
+            except subprocess.TimeoutExpired:  # a worker still finishing a task: stop it
+                p.kill()
+                p.wait()

@@ -100,7 +100,11 @@ def test_best_bars_show_the_thesis_metric_not_the_true_heave_rows():
         {"label": "unloaded, a + noise: best vs thesis MPC", "ours": 0.031, "thesis": 0.029},
         {"label": "unloaded, a + noise: best vs thesis PID", "ours": 0.031, "thesis": 0.033},
         {"label": "unloaded, a + noise: best vs thesis MPC, against the true heave", "ours": 0.020, "thesis": 0.019},
+        {"label": "unloaded, a + noise: best, noisy-sensor profile, vs thesis MPC", "ours": 0.027, "thesis": 0.029},
+        {"label": "unloaded, sea Hs 1 m, seed 11: best vs thesis MPC", "ours": 0.002, "thesis": 0.01},
     ]
     ax = _best_bars(rows).axes[0]
-    heights = sorted(round(p.get_height(), 6) for p in ax.patches)
-    assert heights == [0.029, 0.031, 0.033]
+    heights = [round(p.get_height(), 6) for p in ax.patches]
+    # bars grouped by series (best, MPC, PID), one per case (a + noise, the sea); the sea has no PID row
+    assert heights[:4] == [0.031, 0.002, 0.029, 0.01] and heights[4] == 0.033
+    assert [t.get_text() for t in ax.get_xticklabels()] == ["a + noise", "sea Hs 1 m, seed 11"]

@@ -55,6 +55,22 @@ def test_the_recorded_values_are_valid_and_used_by_default():
     assert s["controller"]["np"] == tune.RECORDED["np"]
 
 
+def test_recorded_profiles_are_selected_by_name_file_or_cli(tmp_path):
+    from heavecomp.reproduce.registry import TUNING_ENSEMBLES
+
+    assert set(tune.PROFILES) == set(TUNING_ENSEMBLES) == {"default", "noisy-sensor"}
+    noisy = tune.RECORDED_PROFILES["noisy-sensor"]
+    assert tune.check_params(noisy) == noisy and noisy not in (tune.RECORDED, tune.UNTUNED)  # shipped, its own
+    s = scenario(plant="identified", controller="best", reference="case", case="a", noise=True, tuned="noisy-sensor")
+    assert s["controller"]["integral"]["ki_v_per_rev_s"] == noisy["ki_v_per_rev_s"]
+    res = tune.TuneResult({**tune.UNTUNED, "np": 7}, 0.4, {"a": 0.4}, [], ["a"], 0, 0.6)
+    tune.write_tuned(tmp_path / "t.toml", res)
+    assert scenario(plant="identified", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2,
+                    tuned=str(tmp_path / "t.toml"))["controller"]["np"] == 7  # fmt: skip
+    with pytest.raises(DataError, match="neither a recorded tuning profile .*default, noisy-sensor"):
+        tune.tuned_values("noisy")
+
+
 def test_search_starts_from_the_untuned_and_recorded_values_and_never_ends_worse():
     pytest.importorskip("optuna")
     sine = {"reference": {"kind": "sine", "freq_hz": 0.15, "amplitude_rev": 2.0}, "duration_s": 8.0}

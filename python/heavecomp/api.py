@@ -11,6 +11,7 @@ default. ``scenario(**options)`` returns that dict; ``run(**options)`` runs it;
 from __future__ import annotations
 
 import copy
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -63,7 +64,7 @@ def scenario(
     preview: str | None = None,
     load_nm: float | None = None,
     cbv: bool | None = None,
-    tuned: dict[str, Any] | None = None,
+    tuned: dict[str, Any] | str | Path | None = None,
     **options: Any,
 ) -> dict[str, Any]:
     """Builds a scenario dict (the layout of the Rust ``Scenario``) from options.
@@ -78,7 +79,8 @@ def scenario(
 
     ``load_nm`` (a constant torque on the drum, thesis §5.5.1: 1800) and ``cbv`` (fit the
     counter-balance valve) apply to the hydraulic plant. ``tuned`` (``controller="best"`` only) replaces
-    the recorded tuned values (:func:`heavecomp.tune.read_tuned`).
+    the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
+    :data:`heavecomp.tune.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
     s: dict[str, Any] = copy.deepcopy(base) if base else {}
     mpc = {k: options.pop(k) for k in MPC_OPTIONS if k in options}
@@ -148,17 +150,17 @@ _BEST_MODELS: dict[str, dict[str, Any]] = {}
 
 
 def best_controller(
-    s: dict[str, Any], model: dict[str, Any] | None = None, tuned: dict[str, Any] | None = None
+    s: dict[str, Any], model: dict[str, Any] | None = None, tuned: dict[str, Any] | str | Path | None = None
 ) -> dict[str, Any]:
     """The project's recommended controller on the scenario's plant (``--controller best``): the
     thesis MPC made offset-free by the parallel integral term (§5.5.1), with a Kalman velocity
     estimate (instead of the open-loop model's), and given the plant's own identified model —
     deadband edges, a gain lookup table per valve side, and the first-order TF of the steps (thesis
     ch. 3, ``identify --model-out``) — with the values ``heavecomp tune`` found
-    (``tuned``: a dict as :func:`heavecomp.tune.read_tuned` returns; default the recorded
-    ``heavecomp/best_tuned.toml``). Without ``model`` it is identified on the simulated plant, unloaded
-    (once per plant configuration per process); on a real winch pass the model file identified from
-    its records. The preview is the scenario's (the project's best predictor is
+    (``tuned``: a dict as :func:`heavecomp.tune.read_tuned` returns, a recorded profile's name or a
+    file; default the recorded ``heavecomp/best_tuned.toml``). Without ``model`` it is identified on
+    the simulated plant, unloaded (once per plant configuration per process); on a real winch pass
+    the model file identified from its records. The preview is the scenario's (the project's best predictor is
     ``{"predicted": "ar-adaptive"}``)."""
     import json
 
@@ -189,7 +191,11 @@ def best_controller(
             )
         model = _BEST_MODELS[key]
     user_set = set(ctrl) | set(ctrl.get("integral") or {})  # the user's MPC options stay
-    return tune.apply(ident.apply_model(s, model), tune.RECORDED if tuned is None else tuned, keep=user_set)
+    if tuned is None:
+        tuned = tune.RECORDED
+    elif isinstance(tuned, str | Path):
+        tuned = tune.tuned_values(tuned)
+    return tune.apply(ident.apply_model(s, model), tuned, keep=user_set)
 
 
 # σ_u of best's Kalman velocity estimate [model V] (assumed: the error std on Test Cases A–C moves

@@ -277,8 +277,11 @@ def run(
         ),
     ] = None,
     tuned: Annotated[
-        Path | None,
-        typer.Option(help="--controller best: tuned values from `heavecomp tune --out`. [default: the recorded ones]"),
+        str | None,
+        typer.Option(
+            help="--controller best: a recorded tuning profile (default, noisy-sensor: for a motion sensor with "
+            "±0.05 m noise) or a file from `heavecomp tune --out`. [default: the default profile]"
+        ),
     ] = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
@@ -286,7 +289,7 @@ def run(
 ) -> None:
     """Run one closed-loop simulation and print its tracking metrics."""
     from heavecomp.api import run_scenario, scenario
-    from heavecomp.tune import read_tuned
+    from heavecomp.tune import tuned_values
 
     base = _load_scenario_file(scenario_file) if scenario_file else {}
     ref, opts = _reference_options(reference, base, **{k: v for k, v in locals().items() if k in REFERENCE_KEYS})
@@ -307,7 +310,7 @@ def run(
         integral=integral,
         load_nm=load_nm,
         cbv=cbv,
-        tuned=None if tuned is None else read_tuned(tuned),
+        tuned=None if tuned is None else tuned_values(tuned),
         **opts,
     )
     if model is not None:
@@ -563,23 +566,42 @@ def tune(
     dask_scheduler: Annotated[
         str | None, typer.Option(help="Run on a Dask cluster instead, e.g. tcp://127.0.0.1:8786.")
     ] = None,
+    profile: Annotated[
+        str,
+        typer.Option(
+            help="Which ensemble, and whose recorded values to start from: default (clean motion-sensor data) "
+            "or noisy-sensor (the thesis's noisy test cases)."
+        ),
+    ] = "default",
 ) -> None:
-    """Tune --controller best with Optuna on the tuning ensemble (hydraulic plant); write the values."""
+    """Tune --controller best with Optuna on a tuning ensemble (hydraulic plant); write the values."""
     from rich.console import Console
     from rich.markup import escape
     from rich.progress import Progress
     from rich.table import Table
 
-    from heavecomp.reproduce.registry import TUNING_CASES
-    from heavecomp.tune import RECORDED, write_tuned
+    from heavecomp.reproduce.registry import TUNING_ENSEMBLES
+    from heavecomp.tune import RECORDED_PROFILES, write_tuned
     from heavecomp.tune import tune as run_tune
 
     if workers is not None and workers < 1:
         raise typer.BadParameter(f"--workers {workers}: must be at least 1")
-    runs = len(TUNING_CASES) * (trials + 1)  # the thesis MPC's baseline, then the trials
+    if profile not in TUNING_ENSEMBLES:
+        raise typer.BadParameter(f"--profile {profile}: must be one of {', '.join(TUNING_ENSEMBLES)}")
+    cases = TUNING_ENSEMBLES[profile]
+    runs = len(cases) * (trials + 1)  # the thesis MPC's baseline, then the trials
     with Progress(transient=True) as bar:
-        task = bar.add_task(f"{trials} trials × {len(TUNING_CASES)} cases", total=runs)
-        res = run_tune(None, trials, seed, parallel, workers, dask_scheduler, lambda: bar.advance(task), start=RECORDED)
+        task = bar.add_task(f"{trials} trials × {len(cases)} cases", total=runs)
+        res = run_tune(
+            cases,
+            trials,
+            seed,
+            parallel,
+            workers,
+            dask_scheduler,
+            lambda: bar.advance(task),
+            start=RECORDED_PROFILES[profile],
+        )
     command = "heavecomp tune " + " ".join(sys.argv[2:]) if len(sys.argv) > 1 else "heavecomp tune"
     write_tuned(out, res, command)
     console = Console()

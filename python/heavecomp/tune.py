@@ -48,10 +48,25 @@ SPACE: dict[str, tuple[float, float, str]] = {
 UNTUNED: dict[str, float] = {"corner_scale": 1.0, "gain_scale": 1.0, "r": 0.5, "np": 5, "nc": 1, "ki_v_per_rev_s": 10.0}
 
 
-def _recorded() -> dict[str, float]:
-    """The values recorded in the package (``best_tuned.toml``, written by ``heavecomp tune``)."""
-    f = Path(__file__).with_name("best_tuned.toml")
+# recorded tuning profiles: name → the file in the package that `heavecomp tune --profile NAME` wrote,
+# each tuned on its own ensemble (heavecomp.reproduce.registry.TUNING_ENSEMBLES): "default" on clean
+# motion-sensor data, "noisy-sensor" on the thesis's noisy test cases (a sensor with ±0.05 m noise)
+PROFILES: dict[str, str] = {"default": "best_tuned.toml", "noisy-sensor": "best_tuned_noisy_sensor.toml"}
+
+
+def _recorded(profile: str) -> dict[str, float]:
+    """The values recorded in the package for a profile (written by ``heavecomp tune``)."""
+    f = Path(__file__).with_name(PROFILES[profile])
     return read_tuned(f) if f.is_file() else dict(UNTUNED)
+
+
+def tuned_values(source: str | Path) -> dict[str, float]:
+    """Tuned values from a recorded profile's name (:data:`PROFILES`) or a file ``heavecomp tune`` wrote."""
+    if str(source) in PROFILES:
+        return dict(RECORDED_PROFILES[str(source)])
+    if not Path(source).is_file():
+        raise DataError(f"{source}: neither a recorded tuning profile ({', '.join(PROFILES)}) nor a file")
+    return read_tuned(source)
 
 
 def check_params(p: dict[str, Any]) -> dict[str, float]:
@@ -241,5 +256,6 @@ def read_tuned(path: str | Path) -> dict[str, float]:
     return check_params(doc["tuned"])
 
 
-# what `--controller best` uses (read once at import)
-RECORDED: dict[str, float] = _recorded()
+# the recorded profiles (read once at import); `--controller best` uses the default one
+RECORDED_PROFILES: dict[str, dict[str, float]] = {name: _recorded(name) for name in PROFILES}
+RECORDED: dict[str, float] = RECORDED_PROFILES["default"]

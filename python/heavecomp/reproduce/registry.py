@@ -402,6 +402,19 @@ TUNING_CASES: dict[str, dict[str, Any]] = {
     "1800 N·m + CBV/a": {**_case("a"), "plant": LOADED_CBV, "preview": {"predicted": "ar-adaptive"}},
 }
 
+# the noisy-sensor profile's ensemble: the thesis's noisy test cases (held out: B + noise loaded)
+NOISY_TUNING_CASES: dict[str, dict[str, Any]] = {
+    f"{load}/{name} + noise": {**BEST_CASES[f"{name} + noise"], "plant": plant, "preview": {"predicted": "ar-adaptive"}}
+    for load, plant, name in (
+        ("unloaded", HYDRAULIC, "a"),
+        ("unloaded", HYDRAULIC, "b"),
+        ("1800 N·m + CBV", LOADED_CBV, "a"),
+    )
+}
+
+# `heavecomp tune --profile NAME` tunes on TUNING_ENSEMBLES[NAME] (heavecomp.tune.PROFILES)
+TUNING_ENSEMBLES: dict[str, dict[str, dict[str, Any]]] = {"default": TUNING_CASES, "noisy-sensor": NOISY_TUNING_CASES}
+
 
 def _recorded_summary() -> str:
     from heavecomp.tune import RECORDED as t
@@ -426,6 +439,9 @@ def _best_runs(quick: bool) -> list[Run]:
             runs.append(Run(f"{load}/{name}/mpc", {**base, "controller": MPC}))
             runs.append(Run(f"{load}/{name}/pid", {**base, "controller": PID}))
             runs.append(Run(f"{load}/{name}/best", best_controller(base)))
+            if "noise" in sc["reference"] and sc["reference"]["noise"]:
+                # what a user with that sensor would run: best tuned for it (heavecomp tune --profile)
+                runs.append(Run(f"{load}/{name}/best-noisy-sensor", best_controller(base, tuned="noisy-sensor")))
     return runs
 
 
@@ -436,9 +452,20 @@ def _best_rows(m: dict[str, dict]) -> list[Row]:
             e = {c: m[f"{load}/{name}/{c}"]["error_std_rev"] for c in ("best", "mpc", "pid")}
             rows.append(Row(f"{load}, {name}: best vs thesis MPC", e["best"], e["mpc"]))
             rows.append(Row(f"{load}, {name}: best vs thesis PID", e["best"], e["pid"]))
-            if "true_error_std_rev" in m[f"{load}/{name}/best"]:
-                t = {c: m[f"{load}/{name}/{c}"]["true_error_std_rev"] for c in ("best", "mpc")}
-                rows.append(Row(f"{load}, {name}: best vs thesis MPC, against the true heave", t["best"], t["mpc"]))
+            if "true_error_std_rev" not in m[f"{load}/{name}/best"]:
+                continue
+            t = {c: m[f"{load}/{name}/{c}"]["true_error_std_rev"] for c in ("best", "mpc", "best-noisy-sensor")}
+            rows.append(Row(f"{load}, {name}: best vs thesis MPC, against the true heave", t["best"], t["mpc"]))
+            noisy = m[f"{load}/{name}/best-noisy-sensor"]["error_std_rev"]
+            rows.append(Row(f"{load}, {name}: best, noisy-sensor profile, vs thesis MPC", noisy, e["mpc"]))
+            rows.append(Row(f"{load}, {name}: best, noisy-sensor profile, vs thesis PID", noisy, e["pid"]))
+            rows.append(
+                Row(
+                    f"{load}, {name}: best, noisy-sensor profile, vs thesis MPC, against the true heave",
+                    t["best-noisy-sensor"],
+                    t["mpc"],
+                )
+            )
     return rows
 
 
@@ -524,7 +551,10 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "noise's, (0.05 m)²/3 = (0.0226 rev)², which is 0.77 × (A) and 0.66 × (B) the thesis MPC's error. "
                 "Against the true heave (the load's own motion; the 'against the true heave' rows) half the MPC's "
                 "is out of reach too: no causal estimate of the heave from the noisy sensor is better than "
-                "0.013 rev (docs/analysis/noisy_case_floor.py), about ½ × MPC on B and 1.4 × on A."
+                "0.013 rev (docs/analysis/noisy_case_floor.py), about ½ × MPC on B and 1.4 × on A. The "
+                "'noisy-sensor profile' rows are best with the values tuned for such a sensor "
+                "(heavecomp tune --profile noisy-sensor, on A and B + noise unloaded and A + noise loaded; "
+                "run --controller best --tuned noisy-sensor)."
             ],
         ),
         Experiment(

@@ -7,6 +7,7 @@ from __future__ import annotations
 import base64
 import html
 import io
+import re
 from typing import Any
 
 from heavecomp.units import M_PER_REV
@@ -80,8 +81,9 @@ def _bars(rows: list[dict]):
 
 def _best_bars(rows: list[dict]):
     """Per load, per case: best, thesis MPC and thesis PID side by side (rows labelled
-    '<load>, <case>: best vs thesis MPC|PID'; the noisy cases' rows against the true heave are
-    left to the table, so that every bar is scored as the thesis scored it)."""
+    '<load>, <case>: best vs thesis MPC|PID'; the noisy cases' other rows — against the true heave,
+    the noisy-sensor profile — are left to the table, so that every bar is the default best scored as
+    the thesis scored it)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -90,10 +92,10 @@ def _best_bars(rows: list[dict]):
 
     table: dict[str, dict[str, dict[str, float]]] = {}
     for r in rows:
-        head, vs = r["label"].split(": best vs thesis ")
-        if vs not in ("MPC", "PID"):
+        match = re.fullmatch(r"(.+?), (.+): best vs thesis (MPC|PID)", r["label"])
+        if match is None:
             continue
-        load, case = head.split(", ", 1)
+        load, case, vs = match.groups()
         cell = table.setdefault(load, {}).setdefault(case, {})
         cell["best"], cell[vs] = r["ours"], r["thesis"]
     fig, axes = plt.subplots(len(table), 1, figsize=(12, 3.4 * len(table)), constrained_layout=True, squeeze=False)
