@@ -439,7 +439,7 @@ def _best_runs(quick: bool) -> list[Run]:
             runs.append(Run(f"{load}/{name}/mpc", {**base, "controller": MPC}))
             runs.append(Run(f"{load}/{name}/pid", {**base, "controller": PID}))
             runs.append(Run(f"{load}/{name}/best", best_controller(base)))
-            if "noise" in sc["reference"] and sc["reference"]["noise"]:
+            if sc["reference"].get("noise"):
                 # what a user with that sensor would run: best tuned for it (heavecomp tune --profile)
                 runs.append(Run(f"{load}/{name}/best-noisy-sensor", best_controller(base, tuned="noisy-sensor")))
     return runs
@@ -551,7 +551,7 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "noise's, (0.05 m)²/3 = (0.0226 rev)², which is 0.77 × (A) and 0.66 × (B) the thesis MPC's error. "
                 "Against the true heave (the load's own motion; the 'against the true heave' rows) half the MPC's "
                 "is out of reach too: no causal estimate of the heave from the noisy sensor is better than "
-                "0.013 rev (docs/analysis/noisy_case_floor.py), about ½ × MPC on B and 1.4 × on A. The "
+                "0.013 rev (docs/analysis/noisy_case_floor.py), which is 0.69 × the MPC's on A and 0.51 × on B. The "
                 "'noisy-sensor profile' rows are best with the values tuned for such a sensor "
                 "(heavecomp tune --profile noisy-sensor, on A and B + noise unloaded and A + noise loaded; "
                 "run --controller best --tuned noisy-sensor)."
