@@ -2,6 +2,9 @@
 and the recorded tuned values. On the hydraulic plant it must beat the thesis MPC and PID by the
 issue's margins where the reproduce table says it does (one predicted preview for all)."""
 
+import math
+
+import numpy as np
 import pytest
 from heavecomp.api import run, scenario
 
@@ -35,3 +38,43 @@ def test_best_is_the_mpc_with_an_identified_model_and_integral():
         plant="hydraulic", controller="best", load_nm=1800, cbv=True, reference="sine", freq_hz=0.1, amplitude_rev=2
     )
     assert s2["valve"] == s["valve"]
+
+
+def _cable_run(length_m: float, **extra):
+    import heavecomp
+
+    plant = {"kind": "hydraulic", "load": {"kind": "cable", "length_m": length_m}, "cbv": {"enabled": True}}
+    s = heavecomp.scenario(reference="case", case="a", preview="ar-adaptive")
+    s = {**s, "plant": plant, **extra}
+    return s
+
+
+def test_best_damps_the_payload_on_a_long_cable():
+    """On a 300 m cable (bounce 0.78 Hz) the winch heaving with Test Case A: best with the payload
+    damping from the tension keeps the payload stiller than the thesis MPC and than itself without."""
+    import heavecomp
+    from heavecomp.api import best_controller, run_scenario
+
+    base = _cable_run(300.0)
+    damped = best_controller(base)
+    assert damped["payload"]["stiffness_n_per_m"] == pytest.approx(100e9 * 0.58 * math.pi / 4 * 0.012**2 / 300)
+    payload = {
+        name: run_scenario(s).payload_metrics.error_std_rev
+        for name, s in (
+            ("best", damped),
+            ("undamped", best_controller({**base, "payload": None})),
+            ("mpc", {**base, "controller": {"kind": "mpc"}}),
+        )
+    }
+    assert payload["best"] < 0.3 * payload["undamped"], payload
+    assert payload["best"] < 0.5 * payload["mpc"], payload
+    # a torque load has no payload, and best adds no payload control to it
+    r = heavecomp.run(plant="hydraulic", controller="best", reference="case", case="a")
+    assert r.payload_metrics is None and np.isnan(r.trace.payload_m).all()
+
+
+def test_best_warns_on_a_short_stiff_cable():
+    from heavecomp.api import best_controller
+
+    with pytest.warns(UserWarning, match=r"bounces at 4.3 Hz"):
+        best_controller(_cable_run(10.0))

@@ -30,6 +30,8 @@ class Trace:
     solve_ns: np.ndarray
     pressure_a_bar: np.ndarray
     pressure_b_bar: np.ndarray
+    payload_m: np.ndarray  # the payload's height from its start, earth frame (elastic cable; else NaN)
+    tension_n: np.ndarray  # cable tension (elastic cable; else NaN)
 
     @property
     def error_m(self) -> np.ndarray:
@@ -108,7 +110,9 @@ class RunResult:
 
     ``metrics`` score against the set-point the controller was given; for a noisy reference (a thesis
     case with sensor noise, as the thesis scored it) ``true_metrics`` score the same run against the
-    noise-free set-point: the load's own motion."""
+    noise-free set-point: the load's own motion. On an elastic cable ``payload_metrics`` are the
+    statistics of the payload's own motion in the earth's frame (``trace.payload_m``), what heave
+    compensation is for."""
 
     trace: Trace
     metrics: Metrics
@@ -120,6 +124,7 @@ class RunResult:
     fault: PlantFault | None = None
     hydraulics: HydraulicReport | None = None
     true_metrics: Metrics | None = None
+    payload_metrics: Metrics | None = None
 
     @classmethod
     def _from_core(cls, d: dict[str, Any], scenario: dict[str, Any]) -> RunResult:
@@ -136,6 +141,7 @@ class RunResult:
             else None,
             hydraulics=_hydraulics(d["hydraulics"]) if d["hydraulics"] else None,
             true_metrics=_metrics(d["true_metrics"]) if d.get("true_metrics") else None,
+            payload_metrics=_metrics(d["payload_metrics"]) if d.get("payload_metrics") else None,
         )
 
     def summary(self) -> dict[str, Any]:
@@ -152,6 +158,8 @@ class RunResult:
         }
         if self.true_metrics is not None:
             out["true_metrics"] = asdict(self.true_metrics)
+        if self.payload_metrics is not None:
+            out["payload_metrics"] = asdict(self.payload_metrics)
         if self.hydraulics is not None:
             out["hydraulics"] = asdict(self.hydraulics)
         out["fault"] = asdict(self.fault) if self.fault else None

@@ -87,6 +87,7 @@ fn bench_pid_and_loop(c: &mut Criterion) {
         let mut lp = ControlLoop::new(&LoopConfig {
             controller: ControllerConfig::Mpc(mpc),
             valve,
+            payload: None,
         })
         .unwrap();
         let mut k = 0usize;

@@ -135,6 +135,88 @@ pub struct LoopConfig {
     pub controller: ControllerConfig,
     /// The valve-signal corrections (§4.3.1), shared by every controller.
     pub valve: ValveCorrectionConfig,
+    /// Control of the payload on an elastic cable from a measured tension (beyond the thesis).
+    /// Default none: the drum tracks the set-point.
+    pub payload: Option<PayloadCompensation>,
+}
+
+/// Payload control on an elastic cable (beyond the thesis, whose load is a torque on a rigid drum):
+/// active damping of the payload's bounce from the measured cable tension.
+///
+/// With the winch heaving by z = M r (M = π d_drum per revolution) and paying out M θ, the payload
+/// (mass m, height p in the earth's frame) hangs on a cable of stiffness k:
+///
+/// ```text
+/// m p̈ = F − m g,   F − m g = k (v − p) (+ damping),   v = M (r − θ)    (the drum's error, in metres)
+/// ```
+///
+/// — a lightly damped oscillator driven by the drum's error. Setting v = −(c_a/k) ṗ gives it the
+/// damping c_a = 2 ζ_a √(k m), so the drum tracks r̃ = r + c_a ṗ / (k M). The payload velocity comes
+/// from the tension itself, ṗ = ∫ (F − F₀)/m dt with F₀ = m g, through a leaky integrator (time
+/// constant τ) so that a tension offset does not drift it:
+///
+/// ```text
+/// ṗ(k) = e^{−ts/τ} ṗ(k−1) + ts (F(k) − F₀)/m,     r̃(k + i) = r(k + i) + c_a ṗ(k) / (k M)
+/// ```
+///
+/// Well below the bounce frequency p follows v, so the drum's tracking is the payload's; the
+/// damping acts near the bounce, which a long cable brings into the wave band.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PayloadCompensation {
+    /// Cable stiffness k = E A / l [N/m], > 0.
+    pub stiffness_n_per_m: f64,
+    /// Tension at rest F₀ = m g [N], > 0 (the payload's weight in water).
+    pub static_tension_n: f64,
+    /// Damping ratio ζ_a the winch adds, > 0. Default 0.2 (**assumed**; measured best of 0.1–0.3 for
+    /// `--controller best` on 100–1000 m cables, docs/tuning.md).
+    #[serde(default = "default_damping")]
+    pub damping_ratio: f64,
+    /// Time constant τ of the velocity's leaky integrator [s], > 0. Default 5 (**assumed**: ten
+    /// bounce periods of a 1000 m cable, half a wave period).
+    #[serde(default = "default_leak")]
+    pub leak_s: f64,
+}
+
+fn default_damping() -> f64 {
+    0.2
+}
+
+fn default_leak() -> f64 {
+    5.0
+}
+
+impl PayloadCompensation {
+    /// For a cable of stiffness k [N/m] holding a payload of weight F₀ [N], with the default damping
+    /// and leak.
+    pub fn new(stiffness_n_per_m: f64, static_tension_n: f64) -> Self {
+        Self {
+            stiffness_n_per_m,
+            static_tension_n,
+            damping_ratio: default_damping(),
+            leak_s: default_leak(),
+        }
+    }
+
+    fn validate(&self) -> Result<(), ConfigError> {
+        crate::error::positive("payload.stiffness_n_per_m", self.stiffness_n_per_m)?;
+        crate::error::positive("payload.static_tension_n", self.static_tension_n)?;
+        crate::error::positive("payload.damping_ratio", self.damping_ratio)?;
+        crate::error::positive("payload.leak_s", self.leak_s)?;
+        Ok(())
+    }
+
+    /// The payload's mass m = F₀/g [kg].
+    fn mass_kg(&self) -> f64 {
+        self.static_tension_n / crate::units::G
+    }
+
+    /// The set-point shift c_a ṗ / (k M) [rev] for a payload velocity `velocity_mps`.
+    #[inline]
+    pub fn shift_rev(&self, velocity_mps: f64) -> f64 {
+        let c_a = 2.0 * self.damping_ratio * libm::sqrt(self.stiffness_n_per_m * self.mass_kg());
+        c_a * velocity_mps / (self.stiffness_n_per_m * crate::units::M_PER_REV)
+    }
 }
 
 /// What one loop step produces.
@@ -153,15 +235,22 @@ pub struct LoopOutput {
 pub struct ControlLoop<C: Controller = AnyController> {
     controller: C,
     valve: ValveCorrection,
+    payload: Option<PayloadCompensation>,
+    /// the payload velocity estimate ṗ [m/s] ([`PayloadCompensation`])
+    payload_velocity: f64,
+    /// the shifted set-point window (allocated once, the controller's preview length)
+    shifted: Vec<f64>,
 }
 
 impl ControlLoop<AnyController> {
     /// Builds the loop from its configuration.
     pub fn new(cfg: &LoopConfig) -> Result<Self, ConfigError> {
-        Ok(Self {
-            controller: AnyController::new(&cfg.controller)?,
-            valve: ValveCorrection::new(&cfg.valve)?,
-        })
+        let mut lp = Self::with_controller(AnyController::new(&cfg.controller)?, &cfg.valve)?;
+        if let Some(p) = cfg.payload {
+            p.validate()?;
+            lp.payload = Some(p);
+        }
+        Ok(lp)
     }
 }
 
@@ -171,10 +260,44 @@ impl<C: Controller> ControlLoop<C> {
         controller: C,
         valve: &ValveCorrectionConfig,
     ) -> Result<Self, ConfigError> {
+        let shifted = alloc::vec![0.0; controller.preview_len()];
         Ok(Self {
             controller,
             valve: ValveCorrection::new(valve)?,
+            payload: None,
+            payload_velocity: 0.0,
+            shifted,
         })
+    }
+
+    /// One controller sample with the cable tension measured at the same instant [N] (NaN: not
+    /// measured). With [`PayloadCompensation`] configured and a finite tension the controller
+    /// tracks the damping set-point; otherwise this is [`ControlLoop::step`] and the velocity
+    /// estimate is forgotten (the drum tracks the set-point: the rigid-cable controller, which is
+    /// safe). Allocation-free.
+    #[inline]
+    pub fn step_with_tension(&mut self, obs: &Observation<'_>, tension_n: f64) -> LoopOutput {
+        let Some(p) = self.payload.filter(|_| tension_n.is_finite()) else {
+            self.payload_velocity = 0.0;
+            return self.step(obs);
+        };
+        let ts = self.controller.ts_s();
+        self.payload_velocity = libm::exp(-ts / p.leak_s) * self.payload_velocity
+            + ts * (tension_n - p.static_tension_n) / p.mass_kg();
+        let shift = p.shift_rev(self.payload_velocity);
+        let n = obs.reference_rev.len().min(self.shifted.len());
+        for (dst, r) in self.shifted[..n].iter_mut().zip(obs.reference_rev) {
+            *dst = r + shift;
+        }
+        let (model_v, status) = self.controller.step(&Observation {
+            position_rev: obs.position_rev,
+            reference_rev: &self.shifted[..n],
+        });
+        LoopOutput {
+            model_v,
+            valve_v: self.valve.valve_signal(model_v),
+            status,
+        }
     }
 
     /// One controller sample. Allocation-free.
@@ -204,8 +327,9 @@ impl<C: Controller> ControlLoop<C> {
         &self.valve
     }
 
-    /// Resets the controller.
+    /// Resets the controller (and the payload velocity estimate).
     pub fn reset(&mut self) {
+        self.payload_velocity = 0.0;
         self.controller.reset()
     }
 }
@@ -238,6 +362,68 @@ mod tests {
         let (lo, hi) = (v.valve_signal(m.u_min_v), v.valve_signal(m.u_max_v));
         assert!((3.0..3.01).contains(&lo), "{lo}");
         assert!((8.99..=9.0).contains(&hi), "{hi}");
+    }
+
+    #[test]
+    fn payload_damping_shifts_the_set_point_by_the_integrated_tension() {
+        let payload = PayloadCompensation {
+            stiffness_n_per_m: 6_560.0,
+            static_tension_n: 903.0 * crate::units::G,
+            damping_ratio: 0.5,
+            leak_s: 5.0,
+        };
+        let cfg = LoopConfig {
+            payload: Some(payload),
+            ..Default::default()
+        };
+        let mut lp = ControlLoop::new(&cfg).unwrap();
+        let r = [0.2; 6];
+        let obs = Observation {
+            position_rev: 0.0,
+            reference_rev: &r,
+        };
+        // 903 N over the weight for one 50 ms sample: ṗ = 0.05 m/s, and the drum is asked to pay
+        // out c_a ṗ / (k M) more, c_a = 2 ζ √(k m)
+        let out = lp.step_with_tension(&obs, payload.static_tension_n + 903.0);
+        let c_a = 2.0 * 0.5 * (6_560.0f64 * 903.0).sqrt();
+        let shift = c_a * 0.05 / (6_560.0 * crate::units::M_PER_REV);
+        assert!((payload.shift_rev(0.05) - shift).abs() < 1e-12);
+        // the same as a plain loop given the shifted set-point
+        let mut plain = ControlLoop::new(&LoopConfig::default()).unwrap();
+        let expect = plain.step(&Observation {
+            position_rev: 0.0,
+            reference_rev: &[0.2 + shift; 6],
+        });
+        assert!(
+            (out.model_v - expect.model_v).abs() < 1e-9,
+            "{out:?} vs {expect:?}"
+        );
+        // at the rest tension the estimate leaks away: e^{−ts/τ} per sample
+        lp.step_with_tension(&obs, payload.static_tension_n);
+        let leaked = 0.05 * (-0.01f64).exp();
+        assert!((lp.payload_velocity - leaked).abs() < 1e-12);
+        plain.step(&Observation {
+            position_rev: 0.0,
+            reference_rev: &[0.2 + payload.shift_rev(leaked); 6],
+        });
+        // no tension reading: the drum tracks the set-point itself, and the estimate is forgotten
+        assert_eq!(
+            lp.step_with_tension(&obs, f64::NAN).model_v,
+            plain.step(&obs).model_v
+        );
+        assert_eq!(lp.payload_velocity, 0.0);
+        let bad = LoopConfig {
+            payload: Some(PayloadCompensation {
+                stiffness_n_per_m: 0.0,
+                ..payload
+            }),
+            ..Default::default()
+        };
+        let e = ControlLoop::new(&bad).unwrap_err();
+        assert!(
+            e.to_string().starts_with("payload.stiffness_n_per_m = 0"),
+            "{e}"
+        );
     }
 
     #[test]

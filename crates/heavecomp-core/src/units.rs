@@ -34,6 +34,9 @@ pub fn m_to_rev(m: f64) -> f64 {
     m / M_PER_REV
 }
 
+/// Standard gravity [m/s²].
+pub const G: f64 = 9.806_65;
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,7 +3,7 @@
 #![allow(unsafe_code)] // the counting allocator only
 use heavecomp_core::mpc::{MpcConfig, ParallelIntegral, VelocityEstimate};
 use heavecomp_core::pid::PidConfig;
-use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
+use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig, PayloadCompensation};
 use heavecomp_core::signals::Observation;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
@@ -66,8 +66,10 @@ fn control_loop_step_does_not_allocate() {
         ControllerConfig::Pid(PidConfig::default()),
     ];
     for controller in configs {
+        // every controller with the payload damping on (it is off unless a tension is given)
         let mut lp = ControlLoop::new(&LoopConfig {
             controller,
+            payload: Some(PayloadCompensation::new(6_560.0, 8_856.0)),
             ..Default::default()
         })
         .unwrap();
@@ -79,10 +81,14 @@ fn control_loop_step_does_not_allocate() {
             for (i, r) in preview.iter_mut().enumerate() {
                 *r = 3.0 * ((k + i) as f64 * 0.05 * 0.25 * std::f64::consts::TAU).sin();
             }
-            let out = lp.step(&Observation {
-                position_rev: theta,
-                reference_rev: &preview,
-            });
+            let tension = 8_856.0 + 500.0 * (k as f64 * 0.05 * 4.0).sin();
+            let out = lp.step_with_tension(
+                &Observation {
+                    position_rev: theta,
+                    reference_rev: &preview,
+                },
+                tension,
+            );
             theta += 0.05 * 1.12 * out.model_v;
             std::hint::black_box(lp.valve_output(out.valve_v, k as f64 * 0.05));
         }

@@ -64,9 +64,15 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
     trace.set_item("solve_ns", t.solve_ns.into_pyarray(py))?;
     trace.set_item("pressure_a_bar", t.pressure_a_bar.into_pyarray(py))?;
     trace.set_item("pressure_b_bar", t.pressure_b_bar.into_pyarray(py))?;
+    trace.set_item("payload_m", t.payload_m.into_pyarray(py))?;
+    trace.set_item("tension_n", t.tension_n.into_pyarray(py))?;
     out.set_item("trace", trace)?;
     out.set_item("metrics", pythonize::pythonize(py, &r.metrics)?)?;
     out.set_item("true_metrics", pythonize::pythonize(py, &r.true_metrics)?)?;
+    out.set_item(
+        "payload_metrics",
+        pythonize::pythonize(py, &r.payload_metrics)?,
+    )?;
     out.set_item("solve_time", pythonize::pythonize(py, &r.solve_time)?)?;
     out.set_item("wall_time_s", r.wall_time_s)?;
     out.set_item("controller", r.controller)?;
@@ -78,7 +84,8 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
 
 /// Runs one scenario (a dict in the layout of `heavecomp_sim::Scenario`; missing fields take their
 /// defaults) and returns a dict with `trace` (NumPy arrays), `metrics`, `true_metrics` (a noisy
-/// reference's, against the noise-free set-point; else None), `solve_time`, `wall_time_s`,
+/// reference's, against the noise-free set-point; else None), `payload_metrics` (an elastic
+/// cable's payload motion; else None), `solve_time`, `wall_time_s`,
 /// `controller` and `plant`. Releases the GIL while simulating.
 #[pyfunction]
 fn run_scenario<'py>(
@@ -144,6 +151,20 @@ fn hydraulic_trajectory<'py>(
 fn hydraulic_plant(plant: &Bound<'_, PyAny>) -> PyResult<HydraulicPlant> {
     let p: HydraulicParams = parse("plant", plant)?;
     HydraulicPlant::new(&p).map_err(|e| ConfigError::new_err(e.to_string()))
+}
+
+/// Payload control for the plant's load (`heavecomp_core::pipeline::PayloadCompensation` from the
+/// cable's stiffness and the payload's weight, default damping), or None for a torque load.
+#[pyfunction]
+fn payload_compensation<'py>(
+    py: Python<'py>,
+    load: &Bound<'py, PyAny>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    use heavecomp_sim::plant::hydraulic::load::LoadParams;
+    match parse::<LoadParams>("plant.load", load)? {
+        LoadParams::Cable(c) => Ok(Some(pythonize::pythonize(py, &c.payload_compensation())?)),
+        LoadParams::Torque { .. } => Ok(None),
+    }
 }
 
 /// The scenario with every default filled in (after merging `scenario`), as a dict.
@@ -336,6 +357,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DataError", py.get_type::<DataError>())?;
     m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(payload_compensation, m)?)?;
     m.add_function(wrap_pyfunction!(discretize_model, m)?)?;
     m.add_function(wrap_pyfunction!(reference_series, m)?)?;
     m.add_function(wrap_pyfunction!(score_prediction, m)?)?;

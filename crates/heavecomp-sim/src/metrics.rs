@@ -46,7 +46,8 @@ pub fn tracking_against(trace: &Trace, r: &[f64], from_s: f64, to_s: f64) -> Met
     error_stats(&trace.time_s[..e.len()], &e, from_s, to_s)
 }
 
-fn error_stats(time_s: &[f64], error_rev: &[f64], from_s: f64, to_s: f64) -> Metrics {
+/// Statistics of any per-sample error series [rev] over the window.
+pub fn error_stats(time_s: &[f64], error_rev: &[f64], from_s: f64, to_s: f64) -> Metrics {
     let tol = 1e-9;
     let errs = time_s
         .iter()

@@ -21,6 +21,7 @@ use crate::scenario::Scenario;
 use crate::trace::Trace;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
 use heavecomp_core::signals::Observation;
+use heavecomp_core::units::M_PER_REV;
 use serde::Serialize;
 use std::time::Instant;
 
@@ -34,6 +35,10 @@ pub struct RunResult {
     /// For a noisy reference, the same against the noise-free set-point: the load's own motion
     /// ([`metrics::tracking_against`]). `None` otherwise.
     pub true_metrics: Option<Metrics>,
+    /// On an elastic cable, the statistics of the payload's motion in the earth's frame (its
+    /// "error" is its displacement from where it started, in revolutions of drum and metres). `None`
+    /// otherwise.
+    pub payload_metrics: Option<Metrics>,
     /// Control-step wall time.
     pub solve_time: SolveTime,
     /// Wall time of the whole run [s].
@@ -103,6 +108,11 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let n = (duration / ts + 1e-9).floor() as usize + 1;
     let preview = lp.controller().preview_len();
     let drive = s.reference.build(ts, n + preview)?;
+    // the heave the winch really makes (the set-point without its sensor noise)
+    let heave = match s.reference.noise_free() {
+        Some(clean) => clean.build(ts, n + preview)?,
+        None => drive.clone(),
+    };
     let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0)?;
     let timing = Timing {
         n,
@@ -115,8 +125,10 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         fault,
         hydraulics,
     } = match AnyPlant::new(&s.plant)? {
-        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, &mut preview, timing),
-        AnyPlant::Hydraulic(p) => simulate(p.as_ref(), &mut lp, &drive, &mut preview, timing),
+        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, &heave, &mut preview, timing),
+        AnyPlant::Hydraulic(p) => {
+            simulate(p.as_ref(), &mut lp, &drive, &heave, &mut preview, timing)
+        }
     };
     let controller = match (&drive, &s.controller) {
         (Drive::Valve(_), _) => "open-loop",
@@ -130,11 +142,16 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         },
         None => None,
     };
+    let payload_metrics = trace.payload_m.iter().any(|p| p.is_finite()).then(|| {
+        let e: Vec<f64> = trace.payload_m.iter().map(|p| p / M_PER_REV).collect();
+        metrics::error_stats(&trace.time_s, &e, from, to)
+    });
     Ok(RunResult {
         fault,
         hydraulics,
         metrics: metrics::tracking(&trace, from, to),
         true_metrics,
+        payload_metrics,
         solve_time: metrics::solve_time(&trace),
         trace,
         wall_time_s: start.elapsed().as_secs_f64(),
@@ -144,10 +161,15 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
 }
 
 /// The fixed-step loop for one plant type. Stops early if the plant reports a fault.
+///
+/// The winch heaves with the true set-point z = M r(k) (`heave`): a hanging payload feels its
+/// acceleration, by central differences a(k) = M (r(k+1) − 2 r(k) + r(k−1)) / ts², held over
+/// the sample.
 fn simulate<P: Plant, C: Controller>(
     plant: &P,
     lp: &mut ControlLoop<C>,
     drive: &Drive,
+    heave: &Drive,
     preview: &mut Previewer,
     timing: Timing,
 ) -> Simulated {
@@ -175,10 +197,13 @@ fn simulate<P: Plant, C: Controller>(
             Drive::SetPoint(r) => {
                 let window = preview.window(&r[k..k + preview_len]);
                 let t0 = Instant::now();
-                let out = lp.step(&Observation {
-                    position_rev: theta,
-                    reference_rev: window,
-                });
+                let out = lp.step_with_tension(
+                    &Observation {
+                        position_rev: theta,
+                        reference_rev: window,
+                    },
+                    plant.tension_n(&x),
+                );
                 let ns = t0.elapsed().as_nanos() as f64;
                 (r[k], out.model_v, out.valve_v, out.status.code(), ns, None)
             }
@@ -196,6 +221,16 @@ fn simulate<P: Plant, C: Controller>(
         let [pa, pb] = plant.pressures_bar(&x);
         tr.pressure_a_bar.push(pa);
         tr.pressure_b_bar.push(pb);
+        let z = match heave {
+            Drive::SetPoint(h) => {
+                let a = (h[k + 1] - 2.0 * h[k] + h[k.saturating_sub(1)]) * M_PER_REV / (ts * ts);
+                plant.set_support_acceleration(&mut x, if k == 0 { 0.0 } else { a });
+                (h[k] - h[0]) * M_PER_REV
+            }
+            Drive::Valve(_) => 0.0,
+        };
+        tr.payload_m.push(z + plant.payload_m(&x));
+        tr.tension_n.push(plant.tension_n(&x));
         for s in 0..substeps {
             let t = t_k + s as f64 * dt;
             let v = match profile {

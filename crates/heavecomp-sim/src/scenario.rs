@@ -5,7 +5,7 @@
 use crate::error::SimError;
 use crate::plant::PlantConfig;
 use crate::reference::ReferenceConfig;
-use heavecomp_core::pipeline::{ControllerConfig, LoopConfig};
+use heavecomp_core::pipeline::{ControllerConfig, LoopConfig, PayloadCompensation};
 use heavecomp_core::predict::PredictorSpec;
 use heavecomp_core::valve::ValveCorrectionConfig;
 use heavecomp_core::ConfigError;
@@ -39,6 +39,8 @@ pub struct Scenario {
     pub controller: ControllerConfig,
     /// The valve-signal corrections shared by all controllers.
     pub valve: ValveCorrectionConfig,
+    /// Payload control from the cable tension (elastic-cable load). Default none.
+    pub payload: Option<PayloadCompensation>,
     /// The plant.
     pub plant: PlantConfig,
     /// The reference (or the open-loop valve profile).
@@ -66,6 +68,7 @@ impl Default for Scenario {
         Self {
             controller: ControllerConfig::default(),
             valve: ValveCorrectionConfig::default(),
+            payload: None,
             plant: PlantConfig::default(),
             reference: ReferenceConfig::default(),
             preview: PreviewMode::Exact,
@@ -84,6 +87,7 @@ impl Scenario {
         LoopConfig {
             controller: self.controller.clone(),
             valve: self.valve.clone(),
+            payload: self.payload,
         }
     }
 

@@ -28,6 +28,11 @@ pub struct Trace {
     pub pressure_a_bar: Vec<f64>,
     /// Line B pressure at the motor [bar gauge] (hydraulic plant; NaN otherwise).
     pub pressure_b_bar: Vec<f64>,
+    /// The payload's height from where it started, in the earth's frame [m] (elastic-cable load;
+    /// NaN otherwise): what heave compensation should hold at zero.
+    pub payload_m: Vec<f64>,
+    /// Cable tension [N] (elastic-cable load; NaN otherwise).
+    pub tension_n: Vec<f64>,
 }
 
 impl Trace {
@@ -46,6 +51,8 @@ impl Trace {
             solve_ns: v(),
             pressure_a_bar: v(),
             pressure_b_bar: v(),
+            payload_m: v(),
+            tension_n: v(),
         }
     }
 

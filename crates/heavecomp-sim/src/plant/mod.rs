@@ -34,6 +34,17 @@ pub trait Plant {
     fn velocity_rps(&self, x: &Self::State) -> f64;
     /// Position as the encoder reports it [rev].
     fn measured_position_rev(&self, x: &Self::State) -> f64;
+    /// Sets the winch's vertical acceleration [m/s²] (the ship's heave at the winch, positive up)
+    /// for the next steps: a hanging payload feels it. No effect on a plant without one.
+    fn set_support_acceleration(&self, _x: &mut Self::State, _a_mps2: f64) {}
+    /// The payload's height relative to the winch, from rest [m]; NaN for a plant without one.
+    fn payload_m(&self, _x: &Self::State) -> f64 {
+        f64::NAN
+    }
+    /// The cable tension [N] (what a load cell at the sheave reads); NaN for a plant without one.
+    fn tension_n(&self, _x: &Self::State) -> f64 {
+        f64::NAN
+    }
     /// Set once the plant's integration has failed (the run must stop).
     fn fault(&self, _x: &Self::State) -> Option<PlantFault> {
         None

@@ -12,17 +12,21 @@
 //! ```text
 //! s = s₀ − r_d (θ − θ₀) − y    stretch (θ pays out, y is the payload height from rest)
 //! k = E_r A_r / l,  A_r = φ π d²/4,  c = 2 ζ √(k m)
-//! F = max(0, k s + c ṡ),   m ÿ = F − m g,   T_L = r_d F,   s₀ = m g / k
+//! F = max(0, k s + c ṡ),   m ÿ = F − m g − m a_z,   T_L = r_d F,   s₀ = m g / k
 //! ```
+//!
+//! y is the payload's height relative to the winch, whose frame heaves with the ship (acceleration
+//! a_z, set each sample by the runner from the set-point: the heave the winch compensates); in the
+//! earth's frame the payload is at z + y.
 
 use heavecomp_core::error::ConfigError;
+use heavecomp_core::pipeline::PayloadCompensation;
 use heavecomp_core::units::DRUM_DIAMETER_M;
 use serde::{Deserialize, Serialize};
 
 use super::check::{check, non_negative, positive};
 
-/// Standard gravity [m/s²].
-pub const G: f64 = 9.806_65;
+pub use heavecomp_core::units::G;
 
 /// The load on the drum (`{"kind": "torque", "torque_nm": 1800}`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,6 +70,21 @@ pub struct CableParams {
     pub fill_factor: f64,
     /// Structural damping ratio ζ, ≥ 0. Default 0.02 **[A]** (§9: 0.01–0.05).
     pub damping_ratio: f64,
+}
+
+impl CableParams {
+    /// k = E_r A_r / l [N/m], A_r = φ π d²/4 (unvalidated: see [`Load::new`]).
+    pub fn stiffness_n_per_m(&self) -> f64 {
+        let d = self.diameter_mm * 1e-3;
+        let area = self.fill_factor * core::f64::consts::FRAC_PI_4 * d * d;
+        self.modulus_gpa * 1e9 * area / self.length_m
+    }
+
+    /// Payload control for this cable ([`PayloadCompensation`], its default damping), from its
+    /// stiffness and the payload's weight.
+    pub fn payload_compensation(&self) -> PayloadCompensation {
+        PayloadCompensation::new(self.stiffness_n_per_m(), self.payload_kg * G)
+    }
 }
 
 impl Default for CableParams {
@@ -124,9 +143,7 @@ impl Load {
                     "in (0, 1]",
                 )?;
                 non_negative("plant.load.damping_ratio", c.damping_ratio)?;
-                let d = c.diameter_mm * 1e-3;
-                let area = c.fill_factor * core::f64::consts::FRAC_PI_4 * d * d;
-                let k = c.modulus_gpa * 1e9 * area / c.length_m;
+                let k = c.stiffness_n_per_m();
                 Ok(Load::Cable {
                     m: c.payload_kg,
                     k,

@@ -204,6 +204,9 @@ pub struct HydraulicState {
     pub fault: Option<PlantFault>,
     /// The integrator's Jacobian, reused for a few steps.
     pub jacobian: Jacobian,
+    /// The winch's vertical acceleration a_z [m/s²] (the ship's heave at the winch, positive up),
+    /// held over a step: a hanging payload feels it as −m a_z in the winch's frame ([`load`]).
+    pub support_accel_mps2: f64,
 }
 
 /// Every flow [m³/s] and torque [N·m] at one state, the single source of the right-hand side, the
@@ -556,7 +559,14 @@ impl HydraulicPlant {
     }
 
     /// The right-hand side ẏ = f(y) at fixed openings.
-    fn rhs(&self, y: &[f64; N], o: &Openings, direction: i8, dy: &mut [f64; N]) {
+    fn rhs(
+        &self,
+        y: &[f64; N],
+        o: &Openings,
+        direction: i8,
+        support_accel: f64,
+        dy: &mut [f64; N],
+    ) {
         let fl = self.flows(y, o, direction);
         *dy = [0.0; N];
         dy[THETA] = y[OMEGA];
@@ -575,16 +585,18 @@ impl HydraulicPlant {
         }
         if let Load::Cable { m, .. } = self.load {
             dy[Y] = y[V];
-            dy[V] = fl.f_cable / m - G;
+            // y, v are the payload's height and velocity relative to the winch, whose frame
+            // accelerates at a_z
+            dy[V] = fl.f_cable / m - G - support_accel;
         }
     }
 
-    /// The right-hand side ẏ = f(y) with the spool held at `spool_x` (what the integrator
-    /// solves; exposed so it can be checked against a reference integrator).
+    /// The right-hand side ẏ = f(y) with the spool held at `spool_x` and the winch still (what
+    /// the integrator solves; exposed so it can be checked against a reference integrator).
     pub fn derivative(&self, y: &[f64; N], spool_x: f64) -> [f64; N] {
         let mut dy = [0.0; N];
         let o = self.valve.openings(spool_x);
-        self.rhs(y, &o, self.valve.direction(spool_x), &mut dy);
+        self.rhs(y, &o, self.valve.direction(spool_x), 0.0, &mut dy);
         dy
     }
 
@@ -603,7 +615,7 @@ impl HydraulicPlant {
         let dir = self.valve.direction(x.spool.x);
         let fl = self.flows(y, &o, dir);
         let mut dy = [0.0; N];
-        self.rhs(y, &o, dir, &mut dy);
+        self.rhs(y, &o, dir, x.support_accel_mps2, &mut dy);
         let (p_a, p_b, p_bv) = (y[P_A], y[P_B], self.p_bv(y));
         let pt = self.p_t;
         let throttling = (fl.p_pump - p_a) * fl.q_pa
@@ -700,8 +712,9 @@ impl HydraulicPlant {
         let xm = 0.5 * (x0 + x.spool.x);
         let o = self.valve.openings(xm);
         let dir = self.valve.direction(xm);
+        let a_z = x.support_accel_mps2;
         let err = self.ros.step(&mut x.y, h, &mut x.jacobian, |y, dy| {
-            self.rhs(y, &o, dir, dy)
+            self.rhs(y, &o, dir, a_z, dy)
         });
         match err {
             Some(e) if e <= 1.0 || depth >= MAX_HALVINGS => {}
@@ -768,6 +781,7 @@ impl Plant for HydraulicPlant {
             },
             fault: None,
             jacobian: Jacobian::default(),
+            support_accel_mps2: 0.0,
         };
         self.update_extremes(&mut x, 0.0);
         x
@@ -789,6 +803,27 @@ impl Plant for HydraulicPlant {
 
     fn position_rev(&self, x: &HydraulicState) -> f64 {
         x.y[THETA] / core::f64::consts::TAU
+    }
+
+    fn set_support_acceleration(&self, x: &mut HydraulicState, a_mps2: f64) {
+        x.support_accel_mps2 = a_mps2;
+    }
+
+    fn payload_m(&self, x: &HydraulicState) -> f64 {
+        match self.load {
+            Load::Cable { .. } => x.y[Y],
+            Load::Torque(..) => f64::NAN,
+        }
+    }
+
+    fn tension_n(&self, x: &HydraulicState) -> f64 {
+        match self.load {
+            Load::Cable { k, c, .. } => {
+                let (s, ds) = self.stretch(&x.y);
+                (k * s + c * ds).max(0.0)
+            }
+            Load::Torque(..) => f64::NAN,
+        }
     }
 
     fn velocity_rps(&self, x: &HydraulicState) -> f64 {

@@ -312,6 +312,39 @@ fn elastic_cable_hangs_the_payload_and_never_pushes() {
 }
 
 #[test]
+fn a_heaving_winch_is_felt_by_the_payload_as_added_weight() {
+    // the winch held (CBV) while its frame accelerates up at a_z: in the winch's frame the payload
+    // weighs m (g + a_z), so the cable settles at that tension; a plant with a constant-torque
+    // load has no payload and reports none
+    let pl = plant(HydraulicParams {
+        load: LoadParams::Cable(load::CableParams {
+            damping_ratio: 0.2,
+            ..Default::default()
+        }),
+        cbv: CbvParams {
+            enabled: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    });
+    let mut x = pl.initial_state();
+    let a_z = 1.5;
+    pl.set_support_acceleration(&mut x, a_z);
+    hold(&pl, &mut x, 6.0, 1e-3, 3000, |_| {});
+    let expected = 903.0 * (load::G + a_z);
+    let t = pl.tension_n(&x);
+    assert!(
+        (t - expected).abs() < 0.01 * expected,
+        "{t} N vs {expected} N"
+    );
+    // the stretch grows by m a_z / k: the payload sits lower relative to the winch
+    assert!(pl.payload_m(&x) < 0.0, "{}", pl.payload_m(&x));
+    let torque = plant(HydraulicParams::default());
+    let xt = torque.initial_state();
+    assert!(torque.payload_m(&xt).is_nan() && torque.tension_n(&xt).is_nan());
+}
+
+#[test]
 fn non_physical_parameters_name_their_field() {
     let cases: Vec<(HydraulicParams, &str)> = vec![
         (
