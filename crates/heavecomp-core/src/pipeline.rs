@@ -13,6 +13,7 @@ use crate::mpc::{Mpc, MpcConfig};
 use crate::pid::{Pid, PidConfig};
 use crate::signals::{Observation, StepStatus};
 use crate::valve::{ValveCorrection, ValveCorrectionConfig};
+use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
 
 /// A discrete-time controller. `step` never allocates, never panics and never fails: a bad input
