@@ -51,7 +51,8 @@ def _cable_run(length_m: float, **extra):
 
 def test_best_damps_the_payload_on_a_long_cable():
     """On a 300 m cable (bounce 0.78 Hz) the winch heaving with Test Case A: best with the payload
-    damping from the tension keeps the payload stiller than the thesis MPC and than itself without."""
+    damping from the tension and the cable profile keeps the payload stiller than the thesis MPC and
+    than itself without the damping."""
     import heavecomp
     from heavecomp.api import best_controller, run_scenario
 
@@ -67,14 +68,24 @@ def test_best_damps_the_payload_on_a_long_cable():
         )
     }
     assert payload["best"] < 0.3 * payload["undamped"], payload
-    assert payload["best"] < 0.5 * payload["mpc"], payload
+    assert payload["best"] < 0.33 * payload["mpc"], payload
     # a torque load has no payload, and best adds no payload control to it
     r = heavecomp.run(plant="hydraulic", controller="best", reference="case", case="a")
     assert r.payload_metrics is None and np.isnan(r.trace.payload_m).all()
 
 
-def test_best_warns_on_a_short_stiff_cable():
-    from heavecomp.api import best_controller
+def test_best_takes_the_cable_profiles_by_the_bounce_frequency():
+    """A 10 m cable bounces at 4.3 Hz (short-cable profile), a 300 m one at 0.78 Hz (cable profile);
+    on the 10 m cable best keeps the payload stiller than the thesis MPC too (the default profile's
+    values ring it)."""
+    from heavecomp import tune
+    from heavecomp.api import best_controller, cable_profile, run_scenario
 
-    with pytest.warns(UserWarning, match=r"bounces at 4.3 Hz"):
-        best_controller(_cable_run(10.0))
+    short, long_ = best_controller(_cable_run(10.0)), best_controller(_cable_run(300.0))
+    assert (cable_profile(short["payload"]), cable_profile(long_["payload"])) == ("short-cable", "cable")
+    for s, profile in ((short, "short-cable"), (long_, "cable")):
+        assert s["controller"]["np"] == tune.RECORDED_PROFILES[profile]["np"]
+        assert s["controller"]["r"] == tune.RECORDED_PROFILES[profile]["r"]
+    best = run_scenario(short).payload_metrics.error_std_rev
+    mpc = run_scenario({**_cable_run(10.0), "controller": {"kind": "mpc"}}).payload_metrics.error_std_rev
+    assert best < 0.7 * mpc, (best, mpc)

@@ -58,7 +58,9 @@ def test_the_recorded_values_are_valid_and_used_by_default():
 def test_recorded_profiles_are_selected_by_name_file_or_cli(tmp_path):
     from heavecomp.reproduce.registry import TUNING_ENSEMBLES
 
-    assert set(tune.PROFILES) == set(TUNING_ENSEMBLES) == {"default", "noisy-sensor"}
+    assert set(tune.PROFILES) == set(TUNING_ENSEMBLES) == {"default", "noisy-sensor", "cable", "short-cable"}
+    for name in tune.PROFILES:  # every profile is shipped with the package, each its own tuning
+        assert tune.RECORDED_PROFILES[name] != tune.UNTUNED, name
     noisy = tune.RECORDED_PROFILES["noisy-sensor"]
     assert tune.check_params(noisy) == noisy and noisy not in (tune.RECORDED, tune.UNTUNED)  # shipped, its own
     s = scenario(plant="identified", controller="best", reference="case", case="a", noise=True, tuned="noisy-sensor")
@@ -67,7 +69,7 @@ def test_recorded_profiles_are_selected_by_name_file_or_cli(tmp_path):
     tune.write_tuned(tmp_path / "t.toml", res)
     assert scenario(plant="identified", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2,
                     tuned=str(tmp_path / "t.toml"))["controller"]["np"] == 7  # fmt: skip
-    with pytest.raises(DataError, match="neither a recorded tuning profile .*default, noisy-sensor"):
+    with pytest.raises(DataError, match="neither a recorded tuning profile .*default, noisy-sensor, cable"):
         tune.tuned_values("noisy")
 
 
@@ -93,3 +95,12 @@ def test_search_on_dask_gives_the_local_result(dask_cluster):
     remote = tune.tune(cases, trials=4, seed=2, parallel=2, dask_scheduler=dask_cluster)
     assert [t["params"] for t in remote.trials] == [t["params"] for t in local.trials]
     assert remote.objective == local.objective
+
+
+def test_a_cable_run_is_scored_by_the_payload_motion():
+    from heavecomp.api import run_scenario
+    from heavecomp.reproduce.registry import CABLE_TUNING_CASES
+
+    s = {**next(iter(CABLE_TUNING_CASES.values())), "controller": {"kind": "mpc"}}
+    r = run_scenario(s)
+    assert tune.score_one(s) == r.payload_metrics.error_std_rev != r.metrics.error_std_rev

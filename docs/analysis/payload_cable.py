@@ -4,7 +4,8 @@ On the hydraulic plant with the counter-balance valve and a 903 kg payload on a 
 length (the simulator's cable, heavecomp_sim's load.rs), the winch heaving with the set-point, prints
 per case the drum's tracking error std and the payload's motion std in the earth's frame (both in rev
 of drum, i.e. metres / 1.277), for the thesis MPC and PID, and for best with its payload damping
-(heavecomp_core::pipeline::PayloadCompensation, ζ_a 0.2) and without it (``"payload": None``).
+(heavecomp_core::pipeline::PayloadCompensation, ζ_a 0.2) with the cable profile's values (what best
+uses on a cable) and with the default profile's, and without the damping (``"payload": None``).
 
 Run: ``python docs/analysis/payload_cable.py``  (about a minute on two cores)
 """
@@ -16,7 +17,7 @@ from heavecomp.reproduce.registry import BEST_CASES
 
 LENGTHS_M = (10, 100, 300, 1000, 3000)
 CASES = ("a", "sea Hs 4 m, seed 14")
-CONTROLLERS = ("mpc", "pid", "best", "best, undamped")
+CONTROLLERS = ("mpc", "pid", "best", "best, default profile", "best, undamped")
 
 
 def run(job: tuple[float, str, str]) -> tuple[float, float]:
@@ -24,7 +25,8 @@ def run(job: tuple[float, str, str]) -> tuple[float, float]:
     plant = {"kind": "hydraulic", "load": {"kind": "cable", "length_m": length}, "cbv": {"enabled": True}}
     sc = {**BEST_CASES[case], "plant": plant, "preview": {"predicted": "ar-adaptive"}}
     if ctrl.startswith("best"):
-        s = api.best_controller({**sc, "payload": None} if "undamped" in ctrl else sc)
+        tuned = "default" if "default" in ctrl else None  # None: best's own choice, the cable profile
+        s = api.best_controller({**sc, "payload": None} if "undamped" in ctrl else sc, tuned=tuned)
     else:
         s = {**sc, "controller": {"kind": ctrl}}
     r = api.run_scenario(s)

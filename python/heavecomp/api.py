@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import copy
 import math
-import warnings
 from pathlib import Path
 from typing import Any
 
@@ -159,8 +158,8 @@ def best_controller(
     estimate (instead of the open-loop model's), and given the plant's own identified model —
     deadband edges, a gain lookup table per valve side, and the first-order TF of the steps (thesis
     ch. 3, ``identify --model-out``) — on an elastic cable with active damping of the payload from
-    the cable tension (``scenario["payload"]``, unless the scenario sets it) — with the values
-    ``heavecomp tune`` found
+    the cable tension (``scenario["payload"]``, unless the scenario sets it) and the values tuned
+    for a short or a long cable (:func:`cable_profile`) — with the values ``heavecomp tune`` found
     (``tuned``: a dict as :func:`heavecomp.tune.read_tuned` returns, a recorded profile's name or a
     file; default the recorded ``heavecomp/best_tuned.toml``). Without ``model`` it is identified on
     the simulated plant, unloaded (once per plant configuration per process); on a real winch pass
@@ -195,32 +194,32 @@ def best_controller(
             )
         model = _BEST_MODELS[key]
     load = s.get("plant", {}).get("load")
-    if load is not None and "payload" not in s:
+    comp = _core.payload_compensation(load) if load is not None else None
+    if comp is not None and "payload" not in s:
         # an elastic cable: damp the payload's bounce from the tension (heavecomp_core::pipeline);
-        # without it best's short horizon rings the bounce of a 10–300 m cable (docs/tuning.md)
-        comp = _core.payload_compensation(load)
-        if comp is not None:
-            s["payload"] = comp
-            bounce_hz = (comp["stiffness_n_per_m"] * G / comp["static_tension_n"]) ** 0.5 / (2 * math.pi)
-            if bounce_hz > BEST_MAX_BOUNCE_HZ:
-                warnings.warn(
-                    f"controller best on a cable whose payload bounces at {bounce_hz:.2g} Hz: above "
-                    f"{BEST_MAX_BOUNCE_HZ:g} Hz the bounce is inside best's loop and it can ring or run away "
-                    "(measured on a 10 m cable, docs/tuning.md); the thesis MPC (--controller mpc) does not",
-                    stacklevel=2,
-                )
+        # without it best rings the bounce of a 10–300 m cable (docs/tuning.md)
+        s["payload"] = comp
     user_set = set(ctrl) | set(ctrl.get("integral") or {})  # the user's MPC options stay
     if tuned is None:
-        tuned = tune.RECORDED
+        # on an elastic cable the values tuned for one (the default profile's run away on a 10 m cable)
+        tuned = tune.RECORDED_PROFILES[cable_profile(comp)] if comp is not None else tune.RECORDED
     elif isinstance(tuned, str | Path):
         tuned = tune.tuned_values(tuned)
     return tune.apply(ident.apply_model(s, model), tuned, keep=user_set)
 
 
-# the highest payload bounce frequency best is known to handle: measured stable and better than the
-# thesis MPC on 100–3000 m cables (bounce 0.25–1.4 Hz), ringing or running away on a 10 m one (4.3 Hz)
-BEST_MAX_BOUNCE_HZ = 1.5
+# the payload bounce frequency above which best takes the short-cable profile (assumed: between the
+# 1.36 Hz of a 100 m cable, which the long-cable profile handles, and the 2.5 Hz of a 30 m one)
+SHORT_CABLE_BOUNCE_HZ = 2.0
 G = 9.80665  # standard gravity [m/s²] (heavecomp_core::units::G)
+
+
+def cable_profile(payload: dict[str, Any]) -> str:
+    """The recorded tuning profile for a cable (``payload``: its ``PayloadCompensation`` dict): the
+    payload's bounce frequency √(k/m)/2π, m = F₀/g, decides between "short-cable" and "cable"."""
+    bounce_hz = (payload["stiffness_n_per_m"] * G / payload["static_tension_n"]) ** 0.5 / (2 * math.pi)
+    return "short-cable" if bounce_hz > SHORT_CABLE_BOUNCE_HZ else "cable"
+
 
 # σ_u of best's Kalman velocity estimate [model V] (assumed: the error std on Test Cases A–C moves
 # by < 1 % over 0.1–1 V on the hydraulic plant)

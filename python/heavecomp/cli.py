@@ -569,8 +569,8 @@ def tune(
     profile: Annotated[
         str,
         typer.Option(
-            help="Which ensemble, and whose recorded values to start from: default (clean motion-sensor data) "
-            "or noisy-sensor (the thesis's noisy test cases)."
+            help="Which ensemble, and whose recorded values to start from: default (clean motion-sensor data), "
+            "noisy-sensor (the thesis's noisy test cases) or cable (elastic-cable loads, scored by the payload)."
         ),
     ] = "default",
 ) -> None:

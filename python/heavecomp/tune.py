@@ -50,8 +50,15 @@ UNTUNED: dict[str, float] = {"corner_scale": 1.0, "gain_scale": 1.0, "r": 0.5, "
 
 # recorded tuning profiles: name → the file in the package that `heavecomp tune --profile NAME` wrote,
 # each tuned on its own ensemble (heavecomp.reproduce.registry.TUNING_ENSEMBLES): "default" on clean
-# motion-sensor data, "noisy-sensor" on the thesis's noisy test cases (a sensor with ±0.05 m noise)
-PROFILES: dict[str, str] = {"default": "best_tuned.toml", "noisy-sensor": "best_tuned_noisy_sensor.toml"}
+# motion-sensor data, "noisy-sensor" on the thesis's noisy test cases (a sensor with ±0.05 m noise),
+# "cable" and "short-cable" on elastic-cable loads (100–1000 m and 10–30 m long), scored by the
+# payload's motion
+PROFILES: dict[str, str] = {
+    "default": "best_tuned.toml",
+    "noisy-sensor": "best_tuned_noisy_sensor.toml",
+    "cable": "best_tuned_cable.toml",
+    "short-cable": "best_tuned_short_cable.toml",
+}
 
 
 def _recorded(profile: str) -> dict[str, float]:
@@ -119,7 +126,8 @@ class TuneResult:
 
 
 def score_one(scenario: dict[str, Any], _keep: bool = False) -> float:
-    """Error std [rev] of one run, +∞ if the plant's integration fails (top level, so it pickles).
+    """Error std [rev] of one run — on an elastic cable the payload's motion std — +∞ if the plant's
+    integration fails (top level, so it pickles).
     Any other error is the caller's and is raised (every point of SPACE is a valid controller)."""
     from heavecomp.api import run_scenario
     from heavecomp.errors import HeavecompError
@@ -129,7 +137,10 @@ def score_one(scenario: dict[str, Any], _keep: bool = False) -> float:
     except HeavecompError as e:
         # the extension's exception classes do not pickle across processes; the message does
         raise RuntimeError(f"{type(e).__name__}: {e}") from None
-    return math.inf if r.fault is not None else float(r.metrics.error_std_rev)
+    if r.fault is not None:
+        return math.inf
+    # on an elastic cable what compensation is for is the payload's motion, not the drum's tracking
+    return float((r.payload_metrics or r.metrics).error_std_rev)
 
 
 def _objective(errors: list[float], baseline: list[float]) -> tuple[float, list[float]]:

@@ -412,8 +412,32 @@ NOISY_TUNING_CASES: dict[str, dict[str, Any]] = {
     )
 }
 
+
+def _cable(length_m: float) -> dict[str, Any]:
+    """The hydraulic plant with the CBV and the default payload on an elastic cable."""
+    return {"kind": "hydraulic", "load": {"kind": "cable", "length_m": length_m}, "cbv": {"enabled": True}}
+
+
+def _cable_cases(cases: tuple[tuple[float, str], ...]) -> dict[str, dict[str, Any]]:
+    preview = {"predicted": "ar-adaptive"}
+    return {
+        f"{length:g} m cable/{name}": {**BEST_CASES[name], "plant": _cable(length), "preview": preview}
+        for length, name in cases
+    }
+
+
+# the cable profiles' ensembles, scored by the payload's motion: a short, stiff cable (bounce above
+# 2.5 Hz) and a long one; held out: 3000 m and the cases not listed
+SHORT_CABLE_TUNING_CASES = _cable_cases(((10, "a"), (10, "sea Hs 4 m, seed 14"), (30, "a")))
+CABLE_TUNING_CASES = _cable_cases(((100, "a"), (100, "sea Hs 4 m, seed 14"), (300, "a"), (1000, "sea Hs 4 m, seed 14")))
+
 # `heavecomp tune --profile NAME` tunes on TUNING_ENSEMBLES[NAME] (heavecomp.tune.PROFILES)
-TUNING_ENSEMBLES: dict[str, dict[str, dict[str, Any]]] = {"default": TUNING_CASES, "noisy-sensor": NOISY_TUNING_CASES}
+TUNING_ENSEMBLES: dict[str, dict[str, dict[str, Any]]] = {
+    "default": TUNING_CASES,
+    "noisy-sensor": NOISY_TUNING_CASES,
+    "cable": CABLE_TUNING_CASES,
+    "short-cable": SHORT_CABLE_TUNING_CASES,
+}
 
 
 def _recorded_summary() -> str:
