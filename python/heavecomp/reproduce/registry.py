@@ -8,6 +8,7 @@ the thesis's experimental value (ch. 4), "simulator" its Simulink value (ch. 5).
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -466,11 +467,26 @@ def _best_runs(quick: bool) -> list[Run]:
             if sc["reference"].get("noise"):
                 # what a user with that sensor would run: best tuned for it (heavecomp tune --profile)
                 runs.append(Run(f"{load}/{name}/best-noisy-sensor", best_controller(base, tuned="noisy-sensor")))
+    # elastic cables, scored by the payload's motion (a short, a long and a held-out very long one)
+    for length, name in itertools.product(BEST_CABLES_M, ("a", "sea Hs 4 m, seed 14")):
+        base = {**BEST_CASES[name], "plant": _cable(length), "preview": {"predicted": "ar-adaptive"}}
+        load = f"{length:g} m cable"
+        runs.append(Run(f"{load}/{name}/mpc", {**base, "controller": MPC}))
+        runs.append(Run(f"{load}/{name}/pid", {**base, "controller": PID}))
+        runs.append(Run(f"{load}/{name}/best", best_controller(base)))
     return runs
+
+
+BEST_CABLES_M = (10, 300, 3000)
 
 
 def _best_rows(m: dict[str, dict]) -> list[Row]:
     rows = []
+    for length, name in itertools.product(BEST_CABLES_M, ("a", "sea Hs 4 m, seed 14")):
+        load = f"{length:g} m cable"
+        e = {c: m[f"{load}/{name}/{c}"]["payload_error_std_rev"] for c in ("best", "mpc", "pid")}
+        rows.append(Row(f"{load}, {name}: best vs thesis MPC", e["best"], e["mpc"]))
+        rows.append(Row(f"{load}, {name}: best vs thesis PID", e["best"], e["pid"]))
     for load in ("unloaded", "1800 N·m + CBV"):
         for name in BEST_CASES:
             e = {c: m[f"{load}/{name}/{c}"]["error_std_rev"] for c in ("best", "mpc", "pid")}
@@ -578,7 +594,9 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "0.013 rev (docs/analysis/noisy_case_floor.py), which is 0.69 × the MPC's on A and 0.51 × on B. The "
                 "'noisy-sensor profile' rows are best with the values tuned for such a sensor "
                 "(heavecomp tune --profile noisy-sensor, on A and B + noise unloaded and A + noise loaded; "
-                "run --controller best --tuned noisy-sensor)."
+                "run --controller best --tuned noisy-sensor). The 'm cable' rows hang the default 903 kg payload on "
+                "an elastic cable (CBV on) and score the payload's motion in the earth's frame; best damps its "
+                "bounce from the cable tension and takes the cable or short-cable profile (docs/tuning.md)."
             ],
         ),
         Experiment(
