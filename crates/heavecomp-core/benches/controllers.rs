@@ -8,7 +8,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 mod numbers_md;
 use heavecomp_core::mpc::{MpcConfig, ParallelIntegral, VelocityEstimate};
 use heavecomp_core::pid::{Pid, PidConfig};
-use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig};
+use heavecomp_core::pipeline::{ControlLoop, ControllerConfig, LoopConfig, PayloadCompensation};
 use heavecomp_core::signals::Observation;
 use heavecomp_core::valve::ValveCorrectionConfig;
 use std::hint::black_box;
@@ -58,11 +58,16 @@ fn bench_pid_and_loop(c: &mut Criterion) {
             .collect(),
         ..Default::default()
     };
+    let kalman = VelocityEstimate::Kalman {
+        input_noise_v: 0.3,
+        position_noise_rev: 5.0e-6,
+    };
     let configs = [
         (
             "control_loop_step_thesis_mpc",
             MpcConfig::default(),
             ValveCorrectionConfig::default(),
+            None,
         ),
         (
             "control_loop_step_best",
@@ -70,35 +75,56 @@ fn bench_pid_and_loop(c: &mut Criterion) {
                 np: 3,
                 nc: 2,
                 r: 0.109,
-                velocity_estimate: VelocityEstimate::Kalman {
-                    input_noise_v: 0.3,
-                    position_noise_rev: 5.0e-6,
-                },
+                velocity_estimate: kalman,
                 integral: Some(ParallelIntegral {
                     ki_v_per_rev_s: 42.0,
                     ..Default::default()
                 }),
                 ..Default::default()
             },
+            best_valve.clone(),
+            None,
+        ),
+        (
+            // the short-cable profile (best_tuned_short_cable.toml: Np = 7, Nc = 2) with the payload
+            // damping from a tension reading (a 10 m cable, 903 kg)
+            "control_loop_step_best_short_cable",
+            MpcConfig {
+                np: 7,
+                nc: 2,
+                r: 4.96,
+                velocity_estimate: kalman,
+                integral: Some(ParallelIntegral {
+                    ki_v_per_rev_s: 6.06,
+                    ..Default::default()
+                }),
+                ..Default::default()
+            },
             best_valve,
+            Some(PayloadCompensation::new(656_000.0, 8_856.0)),
         ),
     ];
-    for (name, mpc, valve) in configs {
+    for (name, mpc, valve, payload) in configs {
         let mut lp = ControlLoop::new(&LoopConfig {
             controller: ControllerConfig::Mpc(mpc),
             valve,
-            payload: None,
+            payload,
         })
         .unwrap();
+        let n = mpc.np + 1;
         let mut k = 0usize;
         c.bench_function(name, |b| {
             b.iter(|| {
                 k += 1;
-                let r = &table[k % 80..k % 80 + 6];
-                black_box(lp.step(black_box(&Observation {
-                    position_rev: 0.95 * r[0],
-                    reference_rev: r,
-                })))
+                let r = &table[k % 78..k % 78 + n];
+                let tension = 8_856.0 + 300.0 * (k as f64 * 0.9).sin();
+                black_box(lp.step_with_tension(
+                    black_box(&Observation {
+                        position_rev: 0.95 * r[0],
+                        reference_rev: r,
+                    }),
+                    if payload.is_some() { tension } else { f64::NAN },
+                ))
             })
         });
     }
