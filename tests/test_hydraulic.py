@@ -96,6 +96,18 @@ def test_cli_loaded_run_reports_pressures_and_cavitation_without_a_cbv(capsys):
     assert unloaded["hydraulics"]["peak_pressure_bar"]["b"] < 100
 
 
+def test_cli_cable_run_reports_the_payload_and_best_damps_it(capsys):
+    code, mpc, _ = _cli_json(capsys, *SINE, "--cable-length-m", "300", "--cbv")
+    assert code == 0
+    p = mpc["payload_metrics"]
+    # the payload moves with the drum's error plus its bounce on the cable: more than the drum's error
+    assert p["n_scored"] == mpc["n_scored"] and p["error_std_rev"] > mpc["error_std_rev"]
+    code, best, _ = _cli_json(capsys, *SINE, "--cable-length-m", "300", "--cbv", "--controller", "best")
+    assert code == 0 and best["payload_metrics"]["error_std_rev"] < 0.5 * p["error_std_rev"]
+    code, _, err = _cli_json(capsys, *SINE, "--cable-length-m", "300", "--load-nm", "100")
+    assert code == 1 and "not both" in err
+
+
 def test_load_options_need_the_hydraulic_plant(capsys):
     with pytest.raises(SystemExit) as e:
         main(["run", "--reference", "sine", "--freq-hz", "0.1", "--amplitude-rev", "2", "--load-nm", "1800"])

@@ -65,6 +65,7 @@ def scenario(
     preview: str | None = None,
     load_nm: float | None = None,
     cbv: bool | None = None,
+    cable_length_m: float | None = None,
     tuned: dict[str, Any] | str | Path | None = None,
     **options: Any,
 ) -> dict[str, Any]:
@@ -78,8 +79,9 @@ def scenario(
     number or ``"dnv"``), ``spectrum`` (jonswap, pm), ``seed``, ``rao`` (a CSV/Parquet file or a
     dict), ``lever_arm_m`` (x, y, z), ``speed_mps``, ``heading_deg``, ``components``.
 
-    ``load_nm`` (a constant torque on the drum, thesis §5.5.1: 1800) and ``cbv`` (fit the
-    counter-balance valve) apply to the hydraulic plant. ``tuned`` (``controller="best"`` only) replaces
+    ``load_nm`` (a constant torque on the drum, thesis §5.5.1: 1800), ``cable_length_m`` (the
+    payload on that length of elastic cable instead) and ``cbv`` (fit the counter-balance valve)
+    apply to the hydraulic plant. ``tuned`` (``controller="best"`` only) replaces
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
     :data:`heavecomp.tune.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
@@ -113,18 +115,25 @@ def scenario(
         _choice("plant", plant, PLANTS)
         prev = s.get("plant", {})
         s["plant"] = prev if prev.get("kind") == plant else {"kind": plant}
+    if load_nm is not None or cbv is not None or cable_length_m is not None:
+        pl = s.get("plant", {})
+        if pl.get("kind") != "hydraulic":
+            raise ConfigError(
+                "load_nm, cable_length_m and cbv (--load-nm, --cable-length-m, --cbv) apply to the hydraulic "
+                "plant (--plant hydraulic)"
+            )
+        if load_nm is not None and cable_length_m is not None:
+            raise ConfigError("give load_nm (a torque load) or cable_length_m (a payload on a cable), not both")
+        if load_nm is not None:
+            pl["load"] = {"kind": "torque", "torque_nm": float(load_nm)}
+        if cable_length_m is not None:
+            pl["load"] = {"kind": "cable", "length_m": float(cable_length_m)}
+        if cbv is not None:
+            pl.setdefault("cbv", {})["enabled"] = bool(cbv)
     if tuned is not None and not best:
         raise ConfigError("tuned values (--tuned) apply to controller best only")
     if best:
         s = best_controller(s, tuned=tuned)
-    if load_nm is not None or cbv is not None:
-        pl = s.get("plant", {})
-        if pl.get("kind") != "hydraulic":
-            raise ConfigError("load_nm and cbv (--load-nm, --cbv) apply to the hydraulic plant (--plant hydraulic)")
-        if load_nm is not None:
-            pl["load"] = {"kind": "torque", "torque_nm": float(load_nm)}
-        if cbv is not None:
-            pl.setdefault("cbv", {})["enabled"] = bool(cbv)
     if reference is not None:
         _choice("reference", reference, REFERENCES)
         extra = set(ref_opts) - set(REFERENCE_OPTIONS[reference])

@@ -269,6 +269,13 @@ def run(
         bool | None,
         typer.Option("--cbv/--no-cbv", help="Hydraulic plant: fit the counter-balance valve. [default: no]"),
     ] = None,
+    cable_length_m: Annotated[
+        float | None,
+        typer.Option(
+            help="Hydraulic plant: hang the 903 kg payload on this length of elastic cable [m] instead of a "
+            "torque load (reports the payload's motion; best damps it)."
+        ),
+    ] = None,
     scenario_file: ScenarioFile = None,
     model: Annotated[
         Path | None,
@@ -310,6 +317,7 @@ def run(
         integral=integral,
         load_nm=load_nm,
         cbv=cbv,
+        cable_length_m=cable_length_m,
         tuned=None if tuned is None else tuned_values(tuned),
         **opts,
     )
@@ -643,6 +651,11 @@ def _print_summary(res, s: dict[str, Any]) -> None:
     t.add_row("tracking error std", f"{s['error_std_rev']:.5f} rev", f"{s['error_std_m']:.5f} m")
     t.add_row("max |error|", f"{s['error_max_abs_rev']:.5f} rev", f"{s['error_max_abs_m']:.5f} m")
     t.add_row("mean error", f"{s['error_mean_rev']:.5f} rev", "")
+    for key, label in (("true_metrics", "against the true heave"), ("payload_metrics", "payload motion std")):
+        if key in s:
+            m = s[key]
+            name = f"error std {label}" if key == "true_metrics" else label
+            t.add_row(name, f"{m['error_std_rev']:.5f} rev", f"{m['error_std_m']:.5f} m")
     t.add_row("scored", f"{s['n_scored']} samples", f"{s['score_from_s']:g}–{s['score_to_s']:g} s")
     st = s["solve_time_us"]
     if st["median"] == st["median"]:
