@@ -42,11 +42,10 @@ def test_best_is_the_mpc_with_an_identified_model_and_integral():
 
 def _cable_run(length_m: float, **extra):
     import heavecomp
+    from heavecomp.reproduce.registry import cable_plant
 
-    plant = {"kind": "hydraulic", "load": {"kind": "cable", "length_m": length_m}, "cbv": {"enabled": True}}
     s = heavecomp.scenario(reference="case", case="a", preview="ar-adaptive")
-    s = {**s, "plant": plant, **extra}
-    return s
+    return {**s, "plant": cable_plant(length_m), **extra}
 
 
 def test_best_damps_the_payload_on_a_long_cable():

@@ -13,7 +13,7 @@ Run: ``python docs/analysis/payload_cable.py``  (about a minute on two cores)
 from concurrent.futures import ProcessPoolExecutor
 
 from heavecomp import api
-from heavecomp.reproduce.registry import BEST_CASES
+from heavecomp.reproduce.registry import BEST_CASES, cable_plant
 
 LENGTHS_M = (10, 100, 300, 1000, 3000)
 CASES = ("a", "sea Hs 4 m, seed 14")
@@ -22,8 +22,7 @@ CONTROLLERS = ("mpc", "pid", "best", "best, default profile", "best, undamped")
 
 def run(job: tuple[float, str, str]) -> tuple[float, float]:
     length, case, ctrl = job
-    plant = {"kind": "hydraulic", "load": {"kind": "cable", "length_m": length}, "cbv": {"enabled": True}}
-    sc = {**BEST_CASES[case], "plant": plant, "preview": {"predicted": "ar-adaptive"}}
+    sc = {**BEST_CASES[case], "plant": cable_plant(length), "preview": {"predicted": "ar-adaptive"}}
     if ctrl.startswith("best"):
         tuned = "default" if "default" in ctrl else None  # None: best's own choice, the cable profile
         s = api.best_controller({**sc, "payload": None} if "undamped" in ctrl else sc, tuned=tuned)

@@ -109,10 +109,12 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let preview = lp.controller().preview_len();
     let drive = s.reference.build(ts, n + preview)?;
     // the heave the winch really makes (the set-point without its sensor noise)
-    let heave = match s.reference.noise_free() {
-        Some(clean) => clean.build(ts, n + preview)?,
-        None => drive.clone(),
-    };
+    let clean = s
+        .reference
+        .noise_free()
+        .map(|c| c.build(ts, n + preview))
+        .transpose()?;
+    let heave = clean.as_ref().unwrap_or(&drive);
     let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0)?;
     let timing = Timing {
         n,
@@ -125,9 +127,9 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         fault,
         hydraulics,
     } = match AnyPlant::new(&s.plant)? {
-        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, &heave, &mut preview, timing),
+        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, heave, &mut preview, timing),
         AnyPlant::Hydraulic(p) => {
-            simulate(p.as_ref(), &mut lp, &drive, &heave, &mut preview, timing)
+            simulate(p.as_ref(), &mut lp, &drive, heave, &mut preview, timing)
         }
     };
     let controller = match (&drive, &s.controller) {
@@ -135,12 +137,9 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         (_, heavecomp_core::pipeline::ControllerConfig::Mpc(_)) => "mpc",
         (_, heavecomp_core::pipeline::ControllerConfig::Pid(_)) => "pid",
     };
-    let true_metrics = match s.reference.noise_free() {
-        Some(clean) => match clean.build(ts, trace.len())? {
-            Drive::SetPoint(r) => Some(metrics::tracking_against(&trace, &r, from, to)),
-            Drive::Valve(_) => None,
-        },
-        None => None,
+    let true_metrics = match &clean {
+        Some(Drive::SetPoint(r)) => Some(metrics::tracking_against(&trace, r, from, to)),
+        _ => None,
     };
     let payload_metrics = trace.payload_m.iter().any(|p| p.is_finite()).then(|| {
         let e: Vec<f64> = trace.payload_m.iter().map(|p| p / M_PER_REV).collect();

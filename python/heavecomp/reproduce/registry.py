@@ -414,7 +414,7 @@ NOISY_TUNING_CASES: dict[str, dict[str, Any]] = {
 }
 
 
-def _cable(length_m: float) -> dict[str, Any]:
+def cable_plant(length_m: float) -> dict[str, Any]:
     """The hydraulic plant with the CBV and the default payload on an elastic cable."""
     return {"kind": "hydraulic", "load": {"kind": "cable", "length_m": length_m}, "cbv": {"enabled": True}}
 
@@ -422,7 +422,7 @@ def _cable(length_m: float) -> dict[str, Any]:
 def _cable_cases(cases: tuple[tuple[float, str], ...]) -> dict[str, dict[str, Any]]:
     preview = {"predicted": "ar-adaptive"}
     return {
-        f"{length:g} m cable/{name}": {**BEST_CASES[name], "plant": _cable(length), "preview": preview}
+        f"{length:g} m cable/{name}": {**BEST_CASES[name], "plant": cable_plant(length), "preview": preview}
         for length, name in cases
     }
 
@@ -467,22 +467,21 @@ def _best_runs(quick: bool) -> list[Run]:
             if sc["reference"].get("noise"):
                 # what a user with that sensor would run: best tuned for it (heavecomp tune --profile)
                 runs.append(Run(f"{load}/{name}/best-noisy-sensor", best_controller(base, tuned="noisy-sensor")))
-    # elastic cables, scored by the payload's motion (a short, a long and a held-out very long one)
-    for length, name in itertools.product(BEST_CABLES_M, ("a", "sea Hs 4 m, seed 14")):
-        base = {**BEST_CASES[name], "plant": _cable(length), "preview": {"predicted": "ar-adaptive"}}
-        load = f"{length:g} m cable"
-        runs.append(Run(f"{load}/{name}/mpc", {**base, "controller": MPC}))
-        runs.append(Run(f"{load}/{name}/pid", {**base, "controller": PID}))
-        runs.append(Run(f"{load}/{name}/best", best_controller(base)))
+    # elastic cables, scored by the payload's motion
+    for key, base in _cable_cases(_BEST_CABLE_CASES).items():
+        runs.append(Run(f"{key}/mpc", {**base, "controller": MPC}))
+        runs.append(Run(f"{key}/pid", {**base, "controller": PID}))
+        runs.append(Run(f"{key}/best", best_controller(base)))
     return runs
 
 
-BEST_CABLES_M = (10, 300, 3000)
+# the best table's elastic cables: a short, a long and a held-out very long one
+_BEST_CABLE_CASES = tuple(itertools.product((10, 300, 3000), ("a", "sea Hs 4 m, seed 14")))
 
 
 def _best_rows(m: dict[str, dict]) -> list[Row]:
     rows = []
-    for length, name in itertools.product(BEST_CABLES_M, ("a", "sea Hs 4 m, seed 14")):
+    for length, name in _BEST_CABLE_CASES:
         load = f"{length:g} m cable"
         e = {c: m[f"{load}/{name}/{c}"]["payload_error_std_rev"] for c in ("best", "mpc", "pid")}
         rows.append(Row(f"{load}, {name}: best vs thesis MPC", e["best"], e["mpc"]))
