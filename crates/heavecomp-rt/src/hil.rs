@@ -7,12 +7,19 @@
 //! steps, and every `feedback_every_ms` a feedback datagram goes out. With no valid command for
 //! `command_timeout_s` the driver itself puts the valve to neutral (a second line of defence).
 //!
-//! Fault injection (for the runtime's tests): freeze the encoder over a window, or restart the
-//! plant (fresh state, sequence from 0, the restart flag set for 0.5 s).
+//! A plant with a load cell (a payload on an elastic cable) sends its tension in each feedback
+//! (protocol version 2). With a `[heave]` table the HIL plant is also the ship: it sends the MRU
+//! datagrams, moves the winch with the heave (the payload feels its acceleration) and scores the
+//! runtime against the true heave ([`crate::ship`]).
+//!
+//! Fault injection (for the runtime's tests): freeze the encoder over a window, lose the load
+//! cell over a window, or restart the plant (fresh state, sequence from 0, the restart flag set
+//! for 0.5 s).
 
 use crate::config::address;
 use crate::protocol::{Command, Feedback, FEEDBACK_LEN};
 use crate::runtime::RtError;
+use crate::ship::{HeaveConfig, HeaveSummary, ShipMotion};
 use heavecomp_core::units::VALVE_NEUTRAL_V;
 use heavecomp_core::valve::{ValveCorrection, ValveCorrectionConfig};
 use heavecomp_sim::plant::{AnyPlant, Plant, PlantConfig};
@@ -29,6 +36,8 @@ pub struct HilFaults {
     pub freeze_encoder_s: Option<[f64; 2]>,
     /// Restart the plant at this time [s].
     pub restart_at_s: Option<f64>,
+    /// Send no valid tension over [from, to] s (a failed load cell).
+    pub tension_lost_s: Option<[f64; 2]>,
 }
 
 /// HIL plant configuration (a TOML file, or the CLI's options).
@@ -51,6 +60,9 @@ pub struct HilConfig {
     pub duration_s: Option<f64>,
     /// Fault injection.
     pub faults: HilFaults,
+    /// The ship's heave: MRU datagrams to the runtime and the winch's motion. Needs `duration_s`.
+    /// Default none: the winch stands still and the motion comes from elsewhere (`replay`).
+    pub heave: Option<HeaveConfig>,
 }
 
 impl Default for HilConfig {
@@ -64,6 +76,7 @@ impl Default for HilConfig {
             command_timeout_s: 0.2,
             duration_s: None,
             faults: HilFaults::default(),
+            heave: None,
         }
     }
 }
@@ -83,6 +96,8 @@ pub struct HilSummary {
     pub late_steps: u64,
     /// Final position [rev].
     pub position_rev: f64,
+    /// With a `[heave]`: the datagrams sent and the runtime's scores against the true heave.
+    pub heave: Option<HeaveSummary>,
 }
 
 /// Runs the HIL plant until `duration_s` or `stop`.
@@ -104,20 +119,45 @@ pub fn run(cfg: &HilConfig, stop: &AtomicBool) -> Result<HilSummary, RtError> {
         source,
     })?;
     let to = address("feedback_to", &cfg.feedback_to)?;
+    let mut ship = match (&cfg.heave, cfg.duration_s) {
+        (None, _) => None,
+        (Some(h), Some(d)) => Some(ShipMotion::new(h, d)?),
+        (Some(_), None) => {
+            return Err(RtError::Control(
+                "heave: the ship's heave is sampled for the run, so duration_s must be set".into(),
+            ))
+        }
+    };
+    let io = Io {
+        sock: &sock,
+        to,
+        ship: ship.as_mut(),
+    };
     match plant {
-        AnyPlant::Identified(p) => Ok(hil_loop(&p, &valve, cfg, &sock, to, stop)),
-        AnyPlant::Hydraulic(p) => Ok(hil_loop(p.as_ref(), &valve, cfg, &sock, to, stop)),
+        AnyPlant::Identified(p) => Ok(hil_loop(&p, &valve, cfg, io, stop)),
+        AnyPlant::Hydraulic(p) => Ok(hil_loop(p.as_ref(), &valve, cfg, io, stop)),
     }
+}
+
+/// The HIL plant's sockets, and the ship if it is one.
+struct Io<'a> {
+    sock: &'a UdpSocket,
+    to: std::net::SocketAddr,
+    ship: Option<&'a mut ShipMotion>,
+}
+
+fn within(window: Option<[f64; 2]>, t: f64) -> bool {
+    window.is_some_and(|[a, b]| t >= a && t <= b)
 }
 
 fn hil_loop<P: Plant>(
     plant: &P,
     valve: &ValveCorrection,
     cfg: &HilConfig,
-    sock: &UdpSocket,
-    to: std::net::SocketAddr,
+    io: Io<'_>,
     stop: &AtomicBool,
 ) -> HilSummary {
+    let Io { sock, to, mut ship } = io;
     let dt = 1e-3;
     let mut x = plant.initial_state();
     let mut s = HilSummary::default();
@@ -166,13 +206,19 @@ fn hil_loop<P: Plant>(
         } else {
             cmd_v
         };
+        if let Some(ship) = ship.as_deref_mut() {
+            if let Some(j) = ship.due(t, dt) {
+                ship.send(j);
+                let p = plant.measured_position_rev(&x);
+                ship.score(j, p, plant.payload_m(&x), plant.tension_n(&x));
+                plant.set_support_acceleration(&mut x, ship.acceleration_mps2(j));
+            }
+        }
         plant.step(&mut x, valve.with_dither(v, t), dt);
         if i % cfg.feedback_every_ms as u64 == 0 {
             let measured = plant.measured_position_rev(&x);
-            let in_freeze = cfg
-                .faults
-                .freeze_encoder_s
-                .is_some_and(|[a, b]| t >= a && t <= b);
+            let in_freeze = within(cfg.faults.freeze_encoder_s, t);
+            let tension = plant.tension_n(&x);
             let pos = match (in_freeze, frozen) {
                 (true, Some(p)) => p,
                 (true, None) => *frozen.insert(measured),
@@ -187,6 +233,8 @@ fn hil_loop<P: Plant>(
                 seq,
                 time_s: t,
                 position_rev: pos,
+                tension_n: (tension.is_finite() && !within(cfg.faults.tension_lost_s, t))
+                    .then_some(tension),
             }
             .encode(&mut dg);
             let _ = sock.send_to(&dg, to);
@@ -196,5 +244,6 @@ fn hil_loop<P: Plant>(
     }
     s.steps = i;
     s.position_rev = plant.position_rev(&x);
+    s.heave = ship.map(|sh| sh.summary());
     s
 }

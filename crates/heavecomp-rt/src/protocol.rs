@@ -1,29 +1,42 @@
-//! The plant I/O protocol: how the runtime talks to the valve driver and the encoder (a DAQ, a PLC,
-//! or `heavecomp-rt hil-plant`). UDP datagrams, little-endian, fixed length, versioned, CRC-checked.
+//! The plant I/O protocol: how the runtime talks to the valve driver, the encoder and the load cell
+//! (a DAQ, a PLC, or `heavecomp-rt hil-plant`). UDP datagrams, little-endian, fixed length,
+//! versioned, CRC-checked.
 //!
 //! ```text
-//! feedback, plant → runtime (32 bytes)          command, runtime → plant (24 bytes)
-//!  0  4  magic  "HCFB"                            0  4  magic  "HCCM"
-//!  4  1  version = 1                              4  1  version = 1
-//!  5  1  flags: bit 0 plant (re)started           5  1  mode: 0 control, 1 hold (valve to the value given)
-//!  6  2  reserved = 0                             6  2  reserved = 0
-//!  8  4  seq u32 (restarts at 0 with the plant)   8  4  seq u32
-//! 12  8  plant time [s] f64                      12  8  valve signal [V] f64, in [3, 9]
-//! 20  8  motor position [rev] f64 (encoder)      20  4  CRC-32 (IEEE) of bytes 0..20
-//! 28  4  CRC-32 (IEEE) of bytes 0..28
+//! feedback, plant → runtime (version 2: 40 bytes)  command, runtime → plant (version 1: 24 bytes)
+//!  0  4  magic  "HCFB"                               0  4  magic  "HCCM"
+//!  4  1  version = 2                                 4  1  version = 1
+//!  5  1  flags: bit 0 plant (re)started              5  1  mode: 0 control, 1 hold (valve to the value given)
+//!           bit 1 tension valid                      6  2  reserved = 0
+//!  6  2  reserved = 0                                8  4  seq u32
+//!  8  4  seq u32 (restarts at 0 with the plant)     12  8  valve signal [V] f64, in [3, 9]
+//! 12  8  plant time [s] f64                         20  4  CRC-32 (IEEE) of bytes 0..20
+//! 20  8  motor position [rev] f64 (encoder)
+//! 28  8  cable tension [N] f64 (load cell; read only with flag bit 1)
+//! 36  4  CRC-32 (IEEE) of bytes 0..36
 //! ```
+//!
+//! Feedback version 1 (32 bytes: no tension, its CRC at 28..32) is still accepted, so a plant
+//! without a load cell keeps its driver. The tension feeds the payload damping of
+//! `heavecomp_core::pipeline::PayloadCompensation`; without it the drum tracks the set-point.
 //!
 //! The valve signal is the corrected signal before dither: the valve driver adds the dither
 //! (thesis §3.4) at its own rate, as the offline runner does at every plant step.
 
-/// Protocol version.
-pub const VERSION: u8 = 1;
-/// Feedback datagram length [bytes].
-pub const FEEDBACK_LEN: usize = 32;
+/// Feedback protocol version (version 1 is accepted too).
+pub const FEEDBACK_VERSION: u8 = 2;
+/// Command protocol version.
+pub const COMMAND_VERSION: u8 = 1;
+/// Feedback datagram length [bytes] (version 2).
+pub const FEEDBACK_LEN: usize = 40;
+/// Feedback datagram length of version 1 [bytes].
+pub const FEEDBACK_V1_LEN: usize = 32;
 /// Command datagram length [bytes].
 pub const COMMAND_LEN: usize = 24;
 const FEEDBACK_MAGIC: &[u8; 4] = b"HCFB";
 const COMMAND_MAGIC: &[u8; 4] = b"HCCM";
+const RESTARTED: u8 = 1;
+const TENSION_VALID: u8 = 2;
 
 /// Plant → runtime.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -36,6 +49,8 @@ pub struct Feedback {
     pub time_s: f64,
     /// Encoder position [rev].
     pub position_rev: f64,
+    /// Cable tension [N], if the plant has a load cell and its reading is valid.
+    pub tension_n: Option<f64>,
 }
 
 /// Runtime → plant.
@@ -89,15 +104,19 @@ fn u32_at(b: &[u8], at: usize) -> u32 {
     u32::from_le_bytes(a)
 }
 
-fn check(b: &[u8], len: usize, magic: &[u8; 4]) -> Result<(), Bad> {
-    if b.len() != len {
+/// Length, magic, `version` (one of `versions`, each with its length), CRC and reserved bytes.
+fn check(b: &[u8], versions: &[(u8, usize)], magic: &[u8; 4]) -> Result<u8, Bad> {
+    if !versions.iter().any(|&(_, len)| len == b.len()) {
         return Err(Bad::Length);
     }
     if &b[0..4] != magic {
         return Err(Bad::Magic);
     }
-    if b[4] != VERSION {
+    let Some(&(version, len)) = versions.iter().find(|&&(v, _)| v == b[4]) else {
         return Err(Bad::Version);
+    };
+    if len != b.len() {
+        return Err(Bad::Length);
     }
     if crc32fast::hash(&b[..len - 4]) != u32_at(b, len - 4) {
         return Err(Bad::Crc);
@@ -105,34 +124,50 @@ fn check(b: &[u8], len: usize, magic: &[u8; 4]) -> Result<(), Bad> {
     if b[6] != 0 || b[7] != 0 {
         return Err(Bad::Field);
     }
-    Ok(())
+    Ok(version)
 }
 
 impl Feedback {
-    /// Encodes into `out`.
+    /// Encodes into `out` (version 2).
     pub fn encode(&self, out: &mut [u8; FEEDBACK_LEN]) {
         out[0..4].copy_from_slice(FEEDBACK_MAGIC);
-        out[4] = VERSION;
-        out[5] = u8::from(self.restarted);
+        out[4] = FEEDBACK_VERSION;
+        out[5] = u8::from(self.restarted) * RESTARTED
+            + u8::from(self.tension_n.is_some()) * TENSION_VALID;
         out[6] = 0;
         out[7] = 0;
         out[8..12].copy_from_slice(&self.seq.to_le_bytes());
         out[12..20].copy_from_slice(&self.time_s.to_le_bytes());
         out[20..28].copy_from_slice(&self.position_rev.to_le_bytes());
-        let crc = crc32fast::hash(&out[..28]);
-        out[28..32].copy_from_slice(&crc.to_le_bytes());
+        out[28..36].copy_from_slice(&self.tension_n.unwrap_or(0.0).to_le_bytes());
+        let crc = crc32fast::hash(&out[..36]);
+        out[36..40].copy_from_slice(&crc.to_le_bytes());
     }
 
-    /// Decodes and validates a datagram.
+    /// Decodes and validates a datagram of version 2 or 1.
     pub fn decode(b: &[u8]) -> Result<Self, Bad> {
-        check(b, FEEDBACK_LEN, FEEDBACK_MAGIC)?;
+        let version = check(
+            b,
+            &[(FEEDBACK_VERSION, FEEDBACK_LEN), (1, FEEDBACK_V1_LEN)],
+            FEEDBACK_MAGIC,
+        )?;
+        let flags = if version == 1 {
+            RESTARTED
+        } else {
+            RESTARTED | TENSION_VALID
+        };
         let f = Feedback {
-            restarted: b[5] & 1 == 1,
+            restarted: b[5] & RESTARTED != 0,
             seq: u32_at(b, 8),
             time_s: f64_at(b, 12),
             position_rev: f64_at(b, 20),
+            tension_n: (b[5] & TENSION_VALID != 0 && version >= 2).then(|| f64_at(b, 28)),
         };
-        if b[5] & !1 != 0 || !f.time_s.is_finite() || !f.position_rev.is_finite() {
+        if b[5] & !flags != 0
+            || !f.time_s.is_finite()
+            || !f.position_rev.is_finite()
+            || f.tension_n.is_some_and(|t| !t.is_finite())
+        {
             return Err(Bad::Field);
         }
         Ok(f)
@@ -143,7 +178,7 @@ impl Command {
     /// Encodes into `out`.
     pub fn encode(&self, out: &mut [u8; COMMAND_LEN]) {
         out[0..4].copy_from_slice(COMMAND_MAGIC);
-        out[4] = VERSION;
+        out[4] = COMMAND_VERSION;
         out[5] = u8::from(self.hold);
         out[6] = 0;
         out[7] = 0;
@@ -155,7 +190,7 @@ impl Command {
 
     /// Decodes and validates a datagram (the valve signal must be in [3, 9] V).
     pub fn decode(b: &[u8]) -> Result<Self, Bad> {
-        check(b, COMMAND_LEN, COMMAND_MAGIC)?;
+        check(b, &[(COMMAND_VERSION, COMMAND_LEN)], COMMAND_MAGIC)?;
         let c = Command {
             hold: b[5] == 1,
             seq: u32_at(b, 8),
@@ -173,17 +208,47 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    fn feedback(position_rev: f64, tension_n: Option<f64>) -> [u8; FEEDBACK_LEN] {
+        let mut b = [0u8; FEEDBACK_LEN];
+        Feedback {
+            restarted: false,
+            seq: 1,
+            time_s: 0.0,
+            position_rev,
+            tension_n,
+        }
+        .encode(&mut b);
+        b
+    }
+
+    /// A version-1 datagram, as a driver written for it sends.
+    fn feedback_v1(flags: u8, position_rev: f64) -> [u8; FEEDBACK_V1_LEN] {
+        let mut b = [0u8; FEEDBACK_V1_LEN];
+        b[0..4].copy_from_slice(b"HCFB");
+        b[4] = 1;
+        b[5] = flags;
+        b[8..12].copy_from_slice(&3u32.to_le_bytes());
+        b[12..20].copy_from_slice(&0.5f64.to_le_bytes());
+        b[20..28].copy_from_slice(&position_rev.to_le_bytes());
+        let crc = crc32fast::hash(&b[..28]);
+        b[28..32].copy_from_slice(&crc.to_le_bytes());
+        b
+    }
+
     #[test]
     fn round_trip() {
-        let f = Feedback {
-            restarted: true,
-            seq: 7,
-            time_s: 1.25,
-            position_rev: -3.5,
-        };
-        let mut b = [0u8; FEEDBACK_LEN];
-        f.encode(&mut b);
-        assert_eq!(Feedback::decode(&b), Ok(f));
+        for tension_n in [Some(8858.4), None] {
+            let f = Feedback {
+                restarted: true,
+                seq: 7,
+                time_s: 1.25,
+                position_rev: -3.5,
+                tension_n,
+            };
+            let mut b = [0u8; FEEDBACK_LEN];
+            f.encode(&mut b);
+            assert_eq!(Feedback::decode(&b), Ok(f));
+        }
         let c = Command {
             hold: false,
             seq: 9,
@@ -195,35 +260,46 @@ mod tests {
     }
 
     #[test]
+    fn version_1_feedback_is_accepted_without_a_tension() {
+        assert_eq!(
+            Feedback::decode(&feedback_v1(1, 2.5)),
+            Ok(Feedback {
+                restarted: true,
+                seq: 3,
+                time_s: 0.5,
+                position_rev: 2.5,
+                tension_n: None,
+            })
+        );
+        // version 1 has no tension flag
+        assert_eq!(Feedback::decode(&feedback_v1(2, 2.5)), Err(Bad::Field));
+    }
+
+    #[test]
     fn each_corruption_is_named() {
-        let mut b = [0u8; FEEDBACK_LEN];
-        Feedback {
-            restarted: false,
-            seq: 1,
-            time_s: 0.0,
-            position_rev: 0.0,
-        }
-        .encode(&mut b);
+        let b = feedback(0.0, Some(1.0));
         assert_eq!(Feedback::decode(&b[..31]), Err(Bad::Length));
         let mut m = b;
         m[0] = b'X';
         assert_eq!(Feedback::decode(&m), Err(Bad::Magic));
         let mut v = b;
-        v[4] = 2;
+        v[4] = 3;
         assert_eq!(Feedback::decode(&v), Err(Bad::Version));
+        // a version-2 datagram labelled version 1 has the wrong length for it
+        v[4] = 1;
+        assert_eq!(Feedback::decode(&v), Err(Bad::Length));
         let mut c = b;
         c[21] ^= 0x40;
         assert_eq!(Feedback::decode(&c), Err(Bad::Crc));
-        // a NaN position with a valid CRC
-        let mut n = [0u8; FEEDBACK_LEN];
-        Feedback {
-            restarted: false,
-            seq: 1,
-            time_s: 0.0,
-            position_rev: f64::NAN,
-        }
-        .encode(&mut n);
-        assert_eq!(Feedback::decode(&n), Err(Bad::Field));
+        // a NaN position or a NaN tension with a valid CRC
+        assert_eq!(Feedback::decode(&feedback(f64::NAN, None)), Err(Bad::Field));
+        assert_eq!(
+            Feedback::decode(&feedback(0.0, Some(f64::NAN))),
+            Err(Bad::Field)
+        );
+        // a tension not flagged valid is not read
+        let unflagged = Feedback::decode(&feedback(0.0, None)).unwrap();
+        assert_eq!(unflagged.tension_n, None);
         let mut cmd = [0u8; COMMAND_LEN];
         Command {
             hold: false,
@@ -243,8 +319,7 @@ mod tests {
 
         #[test]
         fn any_single_bit_flip_is_caught(bit in 0usize..(FEEDBACK_LEN * 8)) {
-            let mut b = [0u8; FEEDBACK_LEN];
-            Feedback { restarted: false, seq: 42, time_s: 3.0, position_rev: 1.5 }.encode(&mut b);
+            let mut b = feedback(1.5, Some(9000.0));
             b[bit / 8] ^= 1 << (bit % 8);
             prop_assert!(Feedback::decode(&b).is_err());
         }

@@ -5,9 +5,18 @@
 //!
 //! ```text
 //! wake ≥ deadline_k ─ drain motion datagrams ─ drain plant feedback ─ fail-safe update
-//!   Run:  r(k) = heave / (π·0.4064 m) ─ preview ─ ControlLoop::step ─ valve signal
-//!   Hold: neutral (or ramp)                                 ─ send command ─ telemetry line
+//!   Run:  r(k) = heave / (π·0.4064 m) ─ preview ─ ControlLoop::step_with_tension ─ valve signal
+//!   Hold: neutral (or ramp)                                           ─ send command ─ telemetry line
 //! ```
+//!
+//! The heave predictor is fed every period the motion stream is intact, in Hold as in Run, and is
+//! reset on resuming only if the stream broke (silent or flagged) meanwhile: a hold for a plant
+//! fault or an overrun does not cost the predictor its warm-up (120 s for `ar-adaptive`).
+//!
+//! With `control.payload` (a payload on an elastic cable) the loop damps the payload's bounce from
+//! the tension in the plant's feedback. Without a valid tension (a version-1 plant, a failed load
+//! cell) it tracks the drum's set-point undamped, as the thesis's controller does; each switch is a
+//! `damping` telemetry line with its reason, and the periods without are counted.
 //!
 //! Sockets are non-blocking and bound only to the configured addresses; every datagram is read
 //! into a fixed buffer (no allocation driven by input size) and validated; at most
@@ -18,6 +27,7 @@ use crate::config::{address, RtConfig, RtConfigError};
 use crate::failsafe::{Failsafe, Mode, Observed, Transition};
 use crate::motion::{Motion, MotionInput};
 use crate::protocol::{Command, Feedback, COMMAND_LEN};
+use crate::ship::RunningStd;
 use heavecomp_core::pipeline::ControlLoop;
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
@@ -61,6 +71,9 @@ struct Tick {
     setpoint_rev: Option<f64>,
     position_rev: Option<f64>,
     error_rev: Option<f64>,
+    tension_n: Option<f64>,
+    /// The heave predictor's state (`warming_up`, `ready`, ...), with a predicted preview.
+    preview: Option<&'static str>,
     model_v: Option<f64>,
     valve_v: f64,
     status: Option<u8>,
@@ -87,6 +100,8 @@ pub struct Summary {
     pub hold_periods: u64,
     /// Tracking error std over the periods in `Run` [rev].
     pub error_std_rev: f64,
+    /// With `control.payload`: periods in `Run` without a valid tension, so undamped.
+    pub undamped_periods: u64,
 }
 
 fn bind(field: &'static str, addr: &str) -> Result<UdpSocket, RtError> {
@@ -145,6 +160,14 @@ enum Record {
         t_s: f64,
         from: Mode,
         to: Mode,
+    },
+    /// The payload damping switched on (a valid tension) or off (none: `no_tension`).
+    Damping {
+        event: &'static str,
+        k: u64,
+        t_s: f64,
+        on: bool,
+        reason: &'static str,
     },
     Summary {
         summary: Summary,
@@ -294,13 +317,18 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let mut flagged = false;
     let mut feedback_at: Option<f64> = None;
     let mut position: Option<f64> = None;
+    let mut tension: Option<f64> = None;
+    // the motion stream broke since the predictor last ran (it starts with nothing)
+    let mut motion_broke = false;
+    let damping = cfg.control.payload.is_some();
+    let (mut damped, mut undamped) = (None::<bool>, 0u64);
     let mut plant_time = 0.0f64;
     let mut last_seq: Option<u32> = None;
     let mut last_flag = false;
     let mut last_cmd = VALVE_NEUTRAL_V;
     let mut overrun = false;
     let (mut missed, mut holds, mut k) = (0u64, 0u64, 0u64);
-    let (mut e_n, mut e_mean, mut e_m2) = (0u64, 0.0f64, 0.0f64);
+    let mut error = RunningStd::default();
     let mut cmd_seq = 0u32;
     let t0 = Instant::now() + Duration::from_millis(10);
 
@@ -347,6 +375,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
                     last_flag = f.restarted;
                     last_seq = Some(f.seq);
                     position = Some(f.position_rev);
+                    tension = f.tension_n;
                     plant_time = f.time_s;
                     feedback_at = Some(now);
                     new_feedback = true;
@@ -382,9 +411,15 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
             });
             if from != Mode::Run && to == Mode::Run {
                 lp.reset();
-                preview.reset();
+                if motion_broke {
+                    preview.reset();
+                    motion_broke = false;
+                }
             }
         }
+        let motion_intact =
+            !flagged && motion_at.is_some_and(|t| now - t <= cfg.failsafe.motion_timeout_s);
+        motion_broke |= !motion_intact;
         let mut tick = Tick {
             k,
             t_s: now,
@@ -395,6 +430,8 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
             setpoint_rev: heave.map(|h| h / M_PER_REV),
             position_rev: position,
             error_rev: None,
+            tension_n: tension,
+            preview: None,
             model_v: None,
             valve_v: VALVE_NEUTRAL_V,
             status: None,
@@ -403,25 +440,40 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
             (Mode::Run, Some(h), Some(p)) => {
                 let r = [h / M_PER_REV];
                 let window = preview.window(&r);
-                let out = lp.step(&Observation {
+                let obs = Observation {
                     position_rev: p,
                     reference_rev: window,
-                });
+                };
+                let out = lp.step_with_tension(&obs, tension.unwrap_or(f64::NAN));
+                if damping {
+                    let on = tension.is_some();
+                    undamped += u64::from(!on);
+                    if damped != Some(on) {
+                        damped = Some(on);
+                        telemetry.write(Record::Damping {
+                            event: "damping",
+                            k,
+                            t_s: now,
+                            on,
+                            reason: if on { "tension" } else { "no_tension" },
+                        });
+                    }
+                }
                 tick.error_rev = Some(p - r[0]);
                 tick.model_v = Some(out.model_v);
                 tick.status = Some(out.status.code());
-                let e = p - r[0];
-                e_n += 1;
-                let d = e - e_mean;
-                e_mean += d / e_n as f64;
-                e_m2 += d * (e - e_mean);
+                error.push(p - r[0]);
                 out.valve_v
             }
-            _ => {
+            (_, h, _) => {
+                if let (true, Some(h)) = (motion_intact, h) {
+                    preview.window(&[h / M_PER_REV]);
+                }
                 holds += 1;
                 failsafe.hold_command(last_cmd, period)
             }
         };
+        tick.preview = preview.status().map(|s| s.name());
         let mut dg = [0u8; COMMAND_LEN];
         Command {
             hold: failsafe.mode() != Mode::Run,
@@ -462,11 +514,8 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         rejected: named(&rejected),
         transitions: named(&transitions),
         hold_periods: holds,
-        error_std_rev: if e_n > 1 {
-            (e_m2 / (e_n - 1) as f64).sqrt()
-        } else {
-            f64::NAN
-        },
+        error_std_rev: error.std(),
+        undamped_periods: undamped,
     };
     telemetry.finish(Record::Summary {
         summary: summary.clone(),

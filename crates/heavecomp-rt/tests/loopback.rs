@@ -87,6 +87,7 @@ fn sensor(to: u16, feedback: u16) {
                 seq: 1,
                 time_s: 0.0,
                 position_rev: 99.0,
+                tension_n: None,
             }
             .encode(&mut fb);
             drop(s.send_to(&fb, ("127.0.0.1", feedback))); // out of order (seq 1, long past)
@@ -94,6 +95,25 @@ fn sensor(to: u16, feedback: u16) {
             drop(s.send_to(&fb, ("127.0.0.1", feedback))); // corrupted
         }
         k += 1;
+    }
+}
+
+/// A clean motion sensor: the 0.1 Hz, 0.6 m heave at 20 Hz for `run_s`, silent over `dropout`.
+fn sine_sensor(to: u16, run_s: f64, dropout: Option<[f64; 2]>) {
+    let s = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let t0 = Instant::now();
+    for k in 0..=(run_s * 20.0).round() as u64 {
+        let t = k as f64 * 0.05;
+        if let Some(d) = (t0 + Duration::from_secs_f64(t)).checked_duration_since(Instant::now()) {
+            std::thread::sleep(d);
+        }
+        if dropout.is_some_and(|[a, b]| t >= a && t < b) {
+            continue;
+        }
+        let mut msg = [0u8; 27];
+        let h = 0.6 * (std::f64::consts::TAU * 0.1 * t).sin();
+        tss1::format(h, 0.0, 0.0, true, &mut msg);
+        drop(s.send_to(&msg, ("127.0.0.1", to)));
     }
 }
 
@@ -111,6 +131,7 @@ fn faults_hold_the_valve_neutral_and_the_runtime_recovers() {
         faults: HilFaults {
             freeze_encoder_s: Some([9.0, 10.2]),
             restart_at_s: Some(12.0),
+            ..Default::default()
         },
         ..Default::default()
     };
@@ -264,27 +285,7 @@ fn hil_tracks_like_the_offline_simulation() {
     let stop = AtomicBool::new(false);
     let summary = std::thread::scope(|sc| {
         let h = sc.spawn(|| hil::run(&hil_cfg, &stop).unwrap());
-        let m = sc.spawn(|| {
-            let s = UdpSocket::bind("127.0.0.1:0").unwrap();
-            let t0 = Instant::now();
-            for k in 0..=240u64 {
-                let t = k as f64 * 0.05;
-                if let Some(d) =
-                    (t0 + Duration::from_secs_f64(t)).checked_duration_since(Instant::now())
-                {
-                    std::thread::sleep(d);
-                }
-                let mut msg = [0u8; 27];
-                tss1::format(
-                    0.6 * (std::f64::consts::TAU * 0.1 * t).sin(),
-                    0.0,
-                    0.0,
-                    true,
-                    &mut msg,
-                );
-                drop(s.send_to(&msg, ("127.0.0.1", motion)));
-            }
-        });
+        let m = sc.spawn(|| sine_sensor(motion, 12.0, None));
         let s = runtime::run(&cfg, &stop).unwrap();
         m.join().unwrap();
         h.join().unwrap();
@@ -325,5 +326,203 @@ fn hil_tracks_like_the_offline_simulation() {
         (hil / offline - 1.0).abs() < 0.2,
         "HIL {hil} vs offline {offline} rev"
     );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Payload control on the real-time path: the HIL plant is the ship (Test Case A's heave as TSS1
+/// datagrams, a 300 m cable with the CBV, the payload feeling the winch's acceleration) and sends
+/// the cable tension in its feedback; the runtime runs the thesis MPC with the ar-adaptive preview
+/// and the payload damping. A second pair runs the same, with the load cell failing at 1 s.
+/// The damped payload moves like the offline simulation's of the same scenario (the MRU at 200 Hz,
+/// so the heave reaches the 20 Hz loop at most 5 ms old). Undamped, the bounce excited while the
+/// runtime held at start-up rings on through the scored 10–30 s, so that payload moves more; the
+/// runtime reports that it fell back to drum tracking.
+#[test]
+fn hil_damps_the_payload_from_the_cable_tension() {
+    use heavecomp_sim::plant::hydraulic::load::CableParams;
+    use heavecomp_sim::plant::PlantConfig;
+    use heavecomp_sim::reference::ReferenceConfig;
+
+    const RUN: f64 = 30.0;
+    const FROM: f64 = 10.0;
+    let cable = CableParams {
+        length_m: 300.0,
+        ..Default::default()
+    };
+    let plant: PlantConfig = toml::from_str(
+        "kind = \"hydraulic\"\nload = {kind = \"cable\", length_m = 300.0}\ncbv = {enabled = true}\n",
+    )
+    .unwrap();
+    let reference = ReferenceConfig::Case {
+        case: heavecomp_sim::cases::ThesisCase::A,
+        noise: false,
+    };
+    let (motion, feedback, command) = ports();
+    let dir = std::env::temp_dir().join(format!("heavecomp-rt-payload-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // (damped all along; the load cell lost from 1 s, so the start-up's bounce rings on)
+    let runs = [(20u16, None), (30u16, Some([1.0, RUN + 1.0]))].map(|(off, lost)| {
+        let telemetry = dir.join(format!("telemetry-{off}.jsonl"));
+        let mut cfg = config(motion + off, feedback + off, command + off, &telemetry);
+        cfg.duration_s = Some(RUN);
+        cfg.control.controller = heavecomp_core::pipeline::ControllerConfig::default();
+        cfg.control.payload = Some(cable.payload_compensation());
+        cfg.preview = toml::from_str::<RtConfig>(
+            "preview = {predicted = \"ar-adaptive\"}\n[motion]\nformat = \"tss1\"\n",
+        )
+        .unwrap()
+        .preview;
+        let hil = HilConfig {
+            plant: plant.clone(),
+            bind: format!("127.0.0.1:{}", command + off),
+            feedback_to: format!("127.0.0.1:{}", feedback + off),
+            duration_s: Some(RUN + 0.5),
+            faults: HilFaults {
+                tension_lost_s: lost,
+                ..Default::default()
+            },
+            heave: Some(heavecomp_rt::ship::HeaveConfig {
+                reference: reference.clone(),
+                send_to: format!("127.0.0.1:{}", motion + off),
+                format: heavecomp_rt::config::MotionFormat::Tss1,
+                rate_hz: 200.0,
+                score_from_s: FROM,
+            }),
+            ..Default::default()
+        };
+        (cfg, hil, telemetry)
+    });
+    let stop = AtomicBool::new(false);
+    let results = std::thread::scope(|sc| {
+        let handles = runs.each_ref().map(|(cfg, hil, _)| {
+            let h = sc.spawn(|| hil::run(hil, &stop).unwrap());
+            let r = sc.spawn(|| runtime::run(cfg, &stop).unwrap());
+            (h, r)
+        });
+        handles.map(|(h, r)| (h.join().unwrap(), r.join().unwrap()))
+    });
+    let [(hil_damped, rt_damped), (hil_lost, rt_lost)] = &results;
+    let payload = |h: &hil::HilSummary| {
+        let s = h.heave.as_ref().unwrap();
+        assert!(s.sent as f64 >= RUN * 20.0, "{s:?}");
+        s.payload_std_rev.unwrap()
+    };
+    let (damped, lost) = (payload(hil_damped), payload(hil_lost));
+    let offline = heavecomp_sim::run(&heavecomp_sim::Scenario {
+        controller: runs[0].0.control.controller.clone(),
+        payload: runs[0].0.control.payload,
+        plant,
+        reference,
+        preview: runs[0].0.preview.clone(),
+        duration_s: Some(RUN),
+        score_from_s: Some(FROM),
+        ..Default::default()
+    })
+    .unwrap()
+    .payload_metrics
+    .unwrap()
+    .error_std_rev;
+    eprintln!(
+        "payload std: HIL damped {damped}, load cell lost {lost}, offline damped {offline} rev"
+    );
+    assert!(
+        (damped / offline - 1.0).abs() < 0.25,
+        "HIL {damped} vs offline {offline} rev"
+    );
+    assert!(
+        damped < 0.7 * lost,
+        "damped {damped} vs undamped {lost} rev"
+    );
+    // the runtime says when it damps and when it cannot
+    assert_eq!(rt_damped.undamped_periods, 0, "{rt_damped:?}");
+    assert!(
+        rt_lost.undamped_periods as f64 > (RUN - 2.0) * 20.0,
+        "{rt_lost:?}"
+    );
+    let damping = |telemetry: &std::path::Path| -> Vec<(bool, f64)> {
+        std::fs::read_to_string(telemetry)
+            .unwrap()
+            .lines()
+            .map(|l| serde_json::from_str::<Value>(l).unwrap())
+            .filter(|v| v["event"] == "damping")
+            .map(|v| (v["on"] == true, v["t_s"].as_f64().unwrap()))
+            .collect()
+    };
+    let on = damping(&runs[0].2);
+    assert!(on.len() == 1 && on[0].0, "{on:?}");
+    // (the runtime's clock and the HIL plant's may differ by a period or two)
+    let off = damping(&runs[1].2);
+    assert!(off.iter().any(|&(on, t)| !on && t > 0.9), "{off:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A hold for the plant (a restart) keeps the heave predictor warm; a break in the motion stream
+/// (a dropout) restarts its warm-up. The telemetry's `preview` says which.
+#[test]
+fn only_a_motion_dropout_resets_the_heave_predictor() {
+    const RUN: f64 = 10.0;
+    let (motion, feedback, command) = ports();
+    let (motion, feedback, command) = (motion + 40, feedback + 40, command + 40);
+    let dir = std::env::temp_dir().join(format!("heavecomp-rt-warm-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let telemetry = dir.join("telemetry.jsonl");
+    let mut cfg = config(motion, feedback, command, &telemetry);
+    cfg.duration_s = Some(RUN);
+    cfg.control.controller = heavecomp_core::pipeline::ControllerConfig::default();
+    // an AR that is ready within a few seconds
+    cfg.preview = toml::from_str::<RtConfig>(
+        "preview = {predicted = {kind = \"ar\", order = 4, fit_window_s = 4.0, refit_s = 0.5, max_horizon_s = 1.0}}\n\
+         [motion]\nformat = \"tss1\"\n",
+    )
+    .unwrap()
+    .preview;
+    let hil_cfg = HilConfig {
+        bind: format!("127.0.0.1:{command}"),
+        feedback_to: format!("127.0.0.1:{feedback}"),
+        duration_s: Some(RUN + 0.5),
+        faults: HilFaults {
+            restart_at_s: Some(6.0),
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let stop = AtomicBool::new(false);
+    std::thread::scope(|sc| {
+        let h = sc.spawn(|| hil::run(&hil_cfg, &stop).unwrap());
+        let m = sc.spawn(|| sine_sensor(motion, RUN, Some([8.0, 8.5])));
+        runtime::run(&cfg, &stop).unwrap();
+        m.join().unwrap();
+        h.join().unwrap();
+    });
+    let text = std::fs::read_to_string(&telemetry).unwrap();
+    let lines: Vec<Value> = text
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    // the predictor's state in the first period of Run after each hold that began after `from_s`
+    let first_run_after = |from_s: f64| {
+        let resume = lines
+            .iter()
+            .find(|v| {
+                v["event"] == "transition"
+                    && v["to"]["mode"] == "run"
+                    && v["t_s"].as_f64().unwrap() > from_s
+            })
+            .unwrap_or_else(|| panic!("no resume after {from_s} s"));
+        let k = resume["k"].as_u64();
+        let tick = lines
+            .iter()
+            .find(|v| v.get("event").is_none() && v["k"].as_u64() == k)
+            .unwrap();
+        tick["preview"].as_str().unwrap().to_string()
+    };
+    let before = lines
+        .iter()
+        .find(|v| v.get("event").is_none() && v["t_s"].as_f64().is_some_and(|t| t > 5.6))
+        .unwrap();
+    assert_eq!(before["preview"], "ready", "{before}");
+    // (the AR is ready from 5 s: 4 (order + 1) samples at 4 Hz)
+    assert_eq!(first_run_after(6.0), "ready");
+    assert_eq!(first_run_after(8.0), "warming_up");
     std::fs::remove_dir_all(&dir).ok();
 }

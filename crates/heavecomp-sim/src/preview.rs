@@ -6,7 +6,7 @@
 
 use crate::error::SimError;
 use crate::scenario::PreviewMode;
-use heavecomp_core::predict::{AnyPredictor, Predictor};
+use heavecomp_core::predict::{AnyPredictor, PredictStatus, Predictor};
 use heavecomp_core::units::M_PER_REV;
 
 /// Produces r(k), r(k+1) … r(k+len−1) for the controller.
@@ -24,6 +24,8 @@ pub enum Previewer {
         buf: Vec<f64>,
         /// Samples the window starts ahead of now (latency compensation).
         lead: usize,
+        /// The predictor's state after the last sample.
+        status: PredictStatus,
     },
 }
 
@@ -52,6 +54,7 @@ impl Previewer {
                     predictor: AnyPredictor::new(&cfg)?,
                     buf: vec![0.0; len + lead],
                     lead,
+                    status: PredictStatus::WarmingUp,
                 }
             }
         })
@@ -68,9 +71,10 @@ impl Previewer {
                 predictor,
                 buf,
                 lead,
+                status,
             } => {
                 // the predictor works in metres of heave; the set-point is in motor revolutions
-                predictor.update(upcoming[0] * M_PER_REV);
+                *status = predictor.update(upcoming[0] * M_PER_REV);
                 buf[0] = upcoming[0];
                 if predictor.predict(&mut buf[1..]) {
                     for v in &mut buf[1..] {
@@ -86,8 +90,20 @@ impl Previewer {
 
     /// Forgets the history (after a dropout).
     pub fn reset(&mut self) {
-        if let Previewer::Predicted { predictor, .. } = self {
+        if let Previewer::Predicted {
+            predictor, status, ..
+        } = self
+        {
             predictor.reset();
+            *status = PredictStatus::WarmingUp;
+        }
+    }
+
+    /// The predictor's state after the last sample; `None` without a predictor.
+    pub fn status(&self) -> Option<PredictStatus> {
+        match self {
+            Previewer::Predicted { status, .. } => Some(*status),
+            _ => None,
         }
     }
 }

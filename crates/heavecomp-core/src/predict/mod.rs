@@ -66,6 +66,18 @@ pub enum PredictStatus {
     Reset = 3,
 }
 
+impl PredictStatus {
+    /// A stable name for telemetry.
+    pub fn name(self) -> &'static str {
+        match self {
+            PredictStatus::WarmingUp => "warming_up",
+            PredictStatus::Ready => "ready",
+            PredictStatus::Coasting => "coasting",
+            PredictStatus::Reset => "reset",
+        }
+    }
+}
+
 /// A heave predictor.
 pub trait Predictor {
     /// Feeds one sample [m] at the predictor's rate; NaN marks a missing sample.
