@@ -321,16 +321,21 @@ def _heave_record(path, fill_gaps: bool):
     return rec.t_s, rec.heave_m
 
 
-def run_scenario(s: dict[str, Any]) -> RunResult:
-    """Runs a scenario dict in Rust (GIL released) and wraps the result.
-
-    On the hydraulic plant the deadband correction follows the plant's own deadband unless the
-    scenario sets ``valve.deadband``, as the thesis did in its simulator (§5.4: 5.286–7.145 V)."""
+def resolved_scenario(s: dict[str, Any]) -> dict[str, Any]:
+    """The scenario with every default filled in, as it runs. On the hydraulic plant the deadband
+    correction follows the plant's own deadband unless the scenario sets ``valve.deadband``, as the
+    thesis did in its simulator (§5.4: 5.286–7.145 V)."""
     resolved = _core.resolve_scenario(s)
     if resolved["plant"]["kind"] == "hydraulic" and "deadband" not in s.get("valve", {}):
         pv = resolved["plant"]["valve"]
         db = resolved["valve"]["deadband"]
         db["lower_edge_v"], db["upper_edge_v"] = pv["deadband_low_v"], pv["deadband_high_v"]
+    return resolved
+
+
+def run_scenario(s: dict[str, Any]) -> RunResult:
+    """Runs a scenario dict (:func:`resolved_scenario`) in Rust (GIL released) and wraps the result."""
+    resolved = resolved_scenario(s)
     return RunResult._from_core(_core.run_scenario(resolved), resolved)
 
 

@@ -104,6 +104,63 @@ ScenarioFile = Annotated[
     Path | None, typer.Option("--scenario", help="Scenario file (TOML or JSON); the options given override it.")
 ]
 
+ControllerOpt = Annotated[
+    Controller | None,
+    typer.Option(
+        help="Controller: the thesis MPC or PID, or best (the MPC with the plant's identified model "
+        "and an integral term). [default: mpc]"
+    ),
+]
+PlantOpt = Annotated[PlantName | None, typer.Option(help="Plant model. [default: identified]")]
+ScoreFromS = Annotated[
+    float | None, typer.Option(help="Start of the scoring window [s]. [default: the case's, else 0]")
+]
+ScoreToS = Annotated[
+    float | None, typer.Option(help="End of the scoring window [s]. [default: the case's, else the end]")
+]
+NpOpt = Annotated[int | None, typer.Option("--np", help="MPC prediction horizon [samples]. [default: 5]")]
+NcOpt = Annotated[int | None, typer.Option(help="MPC control horizon [samples]. [default: 1]")]
+QOpt = Annotated[float | None, typer.Option(help="MPC tracking weight Q. [default: 10]")]
+ROpt = Annotated[float | None, typer.Option(help="MPC input-rate weight R. [default: 0.5]")]
+IntegralOpt = Annotated[
+    float | None,
+    typer.Option(help="Add the thesis's parallel integral term to the MPC (§5.5.1), with this gain [V/(rev·s)]."),
+]
+PreviewOpt = Annotated[
+    Preview | None,
+    typer.Option(help="MPC set-point preview: exact, hold (none), or predicted by thesis/kalman/ar. [default: exact]"),
+]
+DtS = Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")]
+LoadNm = Annotated[
+    float | None,
+    typer.Option(help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"),
+]
+CbvOpt = Annotated[
+    bool | None,
+    typer.Option("--cbv/--no-cbv", help="Hydraulic plant: fit the counter-balance valve. [default: no]"),
+]
+CableLengthM = Annotated[
+    float | None,
+    typer.Option(
+        help="Hydraulic plant: hang the 903 kg payload on this length of elastic cable [m] instead of a "
+        "torque load (reports the payload's motion; best damps it)."
+    ),
+]
+ModelOpt = Annotated[
+    Path | None,
+    typer.Option(
+        help="An identified model (from `heavecomp identify --model-out`): its deadband, gain table and MPC model."
+    ),
+]
+TunedOpt = Annotated[
+    str | None,
+    typer.Option(
+        help="--controller best: a recorded tuning profile (default; noisy-sensor: for a motion sensor with "
+        "±0.05 m noise; cable, short-cable) or a file from `heavecomp tune --out`. [default: default, or on a "
+        "cable the cable profile for its length]"
+    ),
+]
+
 
 # the reference options shared by `run` and `scenario export` (their parameter names)
 REFERENCE_KEYS = (
@@ -139,6 +196,50 @@ def _reference_options(
     if ref == "sea" and ("hs_m" not in opts or "tp_s" not in opts):
         raise typer.BadParameter("--reference sea needs --hs-m and --tp-s")
     return ref, opts
+
+
+def _value(choice: Enum | None) -> str | None:
+    return choice.value if choice is not None else None
+
+
+def _scenario_from_options(o: dict[str, Any], reference_needed: bool = True) -> dict[str, Any]:
+    """The scenario of `run`'s options (a command's ``locals()``): the file, then the options over it.
+    Without ``reference_needed`` no reference is added unless one is given."""
+    from heavecomp.api import scenario
+    from heavecomp.tune import tuned_values
+
+    base = _load_scenario_file(o["scenario_file"]) if o["scenario_file"] else {}
+    given = {k: v for k, v in o.items() if k in REFERENCE_KEYS}
+    if reference_needed or o["reference"] is not None or "reference" in base:
+        ref, opts = _reference_options(o["reference"], base, **given)
+    else:
+        ref, opts = None, {k: v for k, v in given.items() if v is not None and v is not False}
+    s = scenario(
+        base,
+        controller=_value(o["controller"]),
+        plant=_value(o["plant"]),
+        reference=ref,
+        duration_s=o["duration_s"],
+        score_from_s=o["score_from_s"],
+        score_to_s=o.get("score_to_s"),
+        dt_s=o.get("dt_s"),
+        preview=_value(o["preview"]),
+        np=o["np_"],
+        nc=o["nc"],
+        q=o["q"],
+        r=o["r"],
+        integral=o["integral"],
+        load_nm=o["load_nm"],
+        cbv=o["cbv"],
+        cable_length_m=o["cable_length_m"],
+        tuned=None if o["tuned"] is None else tuned_values(o["tuned"]),
+        **opts,
+    )
+    if o["model"] is not None:
+        from heavecomp.identify import apply_model, read_model
+
+        s = apply_model(s, read_model(o["model"]))
+    return s
 
 
 # scenario field → CLI option, so that errors from Rust name what the user typed
@@ -212,14 +313,8 @@ def _root(
 
 @app.command()
 def run(
-    controller: Annotated[
-        Controller | None,
-        typer.Option(
-            help="Controller: the thesis MPC or PID, or best (the MPC with the plant's identified model "
-            "and an integral term). [default: mpc]"
-        ),
-    ] = None,
-    plant: Annotated[PlantName | None, typer.Option(help="Plant model. [default: identified]")] = None,
+    controller: ControllerOpt = None,
+    plant: PlantOpt = None,
     reference: RefKind = None,
     freq_hz: FreqHz = None,
     amplitude_rev: AmplitudeRev = None,
@@ -238,94 +333,29 @@ def run(
     speed_mps: SpeedMps = None,
     heading_deg: HeadingDeg = None,
     duration_s: DurationS = None,
-    score_from_s: Annotated[
-        float | None, typer.Option(help="Start of the scoring window [s]. [default: the case's, else 0]")
-    ] = None,
-    score_to_s: Annotated[
-        float | None, typer.Option(help="End of the scoring window [s]. [default: the case's, else the end]")
-    ] = None,
-    np_: Annotated[int | None, typer.Option("--np", help="MPC prediction horizon [samples]. [default: 5]")] = None,
-    nc: Annotated[int | None, typer.Option(help="MPC control horizon [samples]. [default: 1]")] = None,
-    q: Annotated[float | None, typer.Option(help="MPC tracking weight Q. [default: 10]")] = None,
-    r: Annotated[float | None, typer.Option(help="MPC input-rate weight R. [default: 0.5]")] = None,
-    integral: Annotated[
-        float | None,
-        typer.Option(help="Add the thesis's parallel integral term to the MPC (§5.5.1), with this gain [V/(rev·s)]."),
-    ] = None,
-    preview: Annotated[
-        Preview | None,
-        typer.Option(
-            help="MPC set-point preview: exact, hold (none), or predicted by thesis/kalman/ar. [default: exact]"
-        ),
-    ] = None,
-    dt_s: Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")] = None,
-    load_nm: Annotated[
-        float | None,
-        typer.Option(
-            help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"
-        ),
-    ] = None,
-    cbv: Annotated[
-        bool | None,
-        typer.Option("--cbv/--no-cbv", help="Hydraulic plant: fit the counter-balance valve. [default: no]"),
-    ] = None,
-    cable_length_m: Annotated[
-        float | None,
-        typer.Option(
-            help="Hydraulic plant: hang the 903 kg payload on this length of elastic cable [m] instead of a "
-            "torque load (reports the payload's motion; best damps it)."
-        ),
-    ] = None,
+    score_from_s: ScoreFromS = None,
+    score_to_s: ScoreToS = None,
+    np_: NpOpt = None,
+    nc: NcOpt = None,
+    q: QOpt = None,
+    r: ROpt = None,
+    integral: IntegralOpt = None,
+    preview: PreviewOpt = None,
+    dt_s: DtS = None,
+    load_nm: LoadNm = None,
+    cbv: CbvOpt = None,
+    cable_length_m: CableLengthM = None,
     scenario_file: ScenarioFile = None,
-    model: Annotated[
-        Path | None,
-        typer.Option(
-            help="An identified model (from `heavecomp identify --model-out`): its deadband, gain table and MPC model."
-        ),
-    ] = None,
-    tuned: Annotated[
-        str | None,
-        typer.Option(
-            help="--controller best: a recorded tuning profile (default, noisy-sensor: for a motion sensor with "
-            "±0.05 m noise) or a file from `heavecomp tune --out`. [default: the default profile]"
-        ),
-    ] = None,
+    model: ModelOpt = None,
+    tuned: TunedOpt = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
 ) -> None:
     """Run one closed-loop simulation and print its tracking metrics."""
-    from heavecomp.api import run_scenario, scenario
-    from heavecomp.tune import tuned_values
+    from heavecomp.api import run_scenario
 
-    base = _load_scenario_file(scenario_file) if scenario_file else {}
-    ref, opts = _reference_options(reference, base, **{k: v for k, v in locals().items() if k in REFERENCE_KEYS})
-    s = scenario(
-        base,
-        controller=controller.value if controller else None,
-        plant=plant.value if plant else None,
-        reference=ref,
-        duration_s=duration_s,
-        score_from_s=score_from_s,
-        score_to_s=score_to_s,
-        dt_s=dt_s,
-        preview=preview.value if preview else None,
-        np=np_,
-        nc=nc,
-        q=q,
-        r=r,
-        integral=integral,
-        load_nm=load_nm,
-        cbv=cbv,
-        cable_length_m=cable_length_m,
-        tuned=None if tuned is None else tuned_values(tuned),
-        **opts,
-    )
-    if model is not None:
-        from heavecomp.identify import apply_model, read_model
-
-        s = apply_model(s, read_model(model))
-    res = run_scenario(s)
+    res = run_scenario(_scenario_from_options(locals()))
     if trace_csv:
         res.trace.to_csv(trace_csv)
     if plot:
@@ -340,6 +370,72 @@ def run(
     if res.fault is not None:
         print(f"heavecomp: error: {res.fault.message()}", file=sys.stderr)
         raise typer.Exit(code=3)
+
+
+MotionFormat = Enum("MotionFormat", {m: m for m in ("tss1", "psxn23")}, type=str)
+
+
+@app.command("rt-config")
+def rt_config(
+    out: Annotated[Path, typer.Option("--out", help="The runtime's configuration to write (TOML).")],
+    hil_out: Annotated[
+        Path | None,
+        typer.Option(help="Also write the matching HIL plant's configuration (TOML): the plant, and the heave given."),
+    ] = None,
+    controller: ControllerOpt = None,
+    plant: PlantOpt = None,
+    reference: RefKind = None,
+    freq_hz: FreqHz = None,
+    amplitude_rev: AmplitudeRev = None,
+    step_at_s: StepAtS = None,
+    heave_file: HeaveFile = None,
+    fill_gaps: FillGaps = False,
+    case: CaseOpt = None,
+    noise: Noise = False,
+    hs_m: HsM = None,
+    tp_s: TpS = None,
+    gamma: GammaOpt = None,
+    spectrum: SpectrumOpt = None,
+    seed: Seed = None,
+    rao: RaoFile = None,
+    lever_arm_m: LeverArm = None,
+    speed_mps: SpeedMps = None,
+    heading_deg: HeadingDeg = None,
+    duration_s: DurationS = None,
+    score_from_s: ScoreFromS = None,
+    np_: NpOpt = None,
+    nc: NcOpt = None,
+    q: QOpt = None,
+    r: ROpt = None,
+    integral: IntegralOpt = None,
+    preview: PreviewOpt = None,
+    load_nm: LoadNm = None,
+    cbv: CbvOpt = None,
+    cable_length_m: CableLengthM = None,
+    scenario_file: ScenarioFile = None,
+    model: ModelOpt = None,
+    tuned: TunedOpt = None,
+    motion_format: Annotated[MotionFormat, typer.Option(help="The motion sensor's message format.")] = "tss1",
+    mru_rate_hz: Annotated[
+        float, typer.Option(help="The motion sensor's message rate [Hz] (the HIL plant sends at it).")
+    ] = 200.0,
+    telemetry: Annotated[str, typer.Option(help="The runtime's telemetry file.")] = "telemetry.jsonl",
+) -> None:
+    """Write the configuration that runs this controller in the real-time runtime (heavecomp-rt run),
+    with the same values as `run` simulates — --controller best with its identified model, tuned values
+    and payload damping — and, with --hil-out, the HIL plant's (heavecomp-rt hil-plant)."""
+    from heavecomp import rtconfig
+
+    s = _scenario_from_options(locals(), reference_needed=False)
+    fmt = MotionFormat(motion_format).value
+    rt = rtconfig.runtime_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz, telemetry=telemetry)
+    rtconfig.write_toml(rt, out, f"heavecomp-rt run --config {out.name}  (written by heavecomp rt-config)")
+    typer.echo(f"wrote {out}", err=True)
+    if hil_out is not None:
+        hil = rtconfig.hil_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz)
+        comment = f"heavecomp-rt hil-plant --config {hil_out.name}  (written by heavecomp rt-config)"
+        rtconfig.write_toml(hil, hil_out, comment)
+        typer.echo(f"wrote {hil_out}", err=True)
 
 
 scenario_app = typer.Typer(help="Scenario tools: export what a reference produces.", no_args_is_help=True)

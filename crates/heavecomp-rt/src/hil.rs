@@ -60,7 +60,8 @@ pub struct HilConfig {
     pub duration_s: Option<f64>,
     /// Fault injection.
     pub faults: HilFaults,
-    /// The ship's heave: MRU datagrams to the runtime and the winch's motion. Needs `duration_s`.
+    /// The ship's heave: MRU datagrams to the runtime and the winch's motion, until `duration_s`,
+    /// else the end of the reference's scored span (a thesis case's 240 s) or its own length.
     /// Default none: the winch stands still and the motion comes from elsewhere (`replay`).
     pub heave: Option<HeaveConfig>,
 }
@@ -102,14 +103,7 @@ pub struct HilSummary {
 
 /// Runs the HIL plant until `duration_s` or `stop`.
 pub fn run(cfg: &HilConfig, stop: &AtomicBool) -> Result<HilSummary, RtError> {
-    let plant = AnyPlant::new(&cfg.plant).map_err(|e| RtError::Control(e.to_string()))?;
-    let valve = ValveCorrection::new(&cfg.valve).map_err(|e| RtError::Control(e.to_string()))?;
-    let timeout_ok = cfg.command_timeout_s.is_finite() && cfg.command_timeout_s > 0.0;
-    if cfg.feedback_every_ms == 0 || !timeout_ok {
-        return Err(RtError::Control(
-            "feedback_every_ms must be >= 1 and command_timeout_s > 0".into(),
-        ));
-    }
+    let (plant, valve, cfg, mut ship) = prepare(cfg)?;
     let sock = UdpSocket::bind(address("bind", &cfg.bind)?).map_err(|source| RtError::Io {
         what: format!("bind {}", cfg.bind),
         source,
@@ -118,25 +112,56 @@ pub fn run(cfg: &HilConfig, stop: &AtomicBool) -> Result<HilSummary, RtError> {
         what: "bind".into(),
         source,
     })?;
-    let to = address("feedback_to", &cfg.feedback_to)?;
-    let mut ship = match (&cfg.heave, cfg.duration_s) {
-        (None, _) => None,
-        (Some(h), Some(d)) => Some(ShipMotion::new(h, d)?),
-        (Some(_), None) => {
-            return Err(RtError::Control(
-                "heave: the ship's heave is sampled for the run, so duration_s must be set".into(),
-            ))
-        }
-    };
     let io = Io {
         sock: &sock,
-        to,
+        to: address("feedback_to", &cfg.feedback_to)?,
         ship: ship.as_mut(),
     };
     match plant {
-        AnyPlant::Identified(p) => Ok(hil_loop(&p, &valve, cfg, io, stop)),
-        AnyPlant::Hydraulic(p) => Ok(hil_loop(p.as_ref(), &valve, cfg, io, stop)),
+        AnyPlant::Identified(p) => Ok(hil_loop(&p, &valve, &cfg, io, stop)),
+        AnyPlant::Hydraulic(p) => Ok(hil_loop(p.as_ref(), &valve, &cfg, io, stop)),
     }
+}
+
+/// Checks a configuration as [`run`] does at start-up, without binding its command socket.
+pub fn check(cfg: &HilConfig) -> Result<(), RtError> {
+    prepare(cfg).map(|_| ())
+}
+
+/// The plant, the valve driver, the configuration with the heave's duration filled in, and the
+/// ship; or what is wrong with the configuration.
+fn prepare(
+    cfg: &HilConfig,
+) -> Result<(AnyPlant, ValveCorrection, HilConfig, Option<ShipMotion>), RtError> {
+    let plant = AnyPlant::new(&cfg.plant).map_err(|e| RtError::Control(e.to_string()))?;
+    let valve = ValveCorrection::new(&cfg.valve).map_err(|e| RtError::Control(e.to_string()))?;
+    let timeout_ok = cfg.command_timeout_s.is_finite() && cfg.command_timeout_s > 0.0;
+    if cfg.feedback_every_ms == 0 || !timeout_ok {
+        return Err(RtError::Control(
+            "feedback_every_ms must be >= 1 and command_timeout_s > 0".into(),
+        ));
+    }
+    address("bind", &cfg.bind)?;
+    address("feedback_to", &cfg.feedback_to)?;
+    let mut cfg = cfg.clone();
+    let ship = match &cfg.heave {
+        None => None,
+        Some(h) => {
+            let d = cfg
+                .duration_s
+                .or_else(|| h.reference.natural_score_window_s().map(|w| w.1))
+                .or_else(|| h.reference.natural_duration_s())
+                .ok_or_else(|| {
+                    RtError::Control(format!(
+                        "heave: a {} reference has no length of its own, so duration_s must be set",
+                        h.reference.name()
+                    ))
+                })?;
+            cfg.duration_s = Some(d);
+            Some(ShipMotion::new(h, d)?)
+        }
+    };
+    Ok((plant, valve, cfg, ship))
 }
 
 /// The HIL plant's sockets, and the ship if it is one.

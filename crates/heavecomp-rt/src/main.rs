@@ -55,6 +55,15 @@ enum Cmd {
         #[arg(long)]
         duration_s: Option<f64>,
     },
+    /// Check configurations as `run` and `hil-plant` would at start-up, without opening sockets.
+    Check {
+        /// A runtime configuration (`run --config`).
+        #[arg(long)]
+        config: Option<PathBuf>,
+        /// A HIL plant configuration (`hil-plant --config`).
+        #[arg(long)]
+        hil: Option<PathBuf>,
+    },
     /// Send a heave record (CSV) or a motion log (.nmea, .nmea.gz) as MRU datagrams at real time.
     Replay {
         /// The record.
@@ -86,6 +95,12 @@ fn fail(e: impl std::fmt::Display) -> ! {
     std::process::exit(1);
 }
 
+/// Reads a HIL plant configuration, or exits naming the file and the problem.
+fn hil_config(p: &std::path::Path) -> HilConfig {
+    let text = std::fs::read_to_string(p).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
+    toml::from_str::<HilConfig>(&text).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())))
+}
+
 fn main() {
     let cli = Cli::parse();
     let stop = Arc::new(AtomicBool::new(false));
@@ -104,20 +119,29 @@ fn main() {
             let s = runtime::run(&cfg, &stop).unwrap_or_else(|e| fail(e));
             println!("{}", serde_json::to_string(&s).unwrap_or_default());
         }
+        Cmd::Check { config, hil } => {
+            if config.is_none() && hil.is_none() {
+                fail("check: give --config FILE, --hil FILE or both");
+            }
+            if let Some(p) = config {
+                let cfg = RtConfig::load(&p).unwrap_or_else(|e| fail(e));
+                runtime::check(&cfg).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
+                println!("{}: ok", p.display());
+            }
+            if let Some(p) = hil {
+                hil::check(&hil_config(&p))
+                    .unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
+                println!("{}: ok", p.display());
+            }
+        }
         Cmd::HilPlant {
             config,
             plant,
             duration_s,
         } => {
-            let mut cfg = match config {
-                Some(p) => {
-                    let text = std::fs::read_to_string(&p)
-                        .unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
-                    toml::from_str::<HilConfig>(&text)
-                        .unwrap_or_else(|e| fail(format!("{}: {e}", p.display())))
-                }
-                None => HilConfig::default(),
-            };
+            let mut cfg = config
+                .as_deref()
+                .map_or_else(HilConfig::default, hil_config);
             if let Some(k) = plant {
                 cfg.plant = match k {
                     PlantKind::Identified => heavecomp_sim::plant::PlantConfig::default(),

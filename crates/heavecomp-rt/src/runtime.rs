@@ -285,15 +285,28 @@ fn sleep_until(deadline: Instant) {
     }
 }
 
-/// Runs until `duration_s` or until `stop` is set. Errors only at start-up.
-pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
+/// Checks a configuration as [`run`] does at start-up, without opening sockets: every field, the
+/// controller and the preview.
+pub fn check(cfg: &RtConfig) -> Result<(), RtError> {
+    prepare(cfg).map(|_| ())
+}
+
+/// The control loop and the preview of a checked configuration.
+fn prepare(cfg: &RtConfig) -> Result<(ControlLoop, Previewer), RtError> {
     cfg.check()?;
     let period = cfg.period_s();
-    let mut lp = ControlLoop::new(&cfg.control).map_err(|e| RtError::Control(e.to_string()))?;
+    let lp = ControlLoop::new(&cfg.control).map_err(|e| RtError::Control(e.to_string()))?;
     let len = heavecomp_core::pipeline::Controller::preview_len(lp.controller());
     let lead = (cfg.motion.latency_s / period).round() as usize;
-    let mut preview = Previewer::new(&cfg.preview, period, len, lead)
+    let preview = Previewer::new(&cfg.preview, period, len, lead)
         .map_err(|e| RtError::Control(e.to_string()))?;
+    Ok((lp, preview))
+}
+
+/// Runs until `duration_s` or until `stop` is set. Errors only at start-up.
+pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
+    let (mut lp, mut preview) = prepare(cfg)?;
+    let period = cfg.period_s();
     let motion_sock = bind("motion.bind", &cfg.motion.bind)?;
     let plant_sock = bind("plant.bind", &cfg.plant.bind)?;
     let command_to = address("plant.command_to", &cfg.plant.command_to)?;

@@ -38,9 +38,14 @@ pub struct HeaveConfig {
     /// MRU message rate [Hz], in [1, 1000]. Default 20.
     #[serde(default = "default_rate")]
     pub rate_hz: f64,
-    /// Score the runtime from this time [s], ≥ 0 (after the predictor's warm-up). Default 0.
+    /// Score the runtime from this time [s], ≥ 0 (after the predictor's warm-up). Default: the
+    /// start of a thesis case's scored span (120 s), else 0.
     #[serde(default)]
-    pub score_from_s: f64,
+    pub score_from_s: Option<f64>,
+    /// Score it up to this time [s]. Default: the end of a thesis case's scored span (240 s), else
+    /// the end of the run.
+    #[serde(default)]
+    pub score_to_s: Option<f64>,
 }
 
 fn default_send_to() -> String {
@@ -85,7 +90,7 @@ impl RunningStd {
     }
 }
 
-/// What the runtime achieved, scored against the true heave from `score_from_s`.
+/// What the runtime achieved, scored against the true heave over [`score_from_s`, `score_to_s`].
 #[derive(Debug, Clone, Default, PartialEq, Serialize)]
 pub struct HeaveSummary {
     /// MRU datagrams sent.
@@ -108,6 +113,7 @@ pub struct ShipMotion {
     true_rev: Vec<f64>,
     ts: f64,
     score_from_s: f64,
+    score_to_s: f64,
     format: MotionFormat,
     sock: UdpSocket,
     to: SocketAddr,
@@ -139,10 +145,16 @@ impl ShipMotion {
                 cfg.rate_hz
             )));
         }
-        if !(cfg.score_from_s.is_finite() && cfg.score_from_s >= 0.0) {
+        let window = cfg.reference.natural_score_window_s();
+        let score_from_s = cfg.score_from_s.or(window.map(|w| w.0)).unwrap_or(0.0);
+        let score_to_s = cfg
+            .score_to_s
+            .or(window.map(|w| w.1))
+            .unwrap_or(f64::INFINITY);
+        if !(score_from_s.is_finite() && score_from_s >= 0.0 && score_to_s > score_from_s) {
             return Err(RtError::Control(format!(
-                "heave.score_from_s = {} is out of range: must be >= 0 s",
-                cfg.score_from_s
+                "heave.score_from_s = {score_from_s}, score_to_s = {score_to_s}: the scored span must \
+                 start at >= 0 s and end after it starts"
             )));
         }
         let ts = 1.0 / cfg.rate_hz;
@@ -164,7 +176,8 @@ impl ShipMotion {
             sensor_rev,
             true_rev,
             ts,
-            score_from_s: cfg.score_from_s,
+            score_from_s,
+            score_to_s,
             format: cfg.format,
             sock,
             to,
@@ -219,7 +232,8 @@ impl ShipMotion {
     /// Scores sample j: the drum at `position_rev`, the payload `payload_m` from rest relative to
     /// the winch and the tension `tension_n` (NaN without a cable).
     pub fn score(&mut self, j: usize, position_rev: f64, payload_m: f64, tension_n: f64) {
-        if (j as f64) * self.ts < self.score_from_s {
+        let t = j as f64 * self.ts;
+        if t < self.score_from_s || t > self.score_to_s {
             return;
         }
         self.error.push(position_rev - self.true_rev[j]);
@@ -255,7 +269,8 @@ mod tests {
                 send_to: "127.0.0.1:9".into(),
                 format: MotionFormat::Tss1,
                 rate_hz: 20.0,
-                score_from_s: 0.0,
+                score_from_s: None,
+                score_to_s: None,
             },
             10.0,
         )

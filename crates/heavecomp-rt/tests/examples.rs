@@ -1,8 +1,10 @@
-//! Every configuration in examples/rt parses and passes its checks, so the documented examples
-//! cannot rot: `rt-*.toml` as a runtime configuration, `hil-*.toml` as a HIL plant's.
+//! Every configuration in examples/rt passes the start-up checks (`heavecomp-rt check`), so the
+//! documented examples cannot rot: `rt-*.toml` as a runtime configuration, `hil-*.toml` as a HIL
+//! plant's.
 
 use heavecomp_rt::config::RtConfig;
-use heavecomp_rt::hil::HilConfig;
+use heavecomp_rt::hil::{self, HilConfig};
+use heavecomp_rt::runtime;
 use std::path::Path;
 
 #[test]
@@ -16,10 +18,12 @@ fn every_example_configuration_loads() {
             continue;
         }
         if name.starts_with("rt-") {
-            RtConfig::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let cfg = RtConfig::load(&path).unwrap_or_else(|e| panic!("{name}: {e}"));
+            runtime::check(&cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
         } else if name.starts_with("hil-") {
             let text = std::fs::read_to_string(&path).unwrap();
-            toml::from_str::<HilConfig>(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let cfg = toml::from_str::<HilConfig>(&text).unwrap_or_else(|e| panic!("{name}: {e}"));
+            hil::check(&cfg).unwrap_or_else(|e| panic!("{name}: {e}"));
         } else {
             panic!("{name}: neither rt-*.toml nor hil-*.toml");
         }
@@ -30,4 +34,17 @@ fn every_example_configuration_loads() {
         "{seen} example configurations in {}",
         dir.display()
     );
+}
+
+#[test]
+fn a_heave_without_a_length_of_its_own_needs_a_duration() {
+    let text = "[heave]\nreference = {kind = \"sine\", freq_hz = 0.1, amplitude_rev = 1.0}\n";
+    let mut cfg = toml::from_str::<HilConfig>(text).unwrap();
+    let e = hil::check(&cfg).unwrap_err().to_string();
+    assert!(e.contains("duration_s"), "{e}");
+    cfg.duration_s = Some(10.0);
+    hil::check(&cfg).unwrap();
+    // a thesis case has its own (240 s)
+    let case = "[heave]\nreference = {kind = \"case\", case = \"a\"}\n";
+    hil::check(&toml::from_str::<HilConfig>(case).unwrap()).unwrap();
 }

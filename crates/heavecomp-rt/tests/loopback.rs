@@ -386,7 +386,8 @@ fn hil_damps_the_payload_from_the_cable_tension() {
                 send_to: format!("127.0.0.1:{}", motion + off),
                 format: heavecomp_rt::config::MotionFormat::Tss1,
                 rate_hz: 200.0,
-                score_from_s: FROM,
+                score_from_s: Some(FROM),
+                score_to_s: None,
             }),
             ..Default::default()
         };

@@ -1,0 +1,98 @@
+"""Configurations for the real-time runtime from a scenario (docs/runtime.md): the controller a
+simulation runs — ``--controller best`` with its identified model, its tuned values and, on a cable,
+its payload damping — as a ``heavecomp-rt run --config`` file, and the plant and heave the
+simulation ran on as a ``heavecomp-rt hil-plant --config`` file. Both runtimes then run the same
+``ControlLoop`` code on the same values: those of the resolved scenario
+(:func:`heavecomp.api.resolved_scenario`, with the hydraulic plant's own deadband), every default
+written out."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from heavecomp.errors import ConfigError
+from heavecomp.ioutil import atomic_write_text
+
+MOTION_FORMATS = ("tss1", "psxn23")
+
+
+def _format(motion_format: str) -> str:
+    if motion_format not in MOTION_FORMATS:
+        raise ConfigError(f"motion format {motion_format!r} unknown; known: {', '.join(MOTION_FORMATS)}")
+    return motion_format
+
+
+def _mru_rate(mru_rate_hz: float) -> float:
+    if not 1.0 <= mru_rate_hz <= 1000.0:
+        raise ConfigError(f"mru_rate_hz = {mru_rate_hz:g} is out of range: must be in [1, 1000] Hz")
+    return float(mru_rate_hz)
+
+
+def runtime_config(
+    s: dict[str, Any],
+    *,
+    motion_format: str = "tss1",
+    mru_rate_hz: float = 200.0,
+    telemetry: str = "telemetry.jsonl",
+) -> dict[str, Any]:
+    """The runtime configuration (the layout of the Rust ``RtConfig``) that runs scenario ``s``'s
+    controller, valve corrections, payload damping and preview: the loop at 1/ts, a motion sensor
+    of ``motion_format`` sending up to ``mru_rate_hz``, the default addresses and fail-safe. The
+    preview must be one a runtime can have (``hold`` or a predictor: it cannot see the future)."""
+    from heavecomp.api import resolved_scenario
+
+    s = resolved_scenario(s)
+    preview = s["preview"]
+    if preview == "exact":
+        raise ConfigError(
+            "preview exact needs the future, which a runtime does not have: use --preview hold or a predictor "
+            "(ar-adaptive is the project's best)"
+        )
+    ctrl = s["controller"]
+    control: dict[str, Any] = {"controller": ctrl, "valve": s["valve"]}
+    if s.get("payload"):
+        control["payload"] = s["payload"]
+    return {
+        "rate_hz": 1.0 / ctrl["ts_s"],
+        **({"duration_s": s["duration_s"]} if s.get("duration_s") else {}),
+        "preview": preview,
+        "motion": {"format": _format(motion_format), "max_rate_hz": max(200.0, _mru_rate(mru_rate_hz))},
+        "control": control,
+        "telemetry": {"path": telemetry},
+    }
+
+
+def hil_config(s: dict[str, Any], *, motion_format: str = "tss1", mru_rate_hz: float = 200.0) -> dict[str, Any]:
+    """The HIL plant configuration (the layout of the Rust ``HilConfig``) for scenario ``s``: its
+    plant, the valve whose dither the driver adds and, if ``s`` has a reference, the ship sending it
+    as ``motion_format`` datagrams at ``mru_rate_hz`` (over the scenario's duration and scoring
+    window, else the reference's own)."""
+    from heavecomp.api import resolved_scenario
+
+    s = resolved_scenario(s)
+    cfg: dict[str, Any] = {"plant": s["plant"], "valve": s["valve"]}
+    if s.get("duration_s"):
+        cfg["duration_s"] = s["duration_s"]
+    if "reference" in s:
+        heave = {"reference": s["reference"], "format": _format(motion_format), "rate_hz": _mru_rate(mru_rate_hz)}
+        if s.get("score_from_s") is not None:
+            heave["score_from_s"] = s["score_from_s"]
+        cfg["heave"] = heave
+    return cfg
+
+
+def _no_none(o: Any) -> Any:
+    """TOML has no null: a field left unset takes its default."""
+    if isinstance(o, dict):
+        return {k: _no_none(v) for k, v in o.items() if v is not None}
+    if isinstance(o, list | tuple):
+        return [_no_none(v) for v in o]
+    return o
+
+
+def write_toml(cfg: dict[str, Any], path: Path, comment: str) -> None:
+    """Writes ``cfg`` as TOML under a comment line (atomically)."""
+    import tomli_w
+
+    atomic_write_text(path, f"# {comment}\n" + tomli_w.dumps(_no_none(cfg)))

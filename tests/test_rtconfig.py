@@ -1,0 +1,97 @@
+"""`heavecomp rt-config`: the controller a simulation runs, written as the real-time runtime's
+configuration (and the HIL plant's), with the same values — and accepted by `heavecomp-rt check`."""
+
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import tomllib
+from heavecomp import api, rtconfig
+from heavecomp.errors import ConfigError
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def best_on_a_cable():
+    return api.scenario(
+        plant="hydraulic",
+        controller="best",
+        cable_length_m=300,
+        cbv=True,
+        preview="ar-adaptive",
+        reference="case",
+        case="a",
+    )
+
+
+def test_best_on_a_cable_runs_its_own_values_on_the_machine():
+    s = best_on_a_cable()
+    rt = rtconfig.runtime_config(s)
+    resolved = api.resolved_scenario(s)
+    assert rt["control"]["controller"] == resolved["controller"]
+    assert rt["control"]["controller"]["integral"]["ki_v_per_rev_s"] == s["controller"]["integral"]["ki_v_per_rev_s"]
+    assert rt["control"]["valve"] == resolved["valve"]
+    # the payload damping of the 300 m cable: k = E A / l
+    assert rt["control"]["payload"] == s["payload"]
+    assert rt["control"]["payload"]["stiffness_n_per_m"] == pytest.approx(21865.5, rel=1e-4)
+    assert rt["rate_hz"] == pytest.approx(20.0)
+    assert rt["preview"] == {"predicted": "ar-adaptive"}
+    hil = rtconfig.hil_config(s, mru_rate_hz=100.0)
+    assert hil["plant"]["load"]["length_m"] == 300.0 and hil["plant"]["cbv"]["enabled"]
+    assert hil["heave"]["reference"] == {"kind": "case", "case": "a", "noise": False}
+    assert hil["heave"]["rate_hz"] == 100.0
+
+
+def test_the_hydraulic_plants_deadband_is_written_out():
+    # as `run` corrects for it (the thesis's simulator, §5.4), not the identified plant's default
+    s = api.scenario(plant="hydraulic", controller="mpc", preview="hold")
+    db = rtconfig.runtime_config(s)["control"]["valve"]["deadband"]
+    assert (db["lower_edge_v"], db["upper_edge_v"]) == (5.286, 7.145)
+
+
+def test_what_a_runtime_cannot_do_is_refused():
+    with pytest.raises(ConfigError, match="preview exact"):
+        rtconfig.runtime_config(api.scenario(controller="mpc"))
+    with pytest.raises(ConfigError, match="motion format 'nmea'"):
+        rtconfig.runtime_config(api.scenario(preview="hold"), motion_format="nmea")
+    with pytest.raises(ConfigError, match="mru_rate_hz = 5000"):
+        rtconfig.hil_config(api.scenario(preview="hold"), mru_rate_hz=5000)
+
+
+@pytest.fixture(scope="module")
+def heavecomp_rt():
+    if not shutil.which("cargo"):
+        pytest.skip("needs cargo to build heavecomp-rt")
+    b = subprocess.run(
+        ["cargo", "build", "-q", "-p", "heavecomp-rt", "--bin", "heavecomp-rt"],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert b.returncode == 0, b.stderr
+    return REPO / "target" / "debug" / "heavecomp-rt"
+
+
+def test_the_runtime_accepts_what_rt_config_writes(tmp_path, heavecomp_rt):
+    rt, hil = tmp_path / "rt.toml", tmp_path / "hil.toml"
+    args = ["--controller", "best", "--plant", "hydraulic", "--cable-length-m", "300", "--cbv"]
+    args += ["--preview", "ar-adaptive", "--reference", "case", "--case", "a", "--motion-format", "psxn23"]
+    p = subprocess.run(
+        [sys.executable, "-m", "heavecomp", "rt-config", *args, "--out", str(rt), "--hil-out", str(hil)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert p.returncode == 0, p.stderr
+    cfg = tomllib.loads(rt.read_text())
+    assert cfg["motion"]["format"] == "psxn23" and "payload" in cfg["control"]
+    assert tomllib.loads(hil.read_text())["heave"]["format"] == "psxn23"
+    c = subprocess.run([heavecomp_rt, "check", "--config", rt, "--hil", hil], capture_output=True, text=True)
+    assert c.returncode == 0, c.stderr
+    # and a value out of range is named
+    rt.write_text(rt.read_text().replace("rate_hz = 20.0", "rate_hz = 5000.0", 1))
+    c = subprocess.run([heavecomp_rt, "check", "--config", rt], capture_output=True, text=True)
+    assert c.returncode == 1 and "rate_hz" in c.stderr, c.stderr
