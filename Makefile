@@ -1,4 +1,4 @@
-# heavecomp — one command each for a fresh machine (Rust toolchain and Python ≥ 3.10 present):
+# heavecomp — one command each for a fresh machine (Rust toolchain and Python ≥ 3.11 present):
 #   make run     set up a virtualenv with heavecomp and run the main job: every thesis experiment
 #                heavecomp can run, with results.json and report.html in reproduce-out/
 #   make test    set up and run every test (Rust and Python)

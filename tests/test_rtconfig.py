@@ -4,10 +4,10 @@ configuration (and the HIL plant's), with the same values — and accepted by `h
 import shutil
 import subprocess
 import sys
+import tomllib
 from pathlib import Path
 
 import pytest
-import tomllib
 from heavecomp import api, rtconfig
 from heavecomp.errors import ConfigError
 

@@ -12,11 +12,11 @@ import json
 import math
 import re
 import sys
+import tomllib
 from enum import Enum
 from pathlib import Path
 from typing import Annotated, Any
 
-import tomllib
 import typer
 
 from heavecomp import _core

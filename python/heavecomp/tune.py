@@ -22,13 +22,12 @@ or a Dask cluster (the reproduce backends), so the result does not depend on the
 from __future__ import annotations
 
 import math
+import tomllib
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from datetime import datetime, timezone
+from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
-
-import tomllib
 
 from heavecomp.errors import ConfigError, DataError
 from heavecomp.ioutil import atomic_write_text
@@ -228,7 +227,7 @@ def tune(
 
 def write_tuned(path: str | Path, result: TuneResult, command: str = "") -> None:
     """Writes the tuned values and their provenance as TOML (read back by :func:`read_tuned`)."""
-    when = datetime.now(timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
+    when = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
     lines = [
         "# heavecomp tune: values for --controller best (heavecomp.tune.SPACE), and how they were found",
         "[tuned]",
