@@ -13,7 +13,9 @@ def test_tuned_values_are_checked_by_name_and_range():
         tune.check_params({"bogus": 1.0})
     with pytest.raises(ConfigError, match=r"tuned.r = 99 is out of range"):
         tune.check_params({"r": 99})
-    with pytest.raises(ConfigError, match=r"tuned.np = 2 is out of range: must be in \[3, 8\]"):
+    with pytest.raises(ConfigError, match=r"tuned.payload_damping_ratio = 2 is out of range"):
+        tune.check_params({"payload_damping_ratio": 2})
+    with pytest.raises(ConfigError, match=r"tuned.np = 2 is out of range: must be in \[3, 12\]"):
         tune.check_params({"np": 2})
 
 
@@ -31,6 +33,18 @@ def test_tuned_values_scale_the_identified_model_and_keep_user_options():
     assert mine["controller"]["np"] == 4 and mine["controller"]["integral"]["ki_v_per_rev_s"] == 7.0
     with pytest.raises(ConfigError, match="best only"):
         scenario(controller="mpc", tuned={"np": 8})
+
+
+def test_the_tuned_damping_ratio_applies_to_a_cable_only_and_a_users_damping_stays():
+    tuned = {"payload_damping_ratio": 0.5}
+    cable = best_controller(scenario(plant="hydraulic", cable_length_m=300, reference="case", case="a"), tuned=tuned)
+    assert cable["payload"]["damping_ratio"] == 0.5
+    assert cable["payload"]["stiffness_n_per_m"] == pytest.approx(21865.5, rel=1e-4)
+    rigid = best_controller(scenario(plant="hydraulic", reference="case", case="a"), tuned=tuned)
+    assert not rigid.get("payload")
+    mine = {"stiffness_n_per_m": 2.0e4, "static_tension_n": 8855.4, "damping_ratio": 0.3, "leak_s": 5.0}
+    s = scenario(plant="hydraulic", cable_length_m=300, reference="case", case="a") | {"payload": mine}
+    assert best_controller(s, tuned=tuned)["payload"] == mine
 
 
 def test_tuned_file_round_trip_and_errors(tmp_path):

@@ -4,8 +4,9 @@ On the hydraulic plant with the counter-balance valve and a 903 kg payload on a 
 length (the simulator's cable, heavecomp_sim's load.rs), the winch heaving with the set-point, prints
 per case the drum's tracking error std and the payload's motion std in the earth's frame (both in rev
 of drum, i.e. metres / 1.277), for the thesis MPC and PID, and for best with its payload damping
-(heavecomp_core::pipeline::PayloadCompensation, ζ_a 0.2) with the cable profile's values (what best
-uses on a cable) and with the default profile's, and without the damping (``"payload": None``).
+(heavecomp_core::pipeline::PayloadCompensation) with the values of its cable profile (what best uses
+on a cable: ``short-cable`` or ``cable`` by the bounce frequency, ζ_a included) and with the default
+profile's, and without the damping (``"payload": None``).
 
 Run: ``python docs/analysis/payload_cable.py``  (about a minute on two cores)
 """

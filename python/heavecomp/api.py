@@ -204,11 +204,13 @@ def best_controller(
         model = _BEST_MODELS[key]
     load = s.get("plant", {}).get("load")
     comp = _core.payload_compensation(load) if load is not None else None
-    if comp is not None and "payload" not in s:
+    user_payload = "payload" in s
+    if comp is not None and not user_payload:
         # an elastic cable: damp the payload's bounce from the tension (heavecomp_core::pipeline);
         # without it best rings the bounce of a 10–300 m cable (docs/tuning.md)
         s["payload"] = comp
-    user_set = set(ctrl) | set(ctrl.get("integral") or {})  # the user's MPC options stay
+    # the user's MPC options and payload damping stay
+    user_set = set(ctrl) | set(ctrl.get("integral") or {}) | ({"payload_damping_ratio"} if user_payload else set())
     if tuned is None:
         # on an elastic cable the values tuned for one (the default profile's run away on a 10 m cable)
         tuned = tune.RECORDED_PROFILES[cable_profile(comp)] if comp is not None else tune.RECORDED

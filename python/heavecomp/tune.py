@@ -34,17 +34,27 @@ from heavecomp.ioutil import atomic_write_text
 
 # name → (low, high, kind): "log" and "float" are continuous, "int" integer
 SPACE: dict[str, tuple[float, float, str]] = {
-    "corner_scale": (0.5, 4.0, "log"),
+    "corner_scale": (0.5, 8.0, "log"),
     "gain_scale": (0.7, 1.4, "float"),
-    "r": (0.05, 5.0, "log"),
-    "np": (3, 8, "int"),
+    "r": (0.05, 50.0, "log"),
+    "np": (3, 12, "int"),
     "nc": (1, 3, "int"),
     "ki_v_per_rev_s": (1.0, 50.0, "log"),
+    # ζ_a of the payload damping (heavecomp_core::pipeline::PayloadCompensation); on a cable only
+    "payload_damping_ratio": (0.05, 1.0, "log"),
 }
 
 # the untuned controller (the thesis MPC's weights and horizons, the identified model as it is,
 # Ki = 10): the search's first point, and what `best` uses if the package has no best_tuned.toml
-UNTUNED: dict[str, float] = {"corner_scale": 1.0, "gain_scale": 1.0, "r": 0.5, "np": 5, "nc": 1, "ki_v_per_rev_s": 10.0}
+UNTUNED: dict[str, float] = {
+    "corner_scale": 1.0,
+    "gain_scale": 1.0,
+    "r": 0.5,
+    "np": 5,
+    "nc": 1,
+    "ki_v_per_rev_s": 10.0,
+    "payload_damping_ratio": 0.2,
+}
 
 
 # recorded tuning profiles: name → the file in the package that `heavecomp tune --profile NAME` wrote,
@@ -93,7 +103,8 @@ def check_params(p: dict[str, Any]) -> dict[str, float]:
 
 def apply(best_scenario: dict[str, Any], params: dict[str, Any], keep: Iterable[str] = ()) -> dict[str, Any]:
     """The ``best`` scenario (from :func:`~heavecomp.api.best_controller`) with tuned values; the
-    MPC options named in ``keep`` (``r``, ``np``, ``nc``, ``ki_v_per_rev_s``: the user set them) stay."""
+    options named in ``keep`` (``r``, ``np``, ``nc``, ``ki_v_per_rev_s``, ``payload_damping_ratio``:
+    the user set them) stay. The damping ratio applies to a scenario with payload damping only."""
     p = check_params(params)
     keep = set(keep)
     s = dict(best_scenario)
@@ -108,6 +119,8 @@ def apply(best_scenario: dict[str, Any], params: dict[str, Any], keep: Iterable[
         integral["ki_v_per_rev_s"] = p["ki_v_per_rev_s"]
     c["integral"] = integral
     s["controller"] = c
+    if s.get("payload") and "payload_damping_ratio" not in keep:
+        s["payload"] = {**s["payload"], "damping_ratio": p["payload_damping_ratio"]}
     return s
 
 

@@ -43,7 +43,7 @@ fn bench_pid_and_loop(c: &mut Criterion) {
             })))
         })
     });
-    let table: Vec<f64> = (0..86).map(reference).collect();
+    let table: Vec<f64> = (0..96).map(reference).collect();
     // the thesis MPC, and `--controller best`'s shape: the tuned horizons and weight
     // (python/heavecomp/best_tuned.toml: Np = 3, Nc = 2, R = 0.109, so the QP path; the Kalman
     // velocity estimate), the parallel
@@ -86,22 +86,25 @@ fn bench_pid_and_loop(c: &mut Criterion) {
             None,
         ),
         (
-            // the short-cable profile (best_tuned_short_cable.toml: Np = 7, Nc = 2) with the payload
-            // damping from a tension reading (a 10 m cable, 903 kg)
+            // the short-cable profile (best_tuned_short_cable.toml: Np = 10, Nc = 2, ζ_a = 0.076)
+            // with the payload damping from a tension reading (a 10 m cable, 903 kg)
             "control_loop_step_best_short_cable",
             MpcConfig {
-                np: 7,
+                np: 10,
                 nc: 2,
-                r: 4.96,
+                r: 12.6,
                 velocity_estimate: kalman,
                 integral: Some(ParallelIntegral {
-                    ki_v_per_rev_s: 6.06,
+                    ki_v_per_rev_s: 7.68,
                     ..Default::default()
                 }),
                 ..Default::default()
             },
             best_valve,
-            Some(PayloadCompensation::new(656_000.0, 8_856.0)),
+            Some(PayloadCompensation {
+                damping_ratio: 0.076,
+                ..PayloadCompensation::new(656_000.0, 8_856.0)
+            }),
         ),
     ];
     for (name, mpc, valve, payload) in configs {
