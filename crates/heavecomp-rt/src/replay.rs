@@ -9,10 +9,9 @@
 //! median intervals: a gap stays a gap, the runtime must see it).
 
 use crate::config::{address, MotionFormat};
-use crate::runtime::RtError;
+use crate::runtime::{sender, RtError};
 use heavecomp_core::mru::{nmea, tss1};
 use std::io::{BufRead, BufReader, Read};
-use std::net::UdpSocket;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
@@ -259,15 +258,7 @@ pub fn run(cfg: &ReplayConfig, stop: &AtomicBool) -> Result<u64, RtError> {
     let end = cfg.duration_s.map_or(f64::INFINITY, |d| cfg.start_s + d);
     s.retain(|x| x.t_s >= cfg.start_s && x.t_s <= end);
     let to = address("to", &cfg.to)?;
-    let local = if to.is_ipv4() {
-        "127.0.0.1:0"
-    } else {
-        "[::1]:0"
-    };
-    let sock = UdpSocket::bind(local).map_err(|source| RtError::Io {
-        what: "replay socket".into(),
-        source,
-    })?;
+    let sock = sender(to, "replay socket")?;
     let t0 = Instant::now();
     let mut buf = Vec::with_capacity(64);
     let mut sent = 0;

@@ -117,6 +117,20 @@ fn bind(field: &'static str, addr: &str) -> Result<UdpSocket, RtError> {
     Ok(s)
 }
 
+/// A socket that sends to `to` from an ephemeral loopback port of its address family (`what`
+/// names it in an error).
+pub(crate) fn sender(to: std::net::SocketAddr, what: &str) -> Result<UdpSocket, RtError> {
+    let local = if to.is_ipv4() {
+        "127.0.0.1:0"
+    } else {
+        "[::1]:0"
+    };
+    UdpSocket::bind(local).map_err(|source| RtError::Io {
+        what: what.into(),
+        source,
+    })
+}
+
 /// Counts by (group, name).
 type Counts = BTreeMap<(&'static str, &'static str), u64>;
 
@@ -198,15 +212,7 @@ impl Telemetry {
             Some(Sink::File(BufWriter::new(f)))
         } else if let Some(u) = &cfg.telemetry.udp {
             let to = address("telemetry.udp", u)?;
-            let local = if to.is_ipv4() {
-                "127.0.0.1:0"
-            } else {
-                "[::1]:0"
-            };
-            let s = UdpSocket::bind(local).map_err(|source| RtError::Io {
-                what: "telemetry socket".into(),
-                source,
-            })?;
+            let s = sender(to, "telemetry socket")?;
             s.connect(to).map_err(|source| RtError::Io {
                 what: format!("telemetry.udp {u}"),
                 source,

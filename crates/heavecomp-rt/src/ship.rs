@@ -17,7 +17,7 @@
 
 use crate::config::{address, MotionFormat};
 use crate::replay::{encode, Sample};
-use crate::runtime::RtError;
+use crate::runtime::{sender, RtError};
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::reference::{Drive, ReferenceConfig};
 use serde::{Deserialize, Serialize};
@@ -163,15 +163,7 @@ impl ShipMotion {
         let truth = cfg.reference.noise_free();
         let true_rev = closed_loop(truth.as_ref().unwrap_or(&cfg.reference), ts, n + 1)?;
         let to = address("heave.send_to", &cfg.send_to)?;
-        let local = if to.is_ipv4() {
-            "127.0.0.1:0"
-        } else {
-            "[::1]:0"
-        };
-        let sock = UdpSocket::bind(local).map_err(|source| RtError::Io {
-            what: "heave socket".into(),
-            source,
-        })?;
+        let sock = sender(to, "heave socket")?;
         Ok(Self {
             sensor_rev,
             true_rev,
