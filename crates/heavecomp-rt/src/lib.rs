@@ -7,7 +7,8 @@
 //! * [`hil`] — the simulator's plant at real time behind the protocol;
 //! * [`ship`] — the ship's heave for the HIL plant: MRU datagrams, the winch's motion, the scores;
 //! * [`replay`] — a heave record or a motion log sent as MRU datagrams at real time;
-//! * [`config`] — the TOML configuration, checked at start-up.
+//! * [`config`] — the TOML configuration, checked at start-up;
+//! * [`stats`] — running statistics for the summaries.
 
 pub mod config;
 pub mod failsafe;
@@ -17,3 +18,4 @@ pub mod protocol;
 pub mod replay;
 pub mod runtime;
 pub mod ship;
+pub mod stats;

@@ -27,7 +27,7 @@ use crate::config::{address, RtConfig, RtConfigError};
 use crate::failsafe::{Failsafe, Mode, Observed, Transition};
 use crate::motion::{Motion, MotionInput};
 use crate::protocol::{Command, Feedback, COMMAND_LEN};
-use crate::ship::RunningStd;
+use crate::stats::RunningStd;
 use heavecomp_core::pipeline::ControlLoop;
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};

@@ -18,6 +18,7 @@
 use crate::config::{address, MotionFormat};
 use crate::replay::{encode, Sample};
 use crate::runtime::{sender, RtError};
+use crate::stats::RunningStd;
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::reference::{Drive, ReferenceConfig};
 use serde::{Deserialize, Serialize};
@@ -56,38 +57,6 @@ fn default_format() -> MotionFormat {
 }
 fn default_rate() -> f64 {
     20.0
-}
-
-/// A running mean and standard deviation (Welford's update).
-#[derive(Debug, Clone, Copy, Default, PartialEq)]
-pub struct RunningStd {
-    n: u64,
-    mean: f64,
-    m2: f64,
-}
-
-impl RunningStd {
-    /// Adds a sample.
-    pub fn push(&mut self, x: f64) {
-        self.n += 1;
-        let d = x - self.mean;
-        self.mean += d / self.n as f64;
-        self.m2 += d * (x - self.mean);
-    }
-
-    /// The sample standard deviation; NaN with fewer than two samples.
-    pub fn std(&self) -> f64 {
-        if self.n > 1 {
-            (self.m2 / (self.n - 1) as f64).sqrt()
-        } else {
-            f64::NAN
-        }
-    }
-
-    /// Samples taken.
-    pub fn count(&self) -> u64 {
-        self.n
-    }
 }
 
 /// What the runtime achieved, scored against the true heave over [`score_from_s`, `score_to_s`].
