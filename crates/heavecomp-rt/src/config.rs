@@ -36,7 +36,8 @@ pub struct MotionConfig {
     #[serde(default)]
     pub lever_arm_m: [f64; 2],
     /// Sensor-to-valve latency to compensate [s], ≥ 0: the controller's set-point is the heave
-    /// predicted this far ahead (needs a predicted preview). Default 0.
+    /// predicted this far ahead, interpolated within a period (needs a predicted preview).
+    /// Default 0.
     #[serde(default)]
     pub latency_s: f64,
     /// Highest accepted message rate [Hz]; faster datagrams are dropped and counted. Default 200.

@@ -9,6 +9,9 @@
 //!   Hold: neutral (or ramp)                                           ─ send command ─ telemetry line
 //! ```
 //!
+//! A predicted preview is shifted ahead by `motion.latency_s`, a fraction of a period included
+//! ([`Previewer::window_ahead`] interpolates between the predicted samples).
+//!
 //! The heave predictor is fed every period the motion stream is intact, in Hold as in Run, and is
 //! reset on resuming only if the stream broke (silent or flagged) meanwhile: a hold for a plant
 //! fault or an overrun does not cost the predictor its warm-up (120 s for `ar-adaptive`).
@@ -303,7 +306,7 @@ fn prepare(cfg: &RtConfig) -> Result<(ControlLoop, Previewer), RtError> {
     let period = cfg.period_s();
     let lp = ControlLoop::new(&cfg.control).map_err(|e| RtError::Control(e.to_string()))?;
     let len = heavecomp_core::pipeline::Controller::preview_len(lp.controller());
-    let lead = (cfg.motion.latency_s / period).round() as usize;
+    let lead = cfg.motion.latency_s / period;
     let preview = Previewer::new(&cfg.preview, period, len, lead)
         .map_err(|e| RtError::Control(e.to_string()))?;
     Ok((lp, preview))
@@ -458,7 +461,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         let cmd = match (failsafe.mode(), heave, position) {
             (Mode::Run, Some(h), Some(p)) => {
                 let r = [h / M_PER_REV];
-                let window = preview.window(&r);
+                let window = preview.window_ahead(&r, cfg.motion.latency_s / period);
                 let obs = Observation {
                     position_rev: p,
                     reference_rev: window,

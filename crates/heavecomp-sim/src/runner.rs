@@ -115,7 +115,7 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         .map(|c| c.build(ts, n + preview))
         .transpose()?;
     let heave = clean.as_ref().unwrap_or(&drive);
-    let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0)?;
+    let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0.0)?;
     let timing = Timing {
         n,
         substeps,
