@@ -49,6 +49,12 @@ def test_run_json_contract():
     assert 0 < out["error_std_rev"] < 0.05
 
 
+def test_best_is_reported_as_best():
+    p = cli("run", "--controller", "best", "--reference", "sine", "--duration-s", "10", "--json")
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["controller"] == "best"
+
+
 def test_run_heave_file(heave_csv):
     rows = "\n".join(f"{0.1 * k:.1f},{0.5 * __import__('math').sin(0.1 * k):.6f}" for k in range(600))
     p = cli(

@@ -8,6 +8,7 @@ plot is asked for, so ``heavecomp --help`` stays fast.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import re
@@ -356,6 +357,9 @@ def run(
     from heavecomp.api import run_scenario
 
     res = run_scenario(_scenario_from_options(locals()))
+    if controller == Controller.best:
+        # best is an MPC configuration; report it by the name the user chose
+        res = dataclasses.replace(res, controller="best")
     if trace_csv:
         res.trace.to_csv(trace_csv)
     if plot:

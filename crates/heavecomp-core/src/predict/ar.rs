@@ -134,7 +134,7 @@ impl ArConfig {
             return Err(ConfigError::OutOfRange {
                 field: "predict.fit_window_s",
                 value: self.fit_window_s,
-                bound: "long enough for 3 (order + 1) decimated samples",
+                bound: "long enough for 3 × (order + 1) decimated samples",
             });
         }
         self.gap.validate()
