@@ -88,7 +88,8 @@ pub struct ShipMotion {
     to: SocketAddr,
     datagram: Vec<u8>,
     next: usize,
-    summary: HeaveSummary,
+    /// Datagrams sent.
+    sent: u64,
     error: RunningStd,
     payload: RunningStd,
     tension: RunningStd,
@@ -144,7 +145,7 @@ impl ShipMotion {
             to,
             datagram: Vec::with_capacity(64),
             next: 0,
-            summary: HeaveSummary::default(),
+            sent: 0,
             error: RunningStd::default(),
             payload: RunningStd::default(),
             tension: RunningStd::default(),
@@ -171,7 +172,7 @@ impl ShipMotion {
         };
         encode(&s, self.format, &mut self.datagram);
         if self.sock.send_to(&self.datagram, self.to).is_ok() {
-            self.summary.sent += 1;
+            self.sent += 1;
         }
     }
 
@@ -210,11 +211,11 @@ impl ShipMotion {
     pub fn summary(&self) -> HeaveSummary {
         let some = |s: &RunningStd| (s.count() > 1).then(|| s.std());
         HeaveSummary {
+            sent: self.sent,
             scored: self.error.count(),
             error_std_rev: self.error.std(),
             payload_std_rev: some(&self.payload),
             tension_std_n: some(&self.tension),
-            ..self.summary.clone()
         }
     }
 }

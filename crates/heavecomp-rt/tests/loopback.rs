@@ -98,6 +98,28 @@ fn sensor(to: u16, feedback: u16) {
     }
 }
 
+/// Runs the HIL plant, the motion sensor and the runtime together; the runtime's summary.
+fn rig(hil_cfg: &HilConfig, sensor: impl FnOnce() + Send, cfg: &RtConfig) -> runtime::Summary {
+    let stop = AtomicBool::new(false);
+    std::thread::scope(|sc| {
+        let h = sc.spawn(|| hil::run(hil_cfg, &stop).unwrap());
+        let m = sc.spawn(sensor);
+        let s = runtime::run(cfg, &stop).unwrap();
+        m.join().unwrap();
+        h.join().unwrap();
+        s
+    })
+}
+
+/// The telemetry file's JSON lines.
+fn telemetry_lines(path: &std::path::Path) -> Vec<Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
 /// A clean motion sensor: the 0.1 Hz, 0.6 m heave at 20 Hz for `run_s`, silent over `dropout`.
 fn sine_sensor(to: u16, run_s: f64, dropout: Option<[f64; 2]>) {
     let s = UdpSocket::bind("127.0.0.1:0").unwrap();
@@ -135,20 +157,8 @@ fn faults_hold_the_valve_neutral_and_the_runtime_recovers() {
         },
         ..Default::default()
     };
-    let stop = AtomicBool::new(false);
-    let summary = std::thread::scope(|sc| {
-        let h = sc.spawn(|| hil::run(&hil_cfg, &stop).unwrap());
-        let m = sc.spawn(|| sensor(motion, feedback));
-        let s = runtime::run(&cfg, &stop).unwrap();
-        m.join().unwrap();
-        h.join().unwrap();
-        s
-    });
-    let text = std::fs::read_to_string(&telemetry).unwrap();
-    let lines: Vec<Value> = text
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    let summary = rig(&hil_cfg, || sensor(motion, feedback), &cfg);
+    let lines = telemetry_lines(&telemetry);
     let ticks: Vec<&Value> = lines
         .iter()
         .filter(|v| v.get("k").is_some() && v.get("event").is_none())
@@ -282,21 +292,11 @@ fn hil_tracks_like_the_offline_simulation() {
         duration_s: Some(12.5),
         ..Default::default()
     };
-    let stop = AtomicBool::new(false);
-    let summary = std::thread::scope(|sc| {
-        let h = sc.spawn(|| hil::run(&hil_cfg, &stop).unwrap());
-        let m = sc.spawn(|| sine_sensor(motion, 12.0, None));
-        let s = runtime::run(&cfg, &stop).unwrap();
-        m.join().unwrap();
-        h.join().unwrap();
-        s
-    });
+    let summary = rig(&hil_cfg, || sine_sensor(motion, 12.0, None), &cfg);
     // (the acceptance run in docs/runtime.md reports zero; a shared CI machine may steal a period)
     assert!(summary.missed_deadlines <= 2, "{summary:?}");
-    let text = std::fs::read_to_string(&telemetry).unwrap();
-    let errs: Vec<f64> = text
-        .lines()
-        .map(|l| serde_json::from_str::<Value>(l).unwrap())
+    let errs: Vec<f64> = telemetry_lines(&telemetry)
+        .into_iter()
         .filter(|v| v["t_s"].as_f64().is_some_and(|t| t >= 2.0) && v.get("event").is_none())
         .filter_map(|v| v["error_rev"].as_f64())
         .collect();
@@ -441,10 +441,8 @@ fn hil_damps_the_payload_from_the_cable_tension() {
         "{rt_lost:?}"
     );
     let damping = |telemetry: &std::path::Path| -> Vec<(bool, f64)> {
-        std::fs::read_to_string(telemetry)
-            .unwrap()
-            .lines()
-            .map(|l| serde_json::from_str::<Value>(l).unwrap())
+        telemetry_lines(telemetry)
+            .into_iter()
             .filter(|v| v["event"] == "damping")
             .map(|v| (v["on"] == true, v["t_s"].as_f64().unwrap()))
             .collect()
@@ -487,19 +485,12 @@ fn only_a_motion_dropout_resets_the_heave_predictor() {
         },
         ..Default::default()
     };
-    let stop = AtomicBool::new(false);
-    std::thread::scope(|sc| {
-        let h = sc.spawn(|| hil::run(&hil_cfg, &stop).unwrap());
-        let m = sc.spawn(|| sine_sensor(motion, RUN, Some([8.0, 8.5])));
-        runtime::run(&cfg, &stop).unwrap();
-        m.join().unwrap();
-        h.join().unwrap();
-    });
-    let text = std::fs::read_to_string(&telemetry).unwrap();
-    let lines: Vec<Value> = text
-        .lines()
-        .map(|l| serde_json::from_str(l).unwrap())
-        .collect();
+    rig(
+        &hil_cfg,
+        || sine_sensor(motion, RUN, Some([8.0, 8.5])),
+        &cfg,
+    );
+    let lines = telemetry_lines(&telemetry);
     // the predictor's state in the first period of Run after each hold that began after `from_s`
     let first_run_after = |from_s: f64| {
         let resume = lines
