@@ -236,8 +236,8 @@ fn hil_loop<P: Plant>(
                 ship.send(j);
                 let p = plant.measured_position_rev(&x);
                 ship.score(j, p, plant.payload_m(&x), plant.tension_n(&x));
-                plant.set_support_acceleration(&mut x, ship.acceleration_mps2(j));
             }
+            plant.set_support_acceleration(&mut x, ship.acceleration_mps2(t));
         }
         plant.step(&mut x, valve.with_dither(v, t), dt);
         if i % cfg.feedback_every_ms as u64 == 0 {

@@ -6,11 +6,8 @@
 //! sampled at the MRU rate 1/T: sample j is sent at plant time j T as a TSS1 or `$PSXN,23` datagram
 //! (with their 1 cm resolution, as a real sensor's). The winch's vertical position is the true
 //! heave z(j) = M (r(j) − r(0)), M = π · 0.4064 m per revolution (thesis §4.4.2), and its
-//! acceleration, held over the sample as in the offline runner, is the central difference
-//!
-//! ```text
-//! a(j) = M (r(j+1) − 2 r(j) + r(j−1)) / T²,   a(0) = 0.
-//! ```
+//! acceleration, set at every plant step as in the offline runner, is the central difference at
+//! the samples, interpolated between them ([`heavecomp_sim::winch`]).
 //!
 //! A noisy thesis case sends the noisy heave, while the winch moves with the noise-free one and the
 //! scores are taken against it, as the offline `true_metrics`.
@@ -21,6 +18,7 @@ use crate::runtime::{sender, RtError};
 use crate::stats::RunningStd;
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::reference::{Drive, ReferenceConfig};
+use heavecomp_sim::winch;
 use serde::{Deserialize, Serialize};
 use std::net::{SocketAddr, UdpSocket};
 
@@ -78,7 +76,7 @@ pub struct HeaveSummary {
 pub struct ShipMotion {
     /// What the MRU reports [rev through the drum].
     sensor_rev: Vec<f64>,
-    /// What the winch does [rev through the drum], one sample more (for the central difference).
+    /// What the winch does [rev through the drum], two samples more (for the central differences).
     true_rev: Vec<f64>,
     ts: f64,
     score_from_s: f64,
@@ -131,7 +129,7 @@ impl ShipMotion {
         let n = (duration_s / ts).ceil() as usize + 1;
         let sensor_rev = closed_loop(&cfg.reference, ts, n)?;
         let truth = cfg.reference.noise_free();
-        let true_rev = closed_loop(truth.as_ref().unwrap_or(&cfg.reference), ts, n + 1)?;
+        let true_rev = closed_loop(truth.as_ref().unwrap_or(&cfg.reference), ts, n + 2)?;
         let to = address("heave.send_to", &cfg.send_to)?;
         let sock = sender(to, "heave socket")?;
         Ok(Self {
@@ -176,14 +174,11 @@ impl ShipMotion {
         }
     }
 
-    /// The winch's acceleration over sample j [m/s², up] (module docs).
-    pub fn acceleration_mps2(&self, j: usize) -> f64 {
-        let r = &self.true_rev;
-        if j == 0 {
-            0.0
-        } else {
-            (r[j + 1] - 2.0 * r[j] + r[j - 1]) * M_PER_REV / (self.ts * self.ts)
-        }
+    /// The winch's acceleration at plant time `t_s` [m/s², up] (module docs).
+    pub fn acceleration_mps2(&self, t_s: f64) -> f64 {
+        let s = (t_s / self.ts).max(0.0);
+        let k = s.floor();
+        winch::acceleration_mps2(&self.true_rev, self.ts, k as usize, s - k)
     }
 
     /// The winch's height at sample j from where it started [m].
@@ -250,11 +245,17 @@ mod tests {
         let w = std::f64::consts::TAU * f;
         for j in [5usize, 37, 150] {
             let t = j as f64 * 0.05;
-            let exact = -w * w * a * M_PER_REV * (w * t).sin();
-            assert!((s.acceleration_mps2(j) - exact).abs() < 1e-3 * w * w * a * M_PER_REV);
+            for dt in [0.0, 0.013, 0.031] {
+                let exact = -w * w * a * M_PER_REV * (w * (t + dt)).sin();
+                let got = s.acceleration_mps2(t + dt);
+                assert!(
+                    (got - exact).abs() < 2e-3 * w * w * a * M_PER_REV,
+                    "{t} + {dt}: {got}"
+                );
+            }
             assert!((s.winch_m(j) - a * M_PER_REV * (w * t).sin()).abs() < 1e-12);
         }
-        assert_eq!(s.acceleration_mps2(0), 0.0);
+        assert_eq!(s.acceleration_mps2(0.0), 0.0);
     }
 
     #[test]

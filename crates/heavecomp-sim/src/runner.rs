@@ -8,6 +8,7 @@
 //!     θ_meas = encoder(θ(t_k))
 //!     (u, v, status) = loop.step(θ_meas, r(k … k+Np))
 //!     for s = 0 … ts/dt − 1:             t = t_k + s·dt
+//!         plant.set_support_acceleration(a_winch(t))      (a payload on a cable; `winch`)
 //!         plant.step(clamp(v + dither(t)), dt)
 //! ```
 
@@ -19,6 +20,7 @@ use crate::preview::Previewer;
 use crate::reference::{Drive, ValveProfile};
 use crate::scenario::Scenario;
 use crate::trace::Trace;
+use crate::winch;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::M_PER_REV;
@@ -162,8 +164,8 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
 /// The fixed-step loop for one plant type. Stops early if the plant reports a fault.
 ///
 /// The winch heaves with the true set-point z = M r(k) (`heave`): a hanging payload feels its
-/// acceleration, by central differences a(k) = M (r(k+1) − 2 r(k) + r(k−1)) / ts², held over
-/// the sample.
+/// acceleration at every plant step ([`winch::acceleration_mps2`]: central differences,
+/// interpolated between samples).
 fn simulate<P: Plant, C: Controller>(
     plant: &P,
     lp: &mut ControlLoop<C>,
@@ -220,18 +222,19 @@ fn simulate<P: Plant, C: Controller>(
         let [pa, pb] = plant.pressures_bar(&x);
         tr.pressure_a_bar.push(pa);
         tr.pressure_b_bar.push(pb);
-        let z = match heave {
-            Drive::SetPoint(h) => {
-                let a = (h[k + 1] - 2.0 * h[k] + h[k.saturating_sub(1)]) * M_PER_REV / (ts * ts);
-                plant.set_support_acceleration(&mut x, if k == 0 { 0.0 } else { a });
-                (h[k] - h[0]) * M_PER_REV
-            }
-            Drive::Valve(_) => 0.0,
+        let h = match heave {
+            Drive::SetPoint(h) => h.as_slice(),
+            Drive::Valve(_) => &[],
         };
+        let z = h.first().map_or(0.0, |h0| (h[k] - h0) * M_PER_REV);
         tr.payload_m.push(z + plant.payload_m(&x));
         tr.tension_n.push(plant.tension_n(&x));
         for s in 0..substeps {
             let t = t_k + s as f64 * dt;
+            if !h.is_empty() {
+                let a = winch::acceleration_mps2(h, ts, k, s as f64 / substeps as f64);
+                plant.set_support_acceleration(&mut x, a);
+            }
             let v = match profile {
                 Some(p) => p.at(t),
                 None => valve_v,
