@@ -96,6 +96,11 @@ def test_search_starts_from_the_untuned_and_recorded_values_and_never_ends_worse
     assert len(res.trials) == 4 and res.trials[0]["params"] == tune.UNTUNED and res.trials[1]["params"] == start
     assert res.objective <= res.trials[1]["objective"]
     assert math.isfinite(res.objective) and res.objective <= res.untuned_objective
+    # several start points, queued in order after the untuned one, duplicates once
+    other = {**tune.UNTUNED, "np": 7}
+    res = tune.tune(cases, trials=4, seed=1, parallel=2, workers=1, start=[start, tune.UNTUNED, other, start])
+    assert [t["params"] for t in res.trials[:3]] == [tune.UNTUNED, start, other]
+    assert res.objective <= min(t["objective"] for t in res.trials[:3])
     assert set(res.ratios) == {"sine"}
     with pytest.raises(ConfigError, match="trials"):
         tune.tune(cases, trials=0)

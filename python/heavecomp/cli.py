@@ -677,8 +677,9 @@ def tune(
     profile: Annotated[
         str,
         typer.Option(
-            help="Which ensemble, and whose recorded values to start from: default (clean motion-sensor data), "
-            "noisy-sensor (the thesis's noisy test cases) or cable (elastic-cable loads, scored by the payload)."
+            help="Which ensemble, and whose recorded values to start from (then every other profile's): default "
+            "(clean motion-sensor data), noisy-sensor (the thesis's noisy test cases), cable or short-cable "
+            "(100–1000 m or 10–30 m elastic cables, scored by the payload)."
         ),
     ] = "default",
 ) -> None:
@@ -708,7 +709,7 @@ def tune(
             workers,
             dask_scheduler,
             lambda: bar.advance(task),
-            start=RECORDED_PROFILES[profile],
+            start=[RECORDED_PROFILES[profile], *(v for k, v in RECORDED_PROFILES.items() if k != profile)],
         )
     command = "heavecomp tune " + " ".join(sys.argv[2:]) if len(sys.argv) > 1 else "heavecomp tune"
     write_tuned(out, res, command)

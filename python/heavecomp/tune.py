@@ -170,12 +170,12 @@ def tune(
     workers: int | None = None,
     dask_scheduler: str | None = None,
     progress=None,
-    start: dict[str, Any] | None = None,
+    start: dict[str, Any] | Iterable[dict[str, Any]] | None = None,
 ) -> TuneResult:
     """Tunes ``best`` on ``cases`` (name → scenario with plant and preview set; default the
     registry's ``TUNING_CASES``): the baseline runs the thesis MPC on each, the trials ``best``.
-    The search starts from the untuned values and then ``start`` (the CLI passes the recorded
-    values)."""
+    The search starts from the untuned values and then ``start``, one set of values or several
+    (the CLI passes the profile's recorded values, then the other profiles')."""
     try:
         import optuna
     except ImportError:
@@ -207,11 +207,15 @@ def tune(
 
     optuna.logging.set_verbosity(optuna.logging.WARNING)
     study = optuna.create_study(direction="minimize", sampler=optuna.samplers.TPESampler(seed=seed))
-    # the untuned controller is the first point, the recorded values (the last tuning) the second:
-    # a retuning never ends worse than either on the ensemble
-    study.enqueue_trial(dict(UNTUNED))
-    if start is not None and check_params(start) != UNTUNED:
-        study.enqueue_trial(check_params(start))
+    # the untuned controller is the first point, then the start points (the last tuning first):
+    # a retuning never ends worse than any of them on the ensemble
+    starts = [] if start is None else [start] if isinstance(start, dict) else list(start)
+    queued = [dict(UNTUNED)]
+    for p in map(check_params, starts):
+        if p not in queued:
+            queued.append(p)
+    for p in queued:
+        study.enqueue_trial(p)
     history: list[dict[str, Any]] = []
     done = 0
     while done < trials:
