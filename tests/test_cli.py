@@ -55,6 +55,16 @@ def test_best_is_reported_as_best():
     assert json.loads(p.stdout)["controller"] == "best"
 
 
+def test_a_motion_sensor_resolution_is_scored_against_the_true_heave():
+    base = ("run", "--reference", "sine", "--amplitude-rev", "0.3", "--duration-s", "20", "--json")
+    exact = json.loads(cli(*base).stdout)
+    p = cli(*base, "--motion-resolution-m", "0.01")
+    assert p.returncode == 0, p.stderr
+    out = json.loads(p.stdout)
+    assert "true_metrics" not in exact and out["true_metrics"]["n_scored"] == out["n_scored"]
+    assert out["error_std_rev"] != exact["error_std_rev"]
+
+
 def test_run_heave_file(heave_csv):
     rows = "\n".join(f"{0.1 * k:.1f},{0.5 * __import__('math').sin(0.1 * k):.6f}" for k in range(600))
     p = cli(
@@ -93,6 +103,7 @@ def test_human_summary_and_trace_csv(tmp_path):
         (["run", "--reference", "heave-file"], "needs --heave-file", 2),
         (["run", "--reference", "heave-file", "--heave-file", "/no/such.csv"], "no such file", 1),
         (["run", "--bogus"], "No such option", 2),
+        (["run", "--motion-resolution-m", "0"], "--motion-resolution-m (motion_resolution_m) = 0 is out of range", 1),
     ],
 )
 def test_user_mistakes_give_one_line(args, needle, code):

@@ -62,6 +62,7 @@ def scenario(
     score_from_s: float | None = None,
     score_to_s: float | None = None,
     dt_s: float | None = None,
+    motion_resolution_m: float | None = None,
     preview: str | None = None,
     load_nm: float | None = None,
     cbv: bool | None = None,
@@ -81,7 +82,9 @@ def scenario(
 
     ``load_nm`` (a constant torque on the drum, thesis §5.5.1: 1800), ``cable_length_m`` (the
     payload on that length of elastic cable instead) and ``cbv`` (fit the counter-balance valve)
-    apply to the hydraulic plant. ``tuned`` (``controller="best"`` only) replaces
+    apply to the hydraulic plant. ``motion_resolution_m`` rounds the heave the controller sees, as a
+    real motion sensor's messages do (TSS1: 0.01 m); the scores against the unrounded heave are
+    ``true_metrics``. ``tuned`` (``controller="best"`` only) replaces
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
     :data:`heavecomp.tune.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
@@ -147,6 +150,7 @@ def scenario(
         ("score_from_s", score_from_s),
         ("score_to_s", score_to_s),
         ("dt_s", dt_s),
+        ("motion_resolution_m", motion_resolution_m),
     ):
         if val is not None:
             s[key] = val

@@ -132,6 +132,13 @@ PreviewOpt = Annotated[
     typer.Option(help="MPC set-point preview: exact, hold (none), or predicted by thesis/kalman/ar. [default: exact]"),
 ]
 DtS = Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")]
+MotionResolutionM = Annotated[
+    float | None,
+    typer.Option(
+        help="The motion sensor's heave resolution [m]: the controller sees the heave rounded to it (TSS1: 0.01); "
+        "scored against the true heave too. [default: none]"
+    ),
+]
 LoadNm = Annotated[
     float | None,
     typer.Option(help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"),
@@ -224,6 +231,7 @@ def _scenario_from_options(o: dict[str, Any], reference_needed: bool = True) -> 
         score_from_s=o["score_from_s"],
         score_to_s=o.get("score_to_s"),
         dt_s=o.get("dt_s"),
+        motion_resolution_m=o.get("motion_resolution_m"),
         preview=_value(o["preview"]),
         np=o["np_"],
         nc=o["nc"],
@@ -252,6 +260,7 @@ _FIELD_TO_OPTION = {
     "score_from_s": "--score-from-s",
     "score_to_s": "--score-to-s",
     "dt_s": "--dt-s",
+    "motion_resolution_m": "--motion-resolution-m",
     "mpc.np": "--np",
     "mpc.nc": "--nc",
     "mpc.q": "--q",
@@ -343,6 +352,7 @@ def run(
     integral: IntegralOpt = None,
     preview: PreviewOpt = None,
     dt_s: DtS = None,
+    motion_resolution_m: MotionResolutionM = None,
     load_nm: LoadNm = None,
     cbv: CbvOpt = None,
     cable_length_m: CableLengthM = None,

@@ -34,8 +34,9 @@ pub struct RunResult {
     pub trace: Trace,
     /// Tracking metrics over the scoring window.
     pub metrics: Metrics,
-    /// For a noisy reference, the same against the noise-free set-point: the load's own motion
-    /// ([`metrics::tracking_against`]). `None` otherwise.
+    /// For a noisy reference or a sensor of finite resolution (`motion_resolution_m`), the same
+    /// against the true set-point: the load's own motion ([`metrics::tracking_against`]). `None`
+    /// otherwise.
     pub true_metrics: Option<Metrics>,
     /// On an elastic cable, the statistics of the payload's motion in the earth's frame (its
     /// "error" is its displacement from where it started, in revolutions of drum and metres). `None`
@@ -109,13 +110,18 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let (from, to) = s.score_window(duration)?;
     let n = (duration / ts + 1e-9).floor() as usize + 1;
     let preview = lp.controller().preview_len();
-    let drive = s.reference.build(ts, n + preview)?;
-    // the heave the winch really makes (the set-point without its sensor noise)
-    let clean = s
+    let built = s.reference.build(ts, n + preview)?;
+    // the heave the winch really makes (the set-point without its sensor noise), and what the
+    // sensor reports of it
+    let noise_free = s
         .reference
         .noise_free()
         .map(|c| c.build(ts, n + preview))
         .transpose()?;
+    let (drive, clean) = match s.motion_resolution()? {
+        Some(q) => (built.rounded_to(q), Some(noise_free.unwrap_or(built))),
+        None => (built, noise_free),
+    };
     let heave = clean.as_ref().unwrap_or(&drive);
     let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0.0)?;
     let timing = Timing {
@@ -347,6 +353,57 @@ mod tests {
             r.metrics.error_std_rev
         );
         assert!(t.error_std_rev < r.metrics.error_std_rev);
+    }
+
+    #[test]
+    fn a_sensor_of_finite_resolution_reports_the_heave_rounded() {
+        use heavecomp_core::units::M_PER_REV;
+        let at = |q: Option<f64>| {
+            run(&Scenario {
+                reference: ReferenceConfig::Sine {
+                    freq_hz: 0.1,
+                    amplitude_rev: 0.3,
+                    offset_rev: 0.0,
+                },
+                duration_s: Some(20.0),
+                score_from_s: Some(2.0),
+                motion_resolution_m: q,
+                ..Default::default()
+            })
+        };
+        let exact = at(None).unwrap();
+        let r = at(Some(0.01)).unwrap();
+        let mut steps = 0;
+        for (k, (&seen, &x)) in r
+            .trace
+            .reference_rev
+            .iter()
+            .zip(&exact.trace.reference_rev)
+            .enumerate()
+        {
+            let cm = seen * M_PER_REV / 0.01;
+            assert!(
+                (cm - cm.round()).abs() < 1e-9,
+                "sample {k}: {seen} rev is not a whole cm"
+            );
+            assert!(((seen - x) * M_PER_REV).abs() <= 0.005 + 1e-12);
+            steps += usize::from(seen != x);
+        }
+        assert!(steps > 300, "{steps}");
+        // scored against the unrounded heave too, where the rounding is an error of the sensor's
+        let t = r.true_metrics.unwrap();
+        assert_eq!(t.n_scored, r.metrics.n_scored);
+        // e_sensor = e_true − (rounding): they differ, by at most the rounding's own std
+        let q_rev = 0.01 / 12f64.sqrt() / M_PER_REV;
+        let gap = (r.metrics.error_std_rev - t.error_std_rev).abs();
+        assert!(
+            gap > 1e-6 && gap <= q_rev,
+            "sensor {} true {}",
+            r.metrics.error_std_rev,
+            t.error_std_rev
+        );
+        let e = at(Some(0.0)).unwrap_err().to_string();
+        assert!(e.contains("motion_resolution_m"), "{e}");
     }
 
     #[test]

@@ -61,6 +61,11 @@ pub struct Scenario {
     /// Trace interval of an open-loop run [s], a multiple of `dt_s`. Default: the controller's
     /// sample time. (Closed-loop traces are always at the controller's sample time.)
     pub record_dt_s: Option<f64>,
+    /// The motion sensor's heave resolution [m], in (0, 1]: the controller sees the heave rounded
+    /// to it, as a real sensor's messages carry it (TSS1: 1 cm; `$PSXN,23`: 2 decimals of a metre),
+    /// while the winch moves with the unrounded heave and `true_metrics` scores against it. Default
+    /// none: the set-point as it is (the thesis's prerecorded set-points).
+    pub motion_resolution_m: Option<f64>,
 }
 
 impl Default for Scenario {
@@ -77,6 +82,7 @@ impl Default for Scenario {
             score_from_s: None,
             score_to_s: None,
             record_dt_s: None,
+            motion_resolution_m: None,
         }
     }
 }
@@ -88,6 +94,19 @@ impl Scenario {
             controller: self.controller.clone(),
             valve: self.valve.clone(),
             payload: self.payload,
+        }
+    }
+
+    /// The motion sensor's resolution [m], validated.
+    pub fn motion_resolution(&self) -> Result<Option<f64>, SimError> {
+        match self.motion_resolution_m {
+            Some(q) if !(q.is_finite() && q > 0.0 && q <= 1.0) => Err(ConfigError::OutOfRange {
+                field: "motion_resolution_m",
+                value: q,
+                bound: "in (0, 1] m",
+            }
+            .into()),
+            q => Ok(q),
         }
     }
 
