@@ -42,6 +42,9 @@ def test_best_on_a_cable_runs_its_own_values_on_the_machine():
     assert hil["plant"]["load"]["length_m"] == 300.0 and hil["plant"]["cbv"]["enabled"]
     assert hil["heave"]["reference"] == {"kind": "case", "case": "a", "noise": False}
     assert hil["heave"]["rate_hz"] == 100.0
+    # the sensor's heave smoothed over its last 0.1 s: none for a sensor at the loop's rate
+    assert rt["motion"]["smoothing_samples"] == 20
+    assert [rtconfig.smoothing_samples(f) for f in (1, 20, 100, 1000)] == [1, 2, 10, 64]
 
 
 def test_the_hydraulic_plants_deadband_is_written_out():

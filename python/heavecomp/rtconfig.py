@@ -15,6 +15,10 @@ from heavecomp.errors import ConfigError
 from heavecomp.ioutil import atomic_write_text
 
 MOTION_FORMATS = ("tss1", "psxn23")
+# the runtime smooths the sensor's rounded heave over its last 0.1 s (motion.smoothing_samples: the
+# least-squares line's newest value). On the HIL rig (docs/runtime.md) 20 samples of a 200 Hz TSS1
+# sensor did better than none or 40; at 20 Hz the window is 2 samples, i.e. none
+SMOOTHING_S = 0.1
 
 
 def _format(motion_format: str) -> str:
@@ -29,6 +33,11 @@ def _mru_rate(mru_rate_hz: float) -> float:
     return float(mru_rate_hz)
 
 
+def smoothing_samples(mru_rate_hz: float) -> int:
+    """The samples of a sensor at ``mru_rate_hz`` in :data:`SMOOTHING_S`, within the runtime's [1, 64]."""
+    return min(64, max(1, round(SMOOTHING_S * _mru_rate(mru_rate_hz))))
+
+
 def runtime_config(
     s: dict[str, Any],
     *,
@@ -38,7 +47,8 @@ def runtime_config(
 ) -> dict[str, Any]:
     """The runtime configuration (the layout of the Rust ``RtConfig``) that runs scenario ``s``'s
     controller, valve corrections, payload damping and preview: the loop at 1/ts, a motion sensor
-    of ``motion_format`` sending up to ``mru_rate_hz``, the default addresses and fail-safe. The
+    of ``motion_format`` sending up to ``mru_rate_hz`` (its heave smoothed over
+    :func:`smoothing_samples`), the default addresses and fail-safe. The
     preview must be one a runtime can have (``hold`` or a predictor: it cannot see the future)."""
     from heavecomp.api import resolved_scenario
 
@@ -57,7 +67,11 @@ def runtime_config(
         "rate_hz": 1.0 / ctrl["ts_s"],
         **({"duration_s": s["duration_s"]} if s.get("duration_s") else {}),
         "preview": preview,
-        "motion": {"format": _format(motion_format), "max_rate_hz": max(200.0, _mru_rate(mru_rate_hz))},
+        "motion": {
+            "format": _format(motion_format),
+            "max_rate_hz": max(200.0, _mru_rate(mru_rate_hz)),
+            "smoothing_samples": smoothing_samples(mru_rate_hz),
+        },
         "control": control,
         "telemetry": {"path": telemetry},
     }

@@ -43,6 +43,12 @@ pub struct MotionConfig {
     /// Highest accepted message rate [Hz]; faster datagrams are dropped and counted. Default 200.
     #[serde(default = "default_max_rate")]
     pub max_rate_hz: f64,
+    /// Smooth the heave over the sensor's last this many samples, in [1, 64]: the least-squares
+    /// line's value at the newest (`heavecomp_core::mru::smoothing`), which averages the messages'
+    /// rounding without delay. For a sensor several times faster than the loop, e.g. 20 at
+    /// 200 Hz (95 ms). Default 1: each sample as it is.
+    #[serde(default = "default_smoothing")]
+    pub smoothing_samples: usize,
 }
 
 /// The plant I/O (see [`crate::protocol`]).
@@ -121,6 +127,9 @@ fn default_rate() -> f64 {
 }
 fn default_max_rate() -> f64 {
     200.0
+}
+fn default_smoothing() -> usize {
+    1
 }
 fn default_preview() -> PreviewMode {
     PreviewMode::Hold
@@ -220,6 +229,13 @@ impl RtConfig {
             m.latency_s,
             (0.0..=5.0).contains(&m.latency_s),
             "in [0, 5] s",
+        )?;
+        let n = m.smoothing_samples;
+        range(
+            "motion.smoothing_samples",
+            n as f64,
+            (1..=heavecomp_core::mru::smoothing::MAX_SAMPLES).contains(&n),
+            "in [1, 64]",
         )?;
         range(
             "motion.max_rate_hz",

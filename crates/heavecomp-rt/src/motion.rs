@@ -84,6 +84,7 @@ mod tests {
             lever_arm_m: [0.0, 0.0],
             latency_s: 0.0,
             max_rate_hz: 200.0,
+            smoothing_samples: 1,
         }
     }
 

@@ -303,6 +303,7 @@ mod tests {
                 lever_arm_m: [0.0; 2],
                 latency_s: 0.0,
                 max_rate_hz: 200.0,
+                smoothing_samples: 1,
             });
             assert_eq!(input.decode(&buf), Motion::Heave(1.23), "{format:?}");
         }

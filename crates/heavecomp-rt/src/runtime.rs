@@ -31,6 +31,7 @@ use crate::failsafe::{Failsafe, Mode, Observed, Transition};
 use crate::motion::{Motion, MotionInput};
 use crate::protocol::{Command, Feedback, COMMAND_LEN};
 use crate::stats::RunningStd;
+use heavecomp_core::mru::smoothing::LineFit;
 use heavecomp_core::pipeline::ControlLoop;
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
@@ -300,8 +301,8 @@ pub fn check(cfg: &RtConfig) -> Result<(), RtError> {
     prepare(cfg).map(|_| ())
 }
 
-/// The control loop and the preview of a checked configuration.
-fn prepare(cfg: &RtConfig) -> Result<(ControlLoop, Previewer), RtError> {
+/// The control loop, the preview and the heave smoothing of a checked configuration.
+fn prepare(cfg: &RtConfig) -> Result<(ControlLoop, Previewer, LineFit), RtError> {
     cfg.check()?;
     let period = cfg.period_s();
     let lp = ControlLoop::new(&cfg.control).map_err(|e| RtError::Control(e.to_string()))?;
@@ -309,12 +310,14 @@ fn prepare(cfg: &RtConfig) -> Result<(ControlLoop, Previewer), RtError> {
     let lead = cfg.motion.latency_s / period;
     let preview = Previewer::new(&cfg.preview, period, len, lead)
         .map_err(|e| RtError::Control(e.to_string()))?;
-    Ok((lp, preview))
+    let smooth = LineFit::new(cfg.motion.smoothing_samples)
+        .ok_or_else(|| RtError::Control("motion.smoothing_samples must be in [1, 64]".into()))?;
+    Ok((lp, preview, smooth))
 }
 
 /// Runs until `duration_s` or until `stop` is set. Errors only at start-up.
 pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
-    let (mut lp, mut preview) = prepare(cfg)?;
+    let (mut lp, mut preview, mut smooth) = prepare(cfg)?;
     let period = cfg.period_s();
     let motion_sock = bind("motion.bind", &cfg.motion.bind)?;
     let plant_sock = bind("plant.bind", &cfg.plant.bind)?;
@@ -371,7 +374,12 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
             used += 1;
             match input.decode(&buf[..n]) {
                 Motion::Heave(h) => {
-                    heave = Some(h);
+                    // a break in the stream (silent or flagged) starts the smoothing again
+                    if flagged || motion_at.is_none_or(|t| now - t > cfg.failsafe.motion_timeout_s)
+                    {
+                        smooth.reset();
+                    }
+                    heave = Some(smooth.push(h));
                     motion_at = Some(now);
                     flagged = false;
                 }

@@ -264,6 +264,13 @@ format = "tss1"
         let e = RtConfig::from_toml(&text).unwrap_err().to_string();
         assert!(e.contains(field), "{extra:?}: {e}");
     }
+    for n in [0, 65] {
+        let e = RtConfig::from_toml(&format!("{base}smoothing_samples = {n}\n"))
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("motion.smoothing_samples"), "{n}: {e}");
+    }
+    assert!(RtConfig::from_toml(&format!("{base}smoothing_samples = 64\n")).is_ok());
     let e = RtConfig::from_toml("[motion]\nformat = \"tss2\"\n")
         .unwrap_err()
         .to_string();

@@ -3,13 +3,15 @@
 //!
 //! * [`tss1`] — TSS1 ASCII (27 bytes), heave in cm positive up, status letter;
 //! * [`nmea`] — NMEA 0183 framing with checksum, and Kongsberg Seatex `$PSXN,23` (roll, pitch,
-//!   heading, heave; the Seapath's heave is positive **down**).
+//!   heading, heave; the Seapath's heave is positive **down**);
+//! * [`smoothing`] — a fast sensor's rounded heave averaged without delay (a least-squares line).
 //!
 //! Each parser returns a [`MotionSample`] with heave in metres **positive up** after the configured
 //! sign, or a [`Reject`] saying why. A sample whose status says the heave is not trustworthy is
 //! returned with `valid = false` (and counted by callers as rejected for that reason).
 
 pub mod nmea;
+pub mod smoothing;
 pub mod tss1;
 
 /// One motion measurement.
