@@ -63,6 +63,13 @@ def test_a_motion_sensor_resolution_is_scored_against_the_true_heave():
     out = json.loads(p.stdout)
     assert "true_metrics" not in exact and out["true_metrics"]["n_scored"] == out["n_scored"]
     assert out["error_std_rev"] != exact["error_std_rev"]
+    # the same sensor at 200 Hz, smoothed over 20 samples as the runtime does: a smaller rounding error
+    p = cli(*base, "--motion-resolution-m", "0.01", "--motion-rate-hz", "200", "--motion-smoothing", "20")
+    assert p.returncode == 0, p.stderr
+    smoothed = json.loads(p.stdout)
+    assert abs(smoothed["error_std_rev"] - smoothed["true_metrics"]["error_std_rev"]) < abs(
+        out["error_std_rev"] - out["true_metrics"]["error_std_rev"]
+    )
 
 
 def test_run_heave_file(heave_csv):
@@ -103,7 +110,8 @@ def test_human_summary_and_trace_csv(tmp_path):
         (["run", "--reference", "heave-file"], "needs --heave-file", 2),
         (["run", "--reference", "heave-file", "--heave-file", "/no/such.csv"], "no such file", 1),
         (["run", "--bogus"], "No such option", 2),
-        (["run", "--motion-resolution-m", "0"], "--motion-resolution-m (motion_resolution_m) = 0 is out of range", 1),
+        (["run", "--motion-resolution-m", "0"], "--motion-resolution-m (motion.resolution_m) = 0 is out of range", 1),
+        (["run", "--motion-rate-hz", "30"], "--motion-rate-hz (motion.rate_hz) = 30 is out of range", 1),
     ],
 )
 def test_user_mistakes_give_one_line(args, needle, code):

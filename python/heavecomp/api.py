@@ -62,7 +62,7 @@ def scenario(
     score_from_s: float | None = None,
     score_to_s: float | None = None,
     dt_s: float | None = None,
-    motion_resolution_m: float | None = None,
+    motion: dict[str, Any] | None = None,
     preview: str | None = None,
     load_nm: float | None = None,
     cbv: bool | None = None,
@@ -82,8 +82,10 @@ def scenario(
 
     ``load_nm`` (a constant torque on the drum, thesis §5.5.1: 1800), ``cable_length_m`` (the
     payload on that length of elastic cable instead) and ``cbv`` (fit the counter-balance valve)
-    apply to the hydraulic plant. ``motion_resolution_m`` rounds the heave the controller sees, as a
-    real motion sensor's messages do (TSS1: 0.01 m); the scores against the unrounded heave are
+    apply to the hydraulic plant. ``motion`` is the motion sensor the controller reads (fields of the
+    Rust ``MotionSensor``; the given ones override the base's): ``resolution_m`` rounds the heave as a
+    real sensor's messages do (TSS1: 0.01), ``rate_hz`` a sensor faster than the loop, and
+    ``smoothing_samples`` the runtime's smoothing of it; the scores against the true heave are
     ``true_metrics``. ``tuned`` (``controller="best"`` only) replaces
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
     :data:`heavecomp.tune.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
@@ -150,10 +152,12 @@ def scenario(
         ("score_from_s", score_from_s),
         ("score_to_s", score_to_s),
         ("dt_s", dt_s),
-        ("motion_resolution_m", motion_resolution_m),
     ):
         if val is not None:
             s[key] = val
+    given_motion = {k: v for k, v in (motion or {}).items() if v is not None}
+    if given_motion:
+        s["motion"] = {**s.get("motion", {}), **given_motion}
     if preview is not None:
         _choice("preview", preview, PREVIEWS)
         s["preview"] = preview if preview in ("exact", "hold") else {"predicted": preview}

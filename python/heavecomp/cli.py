@@ -139,6 +139,17 @@ MotionResolutionM = Annotated[
         "scored against the true heave too. [default: none]"
     ),
 ]
+MotionRateHz = Annotated[
+    float | None,
+    typer.Option(help="The motion sensor's rate [Hz], a multiple of the controller's. [default: the controller's]"),
+]
+MotionSmoothing = Annotated[
+    int | None,
+    typer.Option(
+        help="Smooth the sensor's heave over its last N samples, as heavecomp-rt's motion.smoothing_samples. "
+        "[default: 1, none]"
+    ),
+]
 LoadNm = Annotated[
     float | None,
     typer.Option(help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"),
@@ -231,7 +242,11 @@ def _scenario_from_options(o: dict[str, Any], reference_needed: bool = True) -> 
         score_from_s=o["score_from_s"],
         score_to_s=o.get("score_to_s"),
         dt_s=o.get("dt_s"),
-        motion_resolution_m=o.get("motion_resolution_m"),
+        motion={
+            "resolution_m": o.get("motion_resolution_m"),
+            "rate_hz": o.get("motion_rate_hz"),
+            "smoothing_samples": o.get("motion_smoothing"),
+        },
         preview=_value(o["preview"]),
         np=o["np_"],
         nc=o["nc"],
@@ -260,7 +275,9 @@ _FIELD_TO_OPTION = {
     "score_from_s": "--score-from-s",
     "score_to_s": "--score-to-s",
     "dt_s": "--dt-s",
-    "motion_resolution_m": "--motion-resolution-m",
+    "motion.resolution_m": "--motion-resolution-m",
+    "motion.rate_hz": "--motion-rate-hz",
+    "motion.smoothing_samples": "--motion-smoothing",
     "mpc.np": "--np",
     "mpc.nc": "--nc",
     "mpc.q": "--q",
@@ -353,6 +370,8 @@ def run(
     preview: PreviewOpt = None,
     dt_s: DtS = None,
     motion_resolution_m: MotionResolutionM = None,
+    motion_rate_hz: MotionRateHz = None,
+    motion_smoothing: MotionSmoothing = None,
     load_nm: LoadNm = None,
     cbv: CbvOpt = None,
     cable_length_m: CableLengthM = None,

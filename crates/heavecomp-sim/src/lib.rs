@@ -9,6 +9,7 @@
 //! * [`reference`] — sine, step, heave records (through the drum), open-loop voltage ramps;
 //! * [`scenario`] — the serde description of one run;
 //! * [`runner`] — fixed-step plant integration with the controller at its sample time (ZOH);
+//! * [`sensor`] — the motion sensor the controller reads: resolution, rate, smoothing;
 //! * [`winch`] — the heaving winch's acceleration, as a payload on the cable feels it;
 //! * [`trace`], [`metrics`] — columnar output and the thesis's error statistics.
 
@@ -22,6 +23,7 @@ pub mod reference;
 pub mod runner;
 pub mod scenario;
 pub mod sea;
+pub mod sensor;
 pub mod trace;
 pub mod winch;
 

@@ -10,7 +10,7 @@
 use crate::cases::ThesisCase;
 use crate::error::SimError;
 use crate::sea::SeaState;
-use heavecomp_core::units::{m_to_rev, M_PER_REV, VALVE_MAX_V, VALVE_MIN_V};
+use heavecomp_core::units::{m_to_rev, VALVE_MAX_V, VALVE_MIN_V};
 use heavecomp_core::ConfigError;
 use serde::{Deserialize, Serialize};
 
@@ -130,21 +130,6 @@ pub enum Drive {
     SetPoint(Vec<f64>),
     /// Open-loop valve signal [V] as a function of time.
     Valve(ValveProfile),
-}
-
-impl Drive {
-    /// The drive as a motion sensor of resolution `resolution_m` [m] reports it: each set-point's
-    /// heave M·r rounded to a multiple of the resolution. A valve profile is unchanged.
-    pub fn rounded_to(&self, resolution_m: f64) -> Drive {
-        match self {
-            Drive::SetPoint(r) => Drive::SetPoint(
-                r.iter()
-                    .map(|&x| (x * M_PER_REV / resolution_m).round() * resolution_m / M_PER_REV)
-                    .collect(),
-            ),
-            Drive::Valve(p) => Drive::Valve(p.clone()),
-        }
-    }
 }
 
 /// An open-loop valve-signal profile.

@@ -19,6 +19,7 @@ use crate::plant::{AnyPlant, Plant};
 use crate::preview::Previewer;
 use crate::reference::{Drive, ValveProfile};
 use crate::scenario::Scenario;
+use crate::sensor::Sensed;
 use crate::trace::Trace;
 use crate::winch;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
@@ -34,9 +35,9 @@ pub struct RunResult {
     pub trace: Trace,
     /// Tracking metrics over the scoring window.
     pub metrics: Metrics,
-    /// For a noisy reference or a sensor of finite resolution (`motion_resolution_m`), the same
-    /// against the true set-point: the load's own motion ([`metrics::tracking_against`]). `None`
-    /// otherwise.
+    /// For a noisy reference or a real motion sensor (`motion`: rounding, rate, smoothing), the
+    /// same against the true set-point: the load's own motion ([`metrics::tracking_against`]).
+    /// `None` otherwise.
     pub true_metrics: Option<Metrics>,
     /// On an elastic cable, the statistics of the payload's motion in the earth's frame (its
     /// "error" is its displacement from where it started, in revolutions of drum and metres). `None`
@@ -110,18 +111,12 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let (from, to) = s.score_window(duration)?;
     let n = (duration / ts + 1e-9).floor() as usize + 1;
     let preview = lp.controller().preview_len();
-    let built = s.reference.build(ts, n + preview)?;
-    // the heave the winch really makes (the set-point without its sensor noise), and what the
-    // sensor reports of it
-    let noise_free = s
-        .reference
-        .noise_free()
-        .map(|c| c.build(ts, n + preview))
-        .transpose()?;
-    let (drive, clean) = match s.motion_resolution()? {
-        Some(q) => (built.rounded_to(q), Some(noise_free.unwrap_or(built))),
-        None => (built, noise_free),
-    };
+    // what the motion sensor reports, and the heave the winch really makes (without the sensor's
+    // noise, rounding and smoothing)
+    let Sensed {
+        drive,
+        truth: clean,
+    } = s.motion.sense(&s.reference, ts, n + preview)?;
     let heave = clean.as_ref().unwrap_or(&drive);
     let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0.0)?;
     let timing = Timing {
@@ -356,9 +351,10 @@ mod tests {
     }
 
     #[test]
-    fn a_sensor_of_finite_resolution_reports_the_heave_rounded() {
+    fn a_real_sensor_is_scored_against_the_true_heave_too() {
+        use crate::sensor::MotionSensor;
         use heavecomp_core::units::M_PER_REV;
-        let at = |q: Option<f64>| {
+        let at = |resolution_m: Option<f64>| {
             run(&Scenario {
                 reference: ReferenceConfig::Sine {
                     freq_hz: 0.1,
@@ -367,30 +363,21 @@ mod tests {
                 },
                 duration_s: Some(20.0),
                 score_from_s: Some(2.0),
-                motion_resolution_m: q,
+                motion: MotionSensor {
+                    resolution_m,
+                    ..Default::default()
+                },
                 ..Default::default()
             })
         };
         let exact = at(None).unwrap();
         let r = at(Some(0.01)).unwrap();
-        let mut steps = 0;
-        for (k, (&seen, &x)) in r
-            .trace
-            .reference_rev
-            .iter()
-            .zip(&exact.trace.reference_rev)
-            .enumerate()
-        {
-            let cm = seen * M_PER_REV / 0.01;
-            assert!(
-                (cm - cm.round()).abs() < 1e-9,
-                "sample {k}: {seen} rev is not a whole cm"
-            );
-            assert!(((seen - x) * M_PER_REV).abs() <= 0.005 + 1e-12);
-            steps += usize::from(seen != x);
-        }
-        assert!(steps > 300, "{steps}");
-        // scored against the unrounded heave too, where the rounding is an error of the sensor's
+        assert!(exact.true_metrics.is_none());
+        // the trace's set-point is what the controller read: whole centimetres
+        let cm = r.trace.reference_rev[37] * M_PER_REV / 0.01;
+        assert!(
+            (cm - cm.round()).abs() < 1e-9 && r.trace.reference_rev != exact.trace.reference_rev
+        );
         let t = r.true_metrics.unwrap();
         assert_eq!(t.n_scored, r.metrics.n_scored);
         // e_sensor = e_true − (rounding): they differ, by at most the rounding's own std
@@ -403,7 +390,7 @@ mod tests {
             t.error_std_rev
         );
         let e = at(Some(0.0)).unwrap_err().to_string();
-        assert!(e.contains("motion_resolution_m"), "{e}");
+        assert!(e.contains("motion.resolution_m"), "{e}");
     }
 
     #[test]

@@ -5,6 +5,7 @@
 use crate::error::SimError;
 use crate::plant::PlantConfig;
 use crate::reference::ReferenceConfig;
+use crate::sensor::MotionSensor;
 use heavecomp_core::pipeline::{ControllerConfig, LoopConfig, PayloadCompensation};
 use heavecomp_core::predict::PredictorSpec;
 use heavecomp_core::valve::ValveCorrectionConfig;
@@ -61,11 +62,10 @@ pub struct Scenario {
     /// Trace interval of an open-loop run [s], a multiple of `dt_s`. Default: the controller's
     /// sample time. (Closed-loop traces are always at the controller's sample time.)
     pub record_dt_s: Option<f64>,
-    /// The motion sensor's heave resolution [m], in (0, 1]: the controller sees the heave rounded
-    /// to it, as a real sensor's messages carry it (TSS1: 1 cm; `$PSXN,23`: 2 decimals of a metre),
-    /// while the winch moves with the unrounded heave and `true_metrics` scores against it. Default
-    /// none: the set-point as it is (the thesis's prerecorded set-points).
-    pub motion_resolution_m: Option<f64>,
+    /// The motion sensor the controller reads the set-point from: its resolution, rate and the
+    /// runtime's smoothing ([`MotionSensor`]). Default: the set-point as it is, at the controller's
+    /// instants (the thesis's prerecorded set-points).
+    pub motion: MotionSensor,
 }
 
 impl Default for Scenario {
@@ -82,7 +82,7 @@ impl Default for Scenario {
             score_from_s: None,
             score_to_s: None,
             record_dt_s: None,
-            motion_resolution_m: None,
+            motion: MotionSensor::default(),
         }
     }
 }
@@ -94,19 +94,6 @@ impl Scenario {
             controller: self.controller.clone(),
             valve: self.valve.clone(),
             payload: self.payload,
-        }
-    }
-
-    /// The motion sensor's resolution [m], validated.
-    pub fn motion_resolution(&self) -> Result<Option<f64>, SimError> {
-        match self.motion_resolution_m {
-            Some(q) if !(q.is_finite() && q > 0.0 && q <= 1.0) => Err(ConfigError::OutOfRange {
-                field: "motion_resolution_m",
-                value: q,
-                bound: "in (0, 1] m",
-            }
-            .into()),
-            q => Ok(q),
         }
     }
 
