@@ -8,6 +8,10 @@ last L noisy samples *in-sample* over the scored span (optimistic for a linear e
 is the noisy r(k) + n(k), which is unbiased for r(k)) and prints its error against the true r(k), and
 the same fitted on the first half and scored on the second.
 
+The same bound for a clean case read through a sensor that rounds the heave to 1 cm (TSS1) at 20 Hz
+(`heavecomp run --motion-resolution-m 0.01`): how much of the rounding's 2.9 mm a linear filter of
+the past can take back.
+
 Run: ``python docs/analysis/noisy_case_floor.py``
 """
 
@@ -18,9 +22,12 @@ from heavecomp.units import M_PER_REV
 WARMUP = 2400  # samples at 20 Hz: the 120 s the thesis cases give the predictor
 
 
-def floor(case: str, lags: list[int]) -> tuple[float, float]:
+def floor(case: str, lags: list[int], rounded: bool = False) -> tuple[float, float]:
     clean = api.reference_series(reference="case", case=case, ts_s=0.05)["heave_m"]
-    noisy = api.reference_series(reference="case", case=case, noise=True, ts_s=0.05)["heave_m"]
+    if rounded:
+        noisy = np.round(clean / 0.01) * 0.01
+    else:
+        noisy = api.reference_series(reference="case", case=case, noise=True, ts_s=0.05)["heave_m"]
     rows = np.arange(max(WARMUP, max(lags)), len(clean))
     x = np.column_stack([np.ones(len(rows))] + [noisy[rows - lag] for lag in lags])
     half = len(rows) // 2
@@ -39,6 +46,10 @@ def main() -> None:
             inside, held_out = floor(case, lags)
             print(f"Test Case {case.upper()} + noise, {name} of memory: in-sample {inside:.4f} rev, "
                   f"second half {held_out:.4f} rev")  # fmt: skip
+    for case in ("a", "b"):
+        inside, held_out = floor(case, list(range(1, 101)), rounded=True)
+        print(f"Test Case {case.upper()}, 1 cm sensor, 5 s of memory: in-sample {inside:.5f} rev, "
+              f"second half {held_out:.5f} rev")  # fmt: skip
 
 
 if __name__ == "__main__":
