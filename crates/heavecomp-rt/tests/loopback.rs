@@ -340,8 +340,8 @@ fn hil_tracks_like_the_offline_simulation() {
 /// datagrams, a 300 m cable with the CBV, the payload feeling the winch's acceleration) and sends
 /// the cable tension in its feedback; the runtime runs the thesis MPC with the ar-adaptive preview
 /// and the payload damping. A second pair runs the same, with the load cell failing at 1 s.
-/// The damped payload moves like the offline simulation's of the same scenario (the MRU at 200 Hz,
-/// so the heave reaches the 20 Hz loop at most 5 ms old). Undamped, the bounce excited while the
+/// The damped payload moves like the offline simulation's of the same scenario with the same
+/// sensor: TSS1's 1 cm at 200 Hz, which the runtime smooths over its last 20 samples. Undamped, the bounce excited while the
 /// runtime held at start-up rings on through the scored 10–30 s, so that payload moves more; the
 /// runtime reports that it fell back to drum tracking.
 #[test]
@@ -352,6 +352,7 @@ fn hil_damps_the_payload_from_the_cable_tension() {
 
     const RUN: f64 = 30.0;
     const FROM: f64 = 10.0;
+    const SMOOTHING: usize = 20;
     let cable = CableParams {
         length_m: 300.0,
         ..Default::default()
@@ -374,6 +375,7 @@ fn hil_damps_the_payload_from_the_cable_tension() {
         cfg.duration_s = Some(RUN);
         cfg.control.controller = heavecomp_core::pipeline::ControllerConfig::default();
         cfg.control.payload = Some(cable.payload_compensation());
+        cfg.motion.smoothing_samples = SMOOTHING;
         cfg.preview = toml::from_str::<RtConfig>(
             "preview = {predicted = \"ar-adaptive\"}\n[motion]\nformat = \"tss1\"\n",
         )
@@ -424,6 +426,11 @@ fn hil_damps_the_payload_from_the_cable_tension() {
         preview: runs[0].0.preview.clone(),
         duration_s: Some(RUN),
         score_from_s: Some(FROM),
+        motion: heavecomp_sim::sensor::MotionSensor {
+            resolution_m: Some(0.01),
+            rate_hz: Some(200.0),
+            smoothing_samples: SMOOTHING,
+        },
         ..Default::default()
     })
     .unwrap()
@@ -523,5 +530,55 @@ fn only_a_motion_dropout_resets_the_heave_predictor() {
     // (the AR is ready from 5 s: 4 (order + 1) samples at 4 Hz)
     assert_eq!(first_run_after(6.0), "ready");
     assert_eq!(first_run_after(8.0), "warming_up");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A 200 Hz sensor whose heave flips between 0.10 and 0.12 m at every sample, read by the 20 Hz
+/// loop: without smoothing each period's heave is one of the two; smoothed over 20 samples it is
+/// the line through them, 0.11 m within Σ(−1)ⁱwᵢ · 0.01 m = 1.4 mm.
+#[test]
+fn the_runtime_smooths_a_fast_sensors_heave() {
+    const RUN: f64 = 2.0;
+    let (motion, feedback, command) = ports();
+    let dir = std::env::temp_dir().join(format!("heavecomp-rt-smooth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let runs = [(40u16, 1usize), (50, 20)].map(|(off, n)| {
+        let telemetry = dir.join(format!("telemetry-{n}.jsonl"));
+        let mut cfg = config(motion + off, feedback + off, command + off, &telemetry);
+        cfg.duration_s = Some(RUN);
+        cfg.motion.smoothing_samples = n;
+        (cfg, telemetry, motion + off)
+    });
+    let stop = AtomicBool::new(false);
+    std::thread::scope(|sc| {
+        for (cfg, _, to) in &runs {
+            sc.spawn(move || {
+                let s = UdpSocket::bind("127.0.0.1:0").unwrap();
+                let t0 = Instant::now();
+                for k in 0..(RUN * 200.0) as u64 + 40 {
+                    let at = t0 + Duration::from_secs_f64(k as f64 * 0.005);
+                    if let Some(d) = at.checked_duration_since(Instant::now()) {
+                        std::thread::sleep(d);
+                    }
+                    let mut m = [0u8; 27];
+                    tss1::format(if k % 2 == 0 { 0.10 } else { 0.12 }, 0.0, 0.0, true, &mut m);
+                    drop(s.send_to(&m, ("127.0.0.1", *to)));
+                }
+            });
+            sc.spawn(|| runtime::run(cfg, &stop).unwrap());
+        }
+    });
+    let worst = |telemetry: &std::path::Path| {
+        let heaves: Vec<f64> = telemetry_lines(telemetry)
+            .iter()
+            .filter(|l| l["t_s"].as_f64().is_some_and(|t| t > 0.5))
+            .filter_map(|l| l["heave_m"].as_f64())
+            .collect();
+        assert!(heaves.len() > 20, "{}", heaves.len());
+        heaves.iter().fold(0.0f64, |a, h| a.max((h - 0.11).abs()))
+    };
+    let (raw, smoothed) = (worst(&runs[0].1), worst(&runs[1].1));
+    assert!((raw - 0.01).abs() < 1e-9, "unsmoothed: {raw} m from 0.11");
+    assert!(smoothed < 0.002, "smoothed: {smoothed} m from 0.11");
     std::fs::remove_dir_all(&dir).ok();
 }
