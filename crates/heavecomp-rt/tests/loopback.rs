@@ -542,7 +542,7 @@ fn the_runtime_smooths_a_fast_sensors_heave() {
     let (motion, feedback, command) = ports();
     let dir = std::env::temp_dir().join(format!("heavecomp-rt-smooth-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
-    let runs = [(40u16, 1usize), (50, 20)].map(|(off, n)| {
+    let runs = [(60u16, 1usize), (70, 20)].map(|(off, n)| {
         let telemetry = dir.join(format!("telemetry-{n}.jsonl"));
         let mut cfg = config(motion + off, feedback + off, command + off, &telemetry);
         cfg.duration_s = Some(RUN);
