@@ -86,23 +86,23 @@ fn bench_pid_and_loop(c: &mut Criterion) {
             None,
         ),
         (
-            // the short-cable profile (best_tuned_short_cable.toml: Np = 10, Nc = 2, ζ_a = 0.076)
+            // the short-cable profile (best_tuned_short_cable.toml: Np = 9, Nc = 1, ζ_a = 0.085)
             // with the payload damping from a tension reading (a 10 m cable, 903 kg)
             "control_loop_step_best_short_cable",
             MpcConfig {
-                np: 10,
-                nc: 2,
-                r: 12.6,
+                np: 9,
+                nc: 1,
+                r: 14.05,
                 velocity_estimate: kalman,
                 integral: Some(ParallelIntegral {
-                    ki_v_per_rev_s: 7.68,
+                    ki_v_per_rev_s: 2.1,
                     ..Default::default()
                 }),
                 ..Default::default()
             },
             best_valve,
             Some(PayloadCompensation {
-                damping_ratio: 0.076,
+                damping_ratio: 0.085,
                 ..PayloadCompensation::new(656_000.0, 8_856.0)
             }),
         ),
