@@ -45,6 +45,9 @@ def test_best_on_a_cable_runs_its_own_values_on_the_machine():
     # the sensor's heave smoothed over its last 0.1 s: none for a sensor at the loop's rate
     assert rt["motion"]["smoothing_samples"] == 20
     assert [rtconfig.smoothing_samples(f) for f in (1, 20, 100, 1000)] == [1, 2, 10, 64]
+    # unless the scenario's motion sensor says how it is smoothed (as `run` simulated it)
+    s["motion"] = {"rate_hz": 200.0, "smoothing_samples": 30}
+    assert rtconfig.runtime_config(s)["motion"]["smoothing_samples"] == 30
 
 
 def test_the_hydraulic_plants_deadband_is_written_out():

@@ -47,11 +47,13 @@ def runtime_config(
 ) -> dict[str, Any]:
     """The runtime configuration (the layout of the Rust ``RtConfig``) that runs scenario ``s``'s
     controller, valve corrections, payload damping and preview: the loop at 1/ts, a motion sensor
-    of ``motion_format`` sending up to ``mru_rate_hz`` (its heave smoothed over
-    :func:`smoothing_samples`), the default addresses and fail-safe. The
+    of ``motion_format`` sending up to ``mru_rate_hz`` (its heave smoothed as the scenario's
+    ``motion.smoothing_samples`` says, else over :func:`smoothing_samples`), the default addresses
+    and fail-safe. The
     preview must be one a runtime can have (``hold`` or a predictor: it cannot see the future)."""
     from heavecomp.api import resolved_scenario
 
+    smoothing = s.get("motion", {}).get("smoothing_samples") or smoothing_samples(mru_rate_hz)
     s = resolved_scenario(s)
     preview = s["preview"]
     if preview == "exact":
@@ -70,7 +72,7 @@ def runtime_config(
         "motion": {
             "format": _format(motion_format),
             "max_rate_hz": max(200.0, _mru_rate(mru_rate_hz)),
-            "smoothing_samples": smoothing_samples(mru_rate_hz),
+            "smoothing_samples": smoothing,
         },
         "control": control,
         "telemetry": {"path": telemetry},
