@@ -112,6 +112,7 @@ def test_human_summary_and_trace_csv(tmp_path):
         (["run", "--bogus"], "No such option", 2),
         (["run", "--motion-resolution-m", "0"], "--motion-resolution-m (motion.resolution_m) = 0 is out of range", 1),
         (["run", "--motion-rate-hz", "30"], "--motion-rate-hz (motion.rate_hz) = 30 is out of range", 1),
+        (["run", "--command-delay-s", "0.05"], "--command-delay-s (command_delay_s) = 0.05 is out of range", 1),
     ],
 )
 def test_user_mistakes_give_one_line(args, needle, code):

@@ -62,6 +62,7 @@ def scenario(
     score_from_s: float | None = None,
     score_to_s: float | None = None,
     dt_s: float | None = None,
+    command_delay_s: float | None = None,
     motion: dict[str, Any] | None = None,
     preview: str | None = None,
     load_nm: float | None = None,
@@ -85,8 +86,9 @@ def scenario(
     apply to the hydraulic plant. ``motion`` is the motion sensor the controller reads (fields of the
     Rust ``MotionSensor``; the given ones override the base's): ``resolution_m`` rounds the heave as a
     real sensor's messages do (TSS1: 0.01), ``rate_hz`` a sensor faster than the loop, and
-    ``smoothing_samples`` the runtime's smoothing of it; the scores against the true heave are
-    ``true_metrics``. ``tuned`` (``controller="best"`` only) replaces
+    ``smoothing_samples`` the runtime's smoothing of it, ``latency_s`` the age of its newest sample;
+    the scores against the true heave are ``true_metrics``. ``command_delay_s`` is the time a command
+    takes to reach the valve. ``tuned`` (``controller="best"`` only) replaces
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
     :data:`heavecomp.tune.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
@@ -152,6 +154,7 @@ def scenario(
         ("score_from_s", score_from_s),
         ("score_to_s", score_to_s),
         ("dt_s", dt_s),
+        ("command_delay_s", command_delay_s),
     ):
         if val is not None:
             s[key] = val

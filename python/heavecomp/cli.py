@@ -143,6 +143,14 @@ MotionRateHz = Annotated[
     float | None,
     typer.Option(help="The motion sensor's rate [Hz], a multiple of the controller's. [default: the controller's]"),
 ]
+MotionLatencyS = Annotated[
+    float | None,
+    typer.Option(help="How old the sensor's newest sample is at the controller's instant [s]. [default: 0]"),
+]
+CommandDelayS = Annotated[
+    float | None,
+    typer.Option(help="How long a command takes to reach the valve [s] (I/O latency). [default: 0]"),
+]
 MotionSmoothing = Annotated[
     int | None,
     typer.Option(
@@ -246,7 +254,9 @@ def _scenario_from_options(o: dict[str, Any], reference_needed: bool = True) -> 
             "resolution_m": o.get("motion_resolution_m"),
             "rate_hz": o.get("motion_rate_hz"),
             "smoothing_samples": o.get("motion_smoothing"),
+            "latency_s": o.get("motion_latency_s"),
         },
+        command_delay_s=o.get("command_delay_s"),
         preview=_value(o["preview"]),
         np=o["np_"],
         nc=o["nc"],
@@ -278,6 +288,8 @@ _FIELD_TO_OPTION = {
     "motion.resolution_m": "--motion-resolution-m",
     "motion.rate_hz": "--motion-rate-hz",
     "motion.smoothing_samples": "--motion-smoothing",
+    "motion.latency_s": "--motion-latency-s",
+    "command_delay_s": "--command-delay-s",
     "mpc.np": "--np",
     "mpc.nc": "--nc",
     "mpc.q": "--q",
@@ -372,6 +384,8 @@ def run(
     motion_resolution_m: MotionResolutionM = None,
     motion_rate_hz: MotionRateHz = None,
     motion_smoothing: MotionSmoothing = None,
+    motion_latency_s: MotionLatencyS = None,
+    command_delay_s: CommandDelayS = None,
     load_nm: LoadNm = None,
     cbv: CbvOpt = None,
     cable_length_m: CableLengthM = None,

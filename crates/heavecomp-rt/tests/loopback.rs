@@ -430,6 +430,7 @@ fn hil_damps_the_payload_from_the_cable_tension() {
             resolution_m: Some(0.01),
             rate_hz: Some(200.0),
             smoothing_samples: SMOOTHING,
+            ..Default::default()
         },
         ..Default::default()
     })

@@ -9,7 +9,7 @@
 //!     (u, v, status) = loop.step(θ_meas, r(k … k+Np))
 //!     for s = 0 … ts/dt − 1:             t = t_k + s·dt
 //!         plant.set_support_acceleration(a_winch(t))      (a payload on a cable; `winch`)
-//!         plant.step(clamp(v + dither(t)), dt)
+//!         plant.step(clamp(v' + dither(t)), dt)    v' = v(k−1) for the first `command_delay_s`, then v
 //! ```
 
 use crate::error::SimError;
@@ -24,7 +24,7 @@ use crate::trace::Trace;
 use crate::winch;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
 use heavecomp_core::signals::Observation;
-use heavecomp_core::units::M_PER_REV;
+use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -86,6 +86,8 @@ struct Timing {
     dt: f64,
     /// Controller sample time [s].
     ts: f64,
+    /// Plant steps at the start of each sample over which the previous command still holds.
+    delay_steps: usize,
 }
 
 /// Runs a scenario.
@@ -124,6 +126,7 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         substeps,
         dt: s.dt_s,
         ts,
+        delay_steps: s.command_delay_steps(ts)?,
     };
     let Simulated {
         trace,
@@ -180,7 +183,10 @@ fn simulate<P: Plant, C: Controller>(
         substeps,
         dt,
         ts,
+        delay_steps,
     } = timing;
+    // the command the valve still has while a new one is on its way
+    let mut previous_v = VALVE_NEUTRAL_V;
     let mut x = plant.initial_state();
     let mut fault = None;
     let mut tr = Trace::with_capacity(n);
@@ -238,10 +244,12 @@ fn simulate<P: Plant, C: Controller>(
             }
             let v = match profile {
                 Some(p) => p.at(t),
+                None if s < delay_steps => previous_v,
                 None => valve_v,
             };
             plant.step(&mut x, lp.valve_output(v, t), dt);
         }
+        previous_v = valve_v;
         if let Some(f) = plant.fault(&x) {
             fault = Some(RunFault {
                 time_s: t_k,
@@ -391,6 +399,33 @@ mod tests {
         );
         let e = at(Some(0.0)).unwrap_err().to_string();
         assert!(e.contains("motion.resolution_m"), "{e}");
+    }
+
+    /// A command that reaches the valve 10 ms late tracks worse; a delay under half a plant step
+    /// rounds to none.
+    #[test]
+    fn a_late_command_holds_the_previous_one_meanwhile() {
+        let at = |command_delay_s| {
+            run(&Scenario {
+                reference: ReferenceConfig::Sine {
+                    freq_hz: 0.2,
+                    amplitude_rev: 2.0,
+                    offset_rev: 0.0,
+                },
+                duration_s: Some(20.0),
+                score_from_s: Some(2.0),
+                command_delay_s,
+                ..Default::default()
+            })
+        };
+        let (on_time, late) = (at(0.0).unwrap(), at(0.01).unwrap());
+        assert!(late.metrics.error_std_rev > 1.02 * on_time.metrics.error_std_rev); // measured 1.04
+        assert_eq!(
+            at(0.0004).unwrap().trace.position_rev,
+            on_time.trace.position_rev
+        );
+        let e = at(0.05).unwrap_err().to_string();
+        assert!(e.contains("command_delay_s"), "{e}");
     }
 
     #[test]

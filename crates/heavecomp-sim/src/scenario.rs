@@ -62,10 +62,14 @@ pub struct Scenario {
     /// Trace interval of an open-loop run [s], a multiple of `dt_s`. Default: the controller's
     /// sample time. (Closed-loop traces are always at the controller's sample time.)
     pub record_dt_s: Option<f64>,
-    /// The motion sensor the controller reads the set-point from: its resolution, rate and the
-    /// runtime's smoothing ([`MotionSensor`]). Default: the set-point as it is, at the controller's
-    /// instants (the thesis's prerecorded set-points).
+    /// The motion sensor the controller reads the set-point from: its resolution, rate, latency
+    /// and the runtime's smoothing ([`MotionSensor`]). Default: the set-point as it is, at the
+    /// controller's instants (the thesis's prerecorded set-points).
     pub motion: MotionSensor,
+    /// How long after its sample instant a command reaches the valve [s], in [0, ts), rounded to
+    /// whole plant steps (a DAQ's or PLC's I/O latency; the HIL rig's is up to 1 ms). Until then
+    /// the previous command holds. Default 0: at the instant, as the thesis's simulator.
+    pub command_delay_s: f64,
 }
 
 impl Default for Scenario {
@@ -83,6 +87,7 @@ impl Default for Scenario {
             score_to_s: None,
             record_dt_s: None,
             motion: MotionSensor::default(),
+            command_delay_s: 0.0,
         }
     }
 }
@@ -134,6 +139,20 @@ impl Scenario {
             .into());
         }
         Ok(n as usize)
+    }
+
+    /// The command delay in plant steps, validated against the sample time `ts_s`.
+    pub fn command_delay_steps(&self, ts_s: f64) -> Result<usize, SimError> {
+        let d = self.command_delay_s;
+        if !(d.is_finite() && d >= 0.0 && d < ts_s) {
+            return Err(ConfigError::OutOfRange {
+                field: "command_delay_s",
+                value: d,
+                bound: "in [0, the controller's sample time)",
+            }
+            .into());
+        }
+        Ok((d / self.dt_s).round() as usize)
     }
 
     /// The scoring window [from, to] after defaults, validated against the run length.

@@ -12,7 +12,7 @@
 //!
 //! With a `rate_hz` m times the controller's, the reference is built at ts/m, each sample rounded
 //! and passed through the same smoothing as the runtime's, and the controller reads every m-th: the
-//! newest at its instant. The winch still moves with the unrounded heave at the controller's
+//! newest at its instant, or `latency_s` (whole sensor periods) before it. The winch still moves with the unrounded heave at the controller's
 //! instants, which `true_metrics` scores against. A noisy thesis case built at the sensor's rate
 //! has its noise per sensor sample.
 
@@ -34,6 +34,9 @@ pub struct MotionSensor {
     pub rate_hz: Option<f64>,
     /// The runtime's smoothing over the last n samples, in [1, 64]. Default 1 (none).
     pub smoothing_samples: usize,
+    /// How old the newest sample is at the controller's instant [s], in [0, 1], rounded to whole
+    /// sensor periods (an asynchronous sensor's phase, its own processing). Default 0.
+    pub latency_s: f64,
 }
 
 impl Default for MotionSensor {
@@ -42,6 +45,7 @@ impl Default for MotionSensor {
             resolution_m: None,
             rate_hz: None,
             smoothing_samples: 1,
+            latency_s: 0.0,
         }
     }
 }
@@ -58,7 +62,10 @@ pub struct Sensed {
 impl MotionSensor {
     /// Whether the controller reads the reference as it is.
     fn is_exact(&self) -> bool {
-        self.resolution_m.is_none() && self.rate_hz.is_none() && self.smoothing_samples == 1
+        self.resolution_m.is_none()
+            && self.rate_hz.is_none()
+            && self.smoothing_samples == 1
+            && self.latency_s == 0.0
     }
 
     /// Samples per controller period, validated with the other fields.
@@ -67,6 +74,13 @@ impl MotionSensor {
             if !(q.is_finite() && q > 0.0 && q <= 1.0) {
                 return Err(out_of_range("motion.resolution_m", q, "in (0, 1] m"));
             }
+        }
+        if !(self.latency_s.is_finite() && (0.0..=1.0).contains(&self.latency_s)) {
+            return Err(out_of_range(
+                "motion.latency_s",
+                self.latency_s,
+                "in [0, 1] s",
+            ));
         }
         let n = self.smoothing_samples;
         if !(1..=MAX_SAMPLES).contains(&n) {
@@ -118,17 +132,21 @@ impl MotionSensor {
             unreachable!("a reference builds the same kind of drive at every rate")
         };
         let mut smooth = LineFit::new(self.smoothing_samples).expect("checked in oversampling");
-        let read: Vec<f64> = fine
+        let reported: Vec<f64> = fine
             .iter()
             .map(|&r| {
                 let heave_m = r * M_PER_REV;
-                let reported = match self.resolution_m {
+                let rounded = match self.resolution_m {
                     Some(q) => (heave_m / q).round() * q,
                     None => heave_m,
                 };
-                smooth.push(reported) / M_PER_REV
+                smooth.push(rounded) / M_PER_REV
             })
-            .step_by(m)
+            .collect();
+        // at controller instant k the newest sample is `lag` sensor periods old
+        let lag = (self.latency_s * m as f64 / ts_s).round() as usize;
+        let read = (0..n)
+            .map(|k| reported[(k * m).saturating_sub(lag)])
             .collect();
         Ok(Sensed {
             drive: Drive::SetPoint(read),
@@ -196,6 +214,7 @@ mod tests {
                 resolution_m: Some(0.01),
                 rate_hz,
                 smoothing_samples,
+                ..Default::default()
             }
             .sense(&sine(), 0.05, 2000)
             .unwrap();
@@ -221,6 +240,24 @@ mod tests {
         assert!(corr.abs() < 0.2, "{corr}");
     }
 
+    /// A sensor 15 ms late at 200 Hz: the controller reads the heave of three sensor periods ago.
+    #[test]
+    fn a_late_sensor_reports_the_heave_of_its_latency_ago() {
+        let late = MotionSensor {
+            rate_hz: Some(200.0),
+            latency_s: 0.015,
+            ..Default::default()
+        }
+        .sense(&sine(), 0.05, 100)
+        .unwrap();
+        let fine = sine().build(0.005, 991).unwrap();
+        let (seen, fine) = (set_points(&late.drive), set_points(&fine));
+        for k in 1..100 {
+            assert!((seen[k] - fine[10 * k - 3]).abs() < 1e-12, "sample {k}");
+        }
+        assert_eq!(seen[0], fine[0]);
+    }
+
     #[test]
     fn bad_fields_are_named() {
         for (m, field) in [
@@ -244,6 +281,13 @@ mod tests {
                     ..Default::default()
                 },
                 "motion.smoothing_samples",
+            ),
+            (
+                MotionSensor {
+                    latency_s: -0.01,
+                    ..Default::default()
+                },
+                "motion.latency_s",
             ),
         ] {
             let e = m.sense(&sine(), 0.05, 10).err().unwrap().to_string();
