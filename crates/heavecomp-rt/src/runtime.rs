@@ -10,7 +10,9 @@
 //! ```
 //!
 //! A predicted preview is shifted ahead by `motion.latency_s`, a fraction of a period included
-//! ([`Previewer::window_ahead`] interpolates between the predicted samples).
+//! ([`Previewer::window_ahead`] interpolates between the predicted samples). With
+//! `motion.smoothing_samples` > 1 each sample's heave is the least-squares line through the
+//! sensor's last samples, at the newest ([`LineFit`]), restarted after a break in the stream.
 //!
 //! The heave predictor is fed every period the motion stream is intact, in Hold as in Run, and is
 //! reset on resuming only if the stream broke (silent or flagged) meanwhile: a hold for a plant
