@@ -31,10 +31,12 @@ def test_best_on_a_cable_runs_its_own_values_on_the_machine():
     rt = rtconfig.runtime_config(s)
     resolved = api.resolved_scenario(s)
     assert rt["control"]["controller"] == resolved["controller"]
-    assert rt["control"]["controller"]["integral"]["ki_v_per_rev_s"] == s["controller"]["integral"]["ki_v_per_rev_s"]
+    # best on the machine is the same recipe, every value and the model written out
+    assert rt["control"]["controller"]["kind"] == "best" and rt["control"]["controller"]["profile"] == "cable"
+    assert rt["control"]["controller"]["model"]["source"] == "plant:hydraulic"
     assert rt["control"]["valve"] == resolved["valve"]
     # the payload damping of the 300 m cable: k = E A / l
-    assert rt["control"]["payload"] == s["payload"]
+    assert rt["control"]["payload"] == resolved["payload"]
     assert rt["control"]["payload"]["stiffness_n_per_m"] == pytest.approx(21865.5, rel=1e-4)
     assert rt["rate_hz"] == pytest.approx(20.0)
     assert rt["preview"] == {"predicted": "ar-adaptive"}

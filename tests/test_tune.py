@@ -4,12 +4,12 @@ import math
 
 import pytest
 from heavecomp import ConfigError, DataError, tune
-from heavecomp.api import best_controller, scenario
+from heavecomp.api import best_controller, resolved_scenario, scenario
 
 
 def test_tuned_values_are_checked_by_name_and_range():
     assert tune.check_params({}) == tune.UNTUNED
-    with pytest.raises(ConfigError, match="tuned value.*bogus"):
+    with pytest.raises(ConfigError, match="tuned.bogus: unknown field `bogus`"):
         tune.check_params({"bogus": 1.0})
     with pytest.raises(ConfigError, match=r"tuned.r = 99 is out of range"):
         tune.check_params({"r": 99})
@@ -19,18 +19,16 @@ def test_tuned_values_are_checked_by_name_and_range():
         tune.check_params({"np": 2})
 
 
-def test_tuned_values_scale_the_identified_model_and_keep_user_options():
+def test_tuned_values_override_the_profile_and_user_options_override_them():
     s = scenario(plant="identified", reference="sine", freq_hz=0.1, amplitude_rev=2)
-    untuned = best_controller(s, tuned=tune.UNTUNED)
-    tuned = best_controller(s, tuned={"corner_scale": 2.0, "r": 0.2, "np": 6, "ki_v_per_rev_s": 3.0})
-    c0, c1 = untuned["controller"], tuned["controller"]
-    assert c1["model"]["corner_rad_s"] == pytest.approx(2.0 * c0["model"]["corner_rad_s"])
-    assert c1["model"]["gain_rps_per_v"] == pytest.approx(c0["model"]["gain_rps_per_v"])
-    assert (c1["r"], c1["np"], c1["nc"], c1["integral"]["ki_v_per_rev_s"]) == (0.2, 6, 1, 3.0)
+    tuned = resolved_scenario(best_controller(s, tuned={"corner_scale": 2.0, "r": 0.2, "np": 6, "ki_v_per_rev_s": 3.0}))
+    c = tuned["controller"]
+    assert (c["corner_scale"], c["r"], c["np"], c["ki_v_per_rev_s"]) == (2.0, 0.2, 6, 3.0)
+    assert c["nc"] == tune.RECORDED["nc"]  # not given: the profile's
     # options the user gave stay theirs
     mine = scenario(plant="identified", controller="best", np=4, integral=7.0, reference="sine", freq_hz=0.1,
                     amplitude_rev=2, tuned={"np": 8, "ki_v_per_rev_s": 30.0})  # fmt: skip
-    assert mine["controller"]["np"] == 4 and mine["controller"]["integral"]["ki_v_per_rev_s"] == 7.0
+    assert mine["controller"]["np"] == 4 and mine["controller"]["ki_v_per_rev_s"] == 7.0
     with pytest.raises(ConfigError, match="best only"):
         scenario(controller="mpc", tuned={"np": 8})
 
@@ -38,13 +36,14 @@ def test_tuned_values_scale_the_identified_model_and_keep_user_options():
 def test_the_tuned_damping_ratio_applies_to_a_cable_only_and_a_users_damping_stays():
     tuned = {"payload_damping_ratio": 0.5}
     cable = best_controller(scenario(plant="hydraulic", cable_length_m=300, reference="case", case="a"), tuned=tuned)
-    assert cable["payload"]["damping_ratio"] == 0.5
-    assert cable["payload"]["stiffness_n_per_m"] == pytest.approx(21865.5, rel=1e-4)
+    payload = resolved_scenario(cable)["payload"]
+    assert payload["damping_ratio"] == 0.5
+    assert payload["stiffness_n_per_m"] == pytest.approx(21865.5, rel=1e-4)
     rigid = best_controller(scenario(plant="hydraulic", reference="case", case="a"), tuned=tuned)
-    assert not rigid.get("payload")
+    assert not resolved_scenario(rigid).get("payload")
     mine = {"stiffness_n_per_m": 2.0e4, "static_tension_n": 8855.4, "damping_ratio": 0.3, "leak_s": 5.0}
     s = scenario(plant="hydraulic", cable_length_m=300, reference="case", case="a") | {"payload": mine}
-    assert best_controller(s, tuned=tuned)["payload"] == mine
+    assert resolved_scenario(best_controller(s, tuned=tuned))["payload"] == mine
 
 
 def test_tuned_file_round_trip_and_errors(tmp_path):
@@ -66,7 +65,7 @@ def test_tuned_file_round_trip_and_errors(tmp_path):
 def test_the_recorded_values_are_valid_and_used_by_default():
     assert tune.check_params(tune.RECORDED) == tune.RECORDED
     s = scenario(plant="identified", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2)
-    assert s["controller"]["np"] == tune.RECORDED["np"]
+    assert resolved_scenario(s)["controller"]["np"] == tune.RECORDED["np"]
 
 
 def test_recorded_profiles_are_selected_by_name_file_or_cli(tmp_path):
@@ -78,11 +77,13 @@ def test_recorded_profiles_are_selected_by_name_file_or_cli(tmp_path):
     noisy = tune.RECORDED_PROFILES["noisy-sensor"]
     assert tune.check_params(noisy) == noisy and noisy not in (tune.RECORDED, tune.UNTUNED)  # shipped, its own
     s = scenario(plant="identified", controller="best", reference="case", case="a", noise=True, tuned="noisy-sensor")
-    assert s["controller"]["integral"]["ki_v_per_rev_s"] == noisy["ki_v_per_rev_s"]
+    assert resolved_scenario(s)["controller"]["ki_v_per_rev_s"] == noisy["ki_v_per_rev_s"]
     res = tune.TuneResult({**tune.UNTUNED, "np": 7}, 0.4, {"a": 0.4}, [], ["a"], 0, 0.6)
     tune.write_tuned(tmp_path / "t.toml", res)
     assert scenario(plant="identified", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2,
                     tuned=str(tmp_path / "t.toml"))["controller"]["np"] == 7  # fmt: skip
+    with pytest.raises(ConfigError, match="profile"):
+        resolved_scenario({"controller": {"kind": "best", "profile": "noisy"}})
     with pytest.raises(DataError, match="neither a recorded tuning profile .*default, noisy-sensor, cable"):
         tune.tuned_values("noisy")
 

@@ -11,7 +11,6 @@ default. ``scenario(**options)`` returns that dict; ``run(**options)`` runs it;
 from __future__ import annotations
 
 import copy
-import math
 from pathlib import Path
 from typing import Any
 
@@ -23,6 +22,7 @@ from heavecomp.io import read_heave, read_rao
 from heavecomp.results import RunResult
 
 CONTROLLERS = ("mpc", "pid", "best")
+DEFAULT_CONTROLLER: str = _core.resolve_scenario({})["controller"]["kind"]
 PLANTS = ("identified", "hydraulic")
 PREVIEWS = ("exact", "hold", *_core.PREDICT_METHODS)  # after "hold": predicted by that method
 CASES = ("benchmark", "a", "b", "c")
@@ -99,24 +99,30 @@ def scenario(
     unknown = set(options) - known
     if unknown:
         raise ConfigError(f"unknown option(s): {', '.join(sorted(unknown))}")
-    best = controller == "best"
     if controller is not None:
         _choice("controller", controller, CONTROLLERS)
-        kind = "mpc" if best else controller
         prev = s.get("controller", {})
-        s["controller"] = prev if prev.get("kind") == kind and not best else {"kind": kind}
+        s["controller"] = prev if prev.get("kind") == controller else {"kind": controller}
+    ctrl = s.setdefault("controller", {})
+    kind = ctrl.setdefault("kind", DEFAULT_CONTROLLER)
+    if tuned is not None:
+        if kind != "best":
+            raise ConfigError("tuned values (--tuned) apply to controller best only")
+        ctrl.update(_tuned_fields(tuned))
     mpc_set = {k: v for k, v in mpc.items() if v is not None}
     if mpc_set:
-        ctrl = s.setdefault("controller", {"kind": "mpc"})
-        if ctrl.get("kind", "mpc") != "mpc":
+        if kind not in ("mpc", "best") or (kind == "best" and "p" in mpc_set):
             raise ConfigError(
-                f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {ctrl['kind']})"
+                f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {kind})"
             )
-        ctrl.setdefault("kind", "mpc")
         integral = mpc_set.pop("integral", None)
         if integral is not None and integral is not False:
             # True: the §5.5.1 parallel integral with its defaults; a number: its gain Ki [V/(rev·s)]
-            ctrl["integral"] = {} if integral is True else {"ki_v_per_rev_s": float(integral)}
+            if kind == "best":
+                if integral is not True:
+                    ctrl["ki_v_per_rev_s"] = float(integral)
+            else:
+                ctrl["integral"] = {} if integral is True else {"ki_v_per_rev_s": float(integral)}
         ctrl.update(mpc_set)
     if plant is not None:
         _choice("plant", plant, PLANTS)
@@ -137,10 +143,6 @@ def scenario(
             pl["load"] = {"kind": "cable", "length_m": float(cable_length_m)}
         if cbv is not None:
             pl.setdefault("cbv", {})["enabled"] = bool(cbv)
-    if tuned is not None and not best:
-        raise ConfigError("tuned values (--tuned) apply to controller best only")
-    if best:
-        s = best_controller(s, tuned=tuned)
     if reference is not None:
         _choice("reference", reference, REFERENCES)
         extra = set(ref_opts) - set(REFERENCE_OPTIONS[reference])
@@ -167,93 +169,54 @@ def scenario(
     return s
 
 
-_BEST_MODELS: dict[str, dict[str, Any]] = {}
+def _tuned_fields(tuned: dict[str, Any] | str | Path) -> dict[str, Any]:
+    """A best controller's fields for ``tuned``: a recorded profile's name, a file ``heavecomp
+    tune`` wrote, or a dict of tuned values (checked in Rust)."""
+    from heavecomp import tune
+
+    if isinstance(tuned, dict):
+        return {k: v for k, v in tuned.items()}
+    if str(tuned) in tune.PROFILES:
+        return {"profile": str(tuned)}
+    return dict(tune.read_tuned(tuned))
 
 
-def best_controller(
-    s: dict[str, Any], model: dict[str, Any] | None = None, tuned: dict[str, Any] | str | Path | None = None
-) -> dict[str, Any]:
-    """The project's recommended controller on the scenario's plant (``--controller best``): the
-    thesis MPC made offset-free by the parallel integral term (§5.5.1), with a Kalman velocity
-    estimate (instead of the open-loop model's), and given the plant's own identified model —
-    deadband edges, a gain lookup table per valve side, and the first-order TF of the steps (thesis
-    ch. 3, ``identify --model-out``) — on an elastic cable with active damping of the payload from
-    the cable tension (``scenario["payload"]``, unless the scenario sets it) and the values tuned
-    for a short or a long cable (:func:`cable_profile`) — with the values ``heavecomp tune`` found
-    (``tuned``: a dict as :func:`heavecomp.tune.read_tuned` returns, a recorded profile's name or a
-    file; default the recorded ``heavecomp/best_tuned.toml``). Without ``model`` it is identified on
-    the simulated plant, unloaded (once per plant configuration per process); on a real winch pass
-    the model file identified from its records. The preview is the scenario's (the project's best predictor is
-    ``{"predicted": "ar-adaptive"}``)."""
+def best_controller(s: dict[str, Any], tuned: dict[str, Any] | str | Path | None = None) -> dict[str, Any]:
+    """The scenario ``s`` with the project's recommended controller, ``{"kind": "best"}``
+    (``--controller best``; the recipe is heavecomp_core::best, resolved in Rust): the thesis MPC
+    made offset-free by the parallel integral term (§5.5.1), with a Kalman velocity estimate, given
+    the plant's own identified model (deadband edges, a gain lookup table per valve side, the
+    first-order TF of the steps: thesis ch. 3, ``identify --model-out``), on an elastic cable with
+    active damping of the payload from the cable tension, and the values of a tuning profile
+    (``tuned``: a recorded profile's name, a file ``heavecomp tune`` wrote or a dict of values;
+    default the profile for the load). Fields of ``s``'s best controller stay."""
+    s = dict(s)
+    prev = s.get("controller", {})
+    ctrl = dict(prev) if prev.get("kind") == "best" else {"kind": "best"}
+    if tuned is not None:
+        ctrl.update(_tuned_fields(tuned))
+    s["controller"] = ctrl
+    return s
+
+
+_IDENTIFIED_MODELS: dict[str, dict[str, Any]] = {}
+
+
+def _identified_model(plant: dict[str, Any]) -> dict[str, Any]:
+    """The identified model of a simulated plant whose model Rust has not recorded (parameters
+    other than the defaults), identified unloaded as the thesis identified its winch (ch. 3), once
+    per plant configuration per process."""
     import json
 
     from heavecomp import identify as ident
-    from heavecomp import tune
 
-    s = dict(s)
-    ctrl = {k: v for k, v in s.get("controller", {}).items() if k not in ("kind", "model")}
-    s["controller"] = {
-        **ctrl,
-        "kind": "mpc",
-        "integral": ctrl.get("integral") or {},
-        "velocity_estimate": ctrl.get("velocity_estimate") or _best_velocity_estimate(s.get("plant", {})),
-    }
-    if model is None:
-        plant = dict(s.get("plant", {"kind": "identified"}))
-        if plant.get("kind") == "hydraulic":
-            # identified unloaded, as the thesis identified its winch (ch. 3)
-            plant.update(load={"kind": "torque", "torque_nm": 0.0}, cbv={"enabled": False})
-        key = json.dumps(plant, sort_keys=True)
-        if key not in _BEST_MODELS:
-            rec = ident._plant_record({"kind": "voltage_ramp"}, 0.01, plant)
-            ramp = ident.identify_ramp(rec)
-            edges = (ramp["deadband_low_v"], ramp["deadband_high_v"])
-            step = ident.identify_steps(ident.plant_experiment("step", plant, edges), edges)
-            _BEST_MODELS[key] = ident.winch_model(
-                ramp, ident.static_curve(rec, edges), step, f"plant:{plant.get('kind')}"
-            )
-        model = _BEST_MODELS[key]
-    load = s.get("plant", {}).get("load")
-    comp = _core.payload_compensation(load) if load is not None else None
-    user_payload = "payload" in s
-    if comp is not None and not user_payload:
-        # an elastic cable: damp the payload's bounce from the tension (heavecomp_core::pipeline);
-        # without it best rings the bounce of a 10–300 m cable (docs/tuning.md)
-        s["payload"] = comp
-    # the user's MPC options and payload damping stay
-    user_set = set(ctrl) | set(ctrl.get("integral") or {}) | ({"payload_damping_ratio"} if user_payload else set())
-    if tuned is None:
-        # on an elastic cable the values tuned for one (the default profile's run away on a 10 m cable)
-        tuned = tune.RECORDED_PROFILES[cable_profile(comp)] if comp is not None else tune.RECORDED
-    elif isinstance(tuned, str | Path):
-        tuned = tune.tuned_values(tuned)
-    return tune.apply(ident.apply_model(s, model), tuned, keep=user_set)
-
-
-# the payload bounce frequency above which best takes the short-cable profile (assumed: between the
-# 1.36 Hz of a 100 m cable, which the long-cable profile handles, and the 2.5 Hz of a 30 m one)
-SHORT_CABLE_BOUNCE_HZ = 2.0
-G = 9.80665  # standard gravity [m/s²] (heavecomp_core::units::G)
-
-
-def cable_profile(payload: dict[str, Any]) -> str:
-    """The recorded tuning profile for a cable (``payload``: its ``PayloadCompensation`` dict): the
-    payload's bounce frequency √(k/m)/2π, m = F₀/g, decides between "short-cable" and "cable"."""
-    bounce_hz = (payload["stiffness_n_per_m"] * G / payload["static_tension_n"]) ** 0.5 / (2 * math.pi)
-    return "short-cable" if bounce_hz > SHORT_CABLE_BOUNCE_HZ else "cable"
-
-
-# σ_u of best's Kalman velocity estimate [model V] (assumed: the error std on Test Cases A–C moves
-# by < 1 % over 0.1–1 V on the hydraulic plant)
-BEST_INPUT_NOISE_V = 0.3
-ENCODER_COUNTS_PER_REV = 57_600.0  # the testbed's encoder (thesis §3.3), the plants' default
-
-
-def _best_velocity_estimate(plant: dict[str, Any]) -> dict[str, Any]:
-    """best's velocity estimate: the MPC's Kalman filter (heavecomp_core::mpc), with the encoder's
-    quantisation step / √12 as the position noise."""
-    counts = float(plant.get("encoder_counts_per_rev", ENCODER_COUNTS_PER_REV)) or 1e9  # 0: not quantised
-    return {"kalman": {"input_noise_v": BEST_INPUT_NOISE_V, "position_noise_rev": 1.0 / (counts * 12**0.5)}}
+    plant = dict(plant)
+    if plant.get("kind") == "hydraulic":
+        plant.update(load={"kind": "torque", "torque_nm": 0.0}, cbv={"enabled": False})
+    key = json.dumps(plant, sort_keys=True)
+    if key not in _IDENTIFIED_MODELS:
+        _IDENTIFIED_MODELS[key] = ident.identify_plant_model(plant)
+    return _IDENTIFIED_MODELS[key]
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
@@ -335,15 +298,15 @@ def _heave_record(path, fill_gaps: bool):
 
 
 def resolved_scenario(s: dict[str, Any]) -> dict[str, Any]:
-    """The scenario with every default filled in, as it runs. On the hydraulic plant the deadband
-    correction follows the plant's own deadband unless the scenario sets ``valve.deadband``, as the
-    thesis did in its simulator (§5.4: 5.286–7.145 V)."""
-    resolved = _core.resolve_scenario(s)
-    if resolved["plant"]["kind"] == "hydraulic" and "deadband" not in s.get("valve", {}):
-        pv = resolved["plant"]["valve"]
-        db = resolved["valve"]["deadband"]
-        db["lower_edge_v"], db["upper_edge_v"] = pv["deadband_low_v"], pv["deadband_high_v"]
-    return resolved
+    """The scenario with every rule applied and every default filled in, as it runs (Rust's
+    ``Scenario::resolve``). A best controller on a simulated plant whose model Rust has not
+    recorded gets the model identified here first (system identification is Python's)."""
+    ctrl = s.get("controller") or {}
+    if ctrl.get("kind") == "best" and ctrl.get("model") is None:
+        plant = s.get("plant") or {"kind": "identified"}
+        if _core.recorded_model(plant) is None:
+            s = {**s, "controller": {**ctrl, "model": _identified_model(plant)}}
+    return _core.resolve_scenario(s)
 
 
 def run_scenario(s: dict[str, Any]) -> RunResult:

@@ -8,7 +8,6 @@ plot is asked for, so ``heavecomp --help`` stays fast.
 
 from __future__ import annotations
 
-import dataclasses
 import json
 import math
 import re
@@ -233,7 +232,6 @@ def _scenario_from_options(o: dict[str, Any], reference_needed: bool = True) -> 
     """The scenario of `run`'s options (a command's ``locals()``): the file, then the options over it.
     Without ``reference_needed`` no reference is added unless one is given."""
     from heavecomp.api import scenario
-    from heavecomp.tune import tuned_values
 
     base = _load_scenario_file(o["scenario_file"]) if o["scenario_file"] else {}
     given = {k: v for k, v in o.items() if k in REFERENCE_KEYS}
@@ -266,7 +264,7 @@ def _scenario_from_options(o: dict[str, Any], reference_needed: bool = True) -> 
         load_nm=o["load_nm"],
         cbv=o["cbv"],
         cable_length_m=o["cable_length_m"],
-        tuned=None if o["tuned"] is None else tuned_values(o["tuned"]),
+        tuned=o["tuned"],
         **opts,
     )
     if o["model"] is not None:
@@ -400,9 +398,6 @@ def run(
     from heavecomp.api import run_scenario
 
     res = run_scenario(_scenario_from_options(locals()))
-    if controller == Controller.best:
-        # best is an MPC configuration; report it by the name the user chose
-        res = dataclasses.replace(res, controller="best")
     if trace_csv:
         res.trace.to_csv(trace_csv)
     if plot:

@@ -300,28 +300,17 @@ def winch_model(
 
 
 def write_model(model: dict[str, Any], path: str | Path) -> None:
-    """Writes the model as TOML (or JSON for a `.json` path), atomically."""
+    """Writes the model as TOML (or JSON for a `.json` path), atomically, every number exact."""
+    import tomli_w
+
     from heavecomp.ioutil import atomic_write_text
 
     path = Path(path)
     if path.suffix == ".json":
         atomic_write_text(path, json.dumps(model, indent=1) + "\n")
         return
-    v, c = model["valve"], model["controller"]["model"]
-    rows = ",\n".join(f"  [{u:.6g}, {x:.6g}]" for u, x in v["gain_table"])
-    text = (
-        f"# heavecomp identified winch model ({model['source']}); load with `heavecomp run --model FILE`\n"
-        f"source = {json.dumps(model['source'])}\n\n"
-        "[valve]\n"
-        f"gain_table = [\n{rows},\n]\n\n"
-        "[valve.deadband]\n"
-        f"lower_edge_v = {v['deadband']['lower_edge_v']:.6g}\n"
-        f"upper_edge_v = {v['deadband']['upper_edge_v']:.6g}\n\n"
-        "[controller.model]\n"
-        f"gain_rps_per_v = {c['gain_rps_per_v']:.6g}\n"
-        f"corner_rad_s = {c['corner_rad_s']:.6g}\n"
-    )
-    atomic_write_text(path, text)
+    header = f"# heavecomp identified winch model ({model['source']}); load with `heavecomp run --model FILE`\n"
+    atomic_write_text(path, header + tomli_w.dumps(model))
 
 
 def read_model(path: str | Path) -> dict[str, Any]:
@@ -340,10 +329,24 @@ def read_model(path: str | Path) -> dict[str, Any]:
     return model
 
 
+def identify_plant_model(plant: dict[str, Any]) -> dict[str, Any]:
+    """The identified model of a simulated plant (ramp → deadband and static curve, steps → the
+    first-order fit; thesis ch. 3), as :func:`winch_model` builds it."""
+    rec = _plant_record({"kind": "voltage_ramp"}, 0.01, plant)
+    ramp = identify_ramp(rec)
+    edges = (ramp["deadband_low_v"], ramp["deadband_high_v"])
+    step = identify_steps(plant_experiment("step", plant, edges), edges)
+    return winch_model(ramp, static_curve(rec, edges), step, f"plant:{plant.get('kind')}")
+
+
 def apply_model(scenario: dict[str, Any], model: dict[str, Any]) -> dict[str, Any]:
-    """The scenario with the model's valve corrections, and its MPC model if the controller is the
-    MPC (the PID has no model)."""
+    """The scenario with the model: a best controller's own model, else the model's valve
+    corrections and, for the MPC, its model (the PID has no model)."""
     s = dict(scenario)
+    ctrl = s.get("controller") or {}
+    if ctrl.get("kind") == "best":
+        s["controller"] = {**ctrl, "model": model}
+        return s
     valve = dict(s.get("valve", {}))
     valve.update(model["valve"])
     s["valve"] = valve

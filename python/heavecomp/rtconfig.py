@@ -54,6 +54,7 @@ def runtime_config(
     from heavecomp.api import resolved_scenario
 
     smoothing = s.get("motion", {}).get("smoothing_samples") or smoothing_samples(mru_rate_hz)
+    given_duration = s.get("duration_s")  # the runtime runs until stopped unless one was given
     s = resolved_scenario(s)
     preview = s["preview"]
     if preview == "exact":
@@ -67,7 +68,7 @@ def runtime_config(
         control["payload"] = s["payload"]
     return {
         "rate_hz": 1.0 / ctrl["ts_s"],
-        **({"duration_s": s["duration_s"]} if s.get("duration_s") else {}),
+        **({"duration_s": given_duration} if given_duration else {}),
         "preview": preview,
         "motion": {
             "format": _format(motion_format),
@@ -86,14 +87,15 @@ def hil_config(s: dict[str, Any], *, motion_format: str = "tss1", mru_rate_hz: f
     window, else the reference's own)."""
     from heavecomp.api import resolved_scenario
 
+    given = s
     s = resolved_scenario(s)
     cfg: dict[str, Any] = {"plant": s["plant"], "valve": s["valve"]}
-    if s.get("duration_s"):
-        cfg["duration_s"] = s["duration_s"]
+    if given.get("duration_s"):
+        cfg["duration_s"] = given["duration_s"]
     if "reference" in s:
         heave = {"reference": s["reference"], "format": _format(motion_format), "rate_hz": _mru_rate(mru_rate_hz)}
-        if s.get("score_from_s") is not None:
-            heave["score_from_s"] = s["score_from_s"]
+        if given.get("score_from_s") is not None:
+            heave["score_from_s"] = given["score_from_s"]
         cfg["heave"] = heave
     return cfg
 

@@ -29,51 +29,27 @@ from datetime import UTC, datetime
 from pathlib import Path
 from typing import Any
 
+from heavecomp import _core
 from heavecomp.errors import ConfigError, DataError
 from heavecomp.ioutil import atomic_write_text
 
-# name → (low, high, kind): "log" and "float" are continuous, "int" integer
+# name → (low, high, kind): "log" and "float" are continuous, "int" integer (heavecomp_core::best::SPACE)
+_SCALES = {"log": "log", "linear": "float", "int": "int"}
 SPACE: dict[str, tuple[float, float, str]] = {
-    "corner_scale": (0.5, 8.0, "log"),
-    "gain_scale": (0.7, 1.4, "float"),
-    "r": (0.05, 50.0, "log"),
-    "np": (3, 12, "int"),
-    "nc": (1, 3, "int"),
-    "ki_v_per_rev_s": (1.0, 50.0, "log"),
-    # ζ_a of the payload damping (heavecomp_core::pipeline::PayloadCompensation); on a cable only
-    "payload_damping_ratio": (0.05, 1.0, "log"),
+    d["name"]: (int(d["low"]), int(d["high"]), "int") if d["scale"] == "int" else (d["low"], d["high"], _SCALES[d["scale"]])
+    for d in _core.BEST_SPACE
 }
 
 # the untuned controller (the thesis MPC's weights and horizons, the identified model as it is,
-# Ki = 10): the search's first point, and what `best` uses if the package has no best_tuned.toml
-UNTUNED: dict[str, float] = {
-    "corner_scale": 1.0,
-    "gain_scale": 1.0,
-    "r": 0.5,
-    "np": 5,
-    "nc": 1,
-    "ki_v_per_rev_s": 10.0,
-    "payload_damping_ratio": 0.2,
-}
+# Ki = 10): the search's first point (heavecomp_core::best::TunedValues::default)
+UNTUNED: dict[str, float] = _core.best_profile("untuned")
 
-
-# recorded tuning profiles: name → the file in the package that `heavecomp tune --profile NAME` wrote,
-# each tuned on its own ensemble (heavecomp.reproduce.registry.TUNING_ENSEMBLES): "default" on clean
-# motion-sensor data, "noisy-sensor" on the thesis's noisy test cases (a sensor with ±0.05 m noise),
-# "cable" and "short-cable" on elastic-cable loads (100–1000 m and 10–30 m long), scored by the
-# payload's motion
-PROFILES: dict[str, str] = {
-    "default": "best_tuned.toml",
-    "noisy-sensor": "best_tuned_noisy_sensor.toml",
-    "cable": "best_tuned_cable.toml",
-    "short-cable": "best_tuned_short_cable.toml",
-}
-
-
-def _recorded(profile: str) -> dict[str, float]:
-    """The values recorded in the package for a profile (written by ``heavecomp tune``)."""
-    f = Path(__file__).with_name(PROFILES[profile])
-    return read_tuned(f) if f.is_file() else dict(UNTUNED)
+# the recorded tuning profiles (heavecomp_core::best::Profile, recorded in heavecomp-core's
+# recorded/tuned_*.toml by `heavecomp tune --profile NAME`), each tuned on its own ensemble
+# (heavecomp.reproduce.registry.TUNING_ENSEMBLES): "default" on clean motion-sensor data,
+# "noisy-sensor" on the thesis's noisy test cases (a sensor with ±0.05 m noise), "cable" and
+# "short-cable" on elastic-cable loads (100–1000 m and 10–30 m long), scored by the payload's motion
+PROFILES: tuple[str, ...] = ("default", "noisy-sensor", "cable", "short-cable")
 
 
 def tuned_values(source: str | Path) -> dict[str, float]:
@@ -86,41 +62,17 @@ def tuned_values(source: str | Path) -> dict[str, float]:
 
 
 def check_params(p: dict[str, Any]) -> dict[str, float]:
-    """The tuned values, checked against :data:`SPACE` (names and ranges), missing ones untuned."""
-    unknown = sorted(set(p) - set(SPACE))
-    if unknown:
-        raise ConfigError(f"tuned value(s) {', '.join(unknown)} unknown; known: {', '.join(SPACE)}")
-    out = dict(UNTUNED)
-    for k, v in p.items():
-        lo, hi, kind = SPACE[k]
-        if not isinstance(v, int | float) or isinstance(v, bool) or not (lo <= v <= hi):
-            raise ConfigError(f"tuned.{k} = {v!r} is out of range: must be in [{lo:g}, {hi:g}]")
-        out[k] = int(v) if kind == "int" else float(v)
-    if out["nc"] > out["np"]:
-        raise ConfigError(f"tuned.nc = {out['nc']} is out of range: must be <= np ({out['np']})")
-    return out
+    """The tuned values, checked in Rust against :data:`SPACE` (names and ranges), missing ones untuned."""
+    return _core.check_tuned(p)
 
 
 def apply(best_scenario: dict[str, Any], params: dict[str, Any], keep: Iterable[str] = ()) -> dict[str, Any]:
-    """The ``best`` scenario (from :func:`~heavecomp.api.best_controller`) with tuned values; the
-    options named in ``keep`` (``r``, ``np``, ``nc``, ``ki_v_per_rev_s``, ``payload_damping_ratio``:
-    the user set them) stay. The damping ratio applies to a scenario with payload damping only."""
+    """The ``best`` scenario (from :func:`~heavecomp.api.best_controller`) with tuned values as
+    its controller's fields; the fields named in ``keep`` stay as the scenario has them."""
     p = check_params(params)
     keep = set(keep)
     s = dict(best_scenario)
-    c = dict(s["controller"])
-    model = dict(c.get("model") or {})
-    model["corner_rad_s"] = model.get("corner_rad_s", 23.78) * p["corner_scale"]
-    model["gain_rps_per_v"] = model.get("gain_rps_per_v", 26.6167 / 23.78) * p["gain_scale"]
-    c["model"] = model
-    c.update({k: int(p[k]) if k in ("np", "nc") else p[k] for k in ("r", "np", "nc") if k not in keep})
-    integral = dict(c.get("integral") or {})
-    if "ki_v_per_rev_s" not in keep:
-        integral["ki_v_per_rev_s"] = p["ki_v_per_rev_s"]
-    c["integral"] = integral
-    s["controller"] = c
-    if s.get("payload") and "payload_damping_ratio" not in keep:
-        s["payload"] = {**s["payload"], "damping_ratio": p["payload_damping_ratio"]}
+    s["controller"] = {**s["controller"], **{k: v for k, v in p.items() if k not in keep}}
     return s
 
 
@@ -284,5 +236,5 @@ def read_tuned(path: str | Path) -> dict[str, float]:
 
 
 # the recorded profiles (read once at import); `--controller best` uses the default one
-RECORDED_PROFILES: dict[str, dict[str, float]] = {name: _recorded(name) for name in PROFILES}
+RECORDED_PROFILES: dict[str, dict[str, float]] = {name: _core.best_profile(name) for name in PROFILES}
 RECORDED: dict[str, float] = RECORDED_PROFILES["default"]

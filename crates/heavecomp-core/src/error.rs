@@ -89,3 +89,89 @@ pub(crate) fn non_negative(field: &'static str, value: f64) -> Result<f64, Confi
         })
     }
 }
+
+/// A deserialiser's "unknown field `x`, expected one of `a`, `b`" (or "unknown variant") message with
+/// the nearest expected name suggested: `… (did you mean `b`?)`. Other messages are returned as
+/// they are.
+pub fn with_suggestion(message: &str) -> String {
+    let Some((given, expected)) = unknown_name(message) else {
+        return String::from(message);
+    };
+    // a name that begins with what was given, else the nearest by edit distance
+    let nearest = expected
+        .split(", ")
+        .map(|e| e.trim_matches('`'))
+        .filter(|e| !e.is_empty())
+        .map(|e| (!e.starts_with(given), edit_distance(given, e), e))
+        .min();
+    match nearest {
+        // a suggestion only for a prefix or a near miss: at most a third of the letters changed
+        Some((prefix, d, e))
+            if d > 0 && (!prefix || 3 * d <= given.chars().count().max(e.chars().count())) =>
+        {
+            alloc::format!("{message} (did you mean `{e}`?)")
+        }
+        _ => String::from(message),
+    }
+}
+
+/// The name and the expected list of an "unknown field/variant `x`, expected one of …" message.
+fn unknown_name(message: &str) -> Option<(&str, &str)> {
+    let start = message
+        .find("unknown field `")
+        .map(|i| i + 15)
+        .or_else(|| message.find("unknown variant `").map(|i| i + 17))?;
+    let rest = &message[start..];
+    let end = rest.find('`')?;
+    let expected = rest[end..]
+        .split_once("expected one of ")
+        .map(|(_, e)| e)
+        .or_else(|| rest[end..].split_once("expected ").map(|(_, e)| e))?;
+    Some((
+        &rest[..end],
+        expected.split(" at line").next().unwrap_or(expected),
+    ))
+}
+
+/// Levenshtein distance between two names (they are short: a few dozen letters).
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: alloc::vec::Vec<char> = b.chars().collect();
+    let mut row: alloc::vec::Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut diag = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let next = (diag + usize::from(ca != *cb))
+                .min(row[j] + 1)
+                .min(row[j + 1] + 1);
+            diag = row[j + 1];
+            row[j + 1] = next;
+        }
+    }
+    row[b.len()]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_near_miss_gets_the_nearest_name() {
+        let m = "reference: unknown field `noize`, expected one of `kind`, `case`, `noise`";
+        assert!(
+            with_suggestion(m).ends_with("(did you mean `noise`?)"),
+            "{}",
+            with_suggestion(m)
+        );
+        let m = "unknown variant `noisy`, expected one of `auto`, `default`, `noisy-sensor`";
+        assert!(with_suggestion(m).ends_with("(did you mean `noisy-sensor`?)"));
+        // far from every name: no guess
+        let m = "unknown field `zzzz`, expected one of `kind`, `case`";
+        assert_eq!(with_suggestion(m), m);
+        assert_eq!(
+            with_suggestion("invalid type: string"),
+            "invalid type: string"
+        );
+        assert_eq!(edit_distance("at", "at_s"), 2);
+    }
+}

@@ -9,6 +9,7 @@
 //! * [`qp`] — an exact dense QP solver (Goldfarb–Idnani dual active set) for the MPC's condensed QP;
 //! * [`pid`] — the thesis PID (eq. 4.15, LabVIEW form);
 //! * [`valve`] — the §4.3.1 valve corrections (non-linear gain, deadband, dither, signal clamp);
+//! * [`best`] — the project's recommended controller, a recipe on the thesis MPC;
 //! * [`pipeline`] — [`pipeline::ControlLoop`]: measurement → controller → valve command, per sample.
 //!
 //! Rules: SI units inside (the thesis's motor revolutions and volts are kept where the thesis's
@@ -23,6 +24,7 @@
 
 extern crate alloc;
 
+pub mod best;
 pub mod error;
 pub mod model;
 pub mod mpc;

@@ -8,11 +8,13 @@
 //!   → + dither, clamp                                   valve signal [V], at the valve signal rate
 //! ```
 
+use crate::best::BestConfig;
 use crate::error::ConfigError;
 use crate::mpc::{Mpc, MpcConfig};
 use crate::pid::{Pid, PidConfig};
 use crate::signals::{Observation, StepStatus};
 use crate::valve::{ValveCorrection, ValveCorrectionConfig};
+use alloc::boxed::Box;
 use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
 
@@ -67,6 +69,29 @@ pub enum ControllerConfig {
     Mpc(MpcConfig),
     /// The thesis PID.
     Pid(PidConfig),
+    /// The project's recommended controller: a recipe expanded into an MPC and valve corrections
+    /// ([`crate::best`]) when the loop is built.
+    Best(Box<BestConfig>),
+}
+
+impl ControllerConfig {
+    /// Sample time [s].
+    pub fn ts_s(&self) -> f64 {
+        match self {
+            ControllerConfig::Mpc(c) => c.ts_s,
+            ControllerConfig::Pid(c) => c.ts_s,
+            ControllerConfig::Best(c) => c.ts_s,
+        }
+    }
+
+    /// The kind's name, as in a configuration (`mpc`, `pid`, `best`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            ControllerConfig::Mpc(_) => "mpc",
+            ControllerConfig::Pid(_) => "pid",
+            ControllerConfig::Best(_) => "best",
+        }
+    }
 }
 
 impl Default for ControllerConfig {
@@ -87,10 +112,20 @@ pub enum AnyController {
 
 impl AnyController {
     /// Builds the configured controller.
+    /// A `best` recipe is expanded by [`LoopConfig::expanded`] (it sets the valve corrections
+    /// too), so here it is an error.
     pub fn new(cfg: &ControllerConfig) -> Result<Self, ConfigError> {
         Ok(match cfg {
             ControllerConfig::Mpc(c) => AnyController::Mpc(Mpc::new(*c)?),
             ControllerConfig::Pid(c) => AnyController::Pid(Pid::new(*c)?),
+            ControllerConfig::Best(_) => {
+                return Err(ConfigError::Inconsistent {
+                    field: "controller.kind",
+                    reason: alloc::string::String::from(
+                        "best is a recipe: build its loop with ControlLoop::new",
+                    ),
+                })
+            }
         })
     }
 
@@ -139,6 +174,25 @@ pub struct LoopConfig {
     /// Control of the payload on an elastic cable from a measured tension (beyond the thesis).
     /// Default none: the drum tracks the set-point.
     pub payload: Option<PayloadCompensation>,
+}
+
+impl LoopConfig {
+    /// The loop as it runs: a `best` recipe resolved ([`BestConfig::resolved`]: its profile's
+    /// values; its model must be given) and expanded into the MPC and valve corrections it stands
+    /// for; any other controller as it is.
+    pub fn expanded(&self) -> Result<LoopConfig, ConfigError> {
+        let ControllerConfig::Best(best) = &self.controller else {
+            return Ok(self.clone());
+        };
+        let (mpc, valve) = best
+            .resolved(self.payload.as_ref(), None)?
+            .expand(&self.valve)?;
+        Ok(LoopConfig {
+            controller: ControllerConfig::Mpc(mpc),
+            valve,
+            payload: self.payload,
+        })
+    }
 }
 
 /// Payload control on an elastic cable (beyond the thesis, whose load is a torque on a rigid drum):
@@ -212,6 +266,11 @@ impl PayloadCompensation {
         self.static_tension_n / crate::units::G
     }
 
+    /// The payload's bounce frequency √(k/m) / 2π [Hz].
+    pub fn bounce_hz(&self) -> f64 {
+        libm::sqrt(self.stiffness_n_per_m / self.mass_kg()) / (2.0 * core::f64::consts::PI)
+    }
+
     /// The set-point shift c_a ṗ / (k M) [rev] for a payload velocity `velocity_mps`.
     #[inline]
     pub fn shift_rev(&self, velocity_mps: f64) -> f64 {
@@ -246,6 +305,7 @@ pub struct ControlLoop<C: Controller = AnyController> {
 impl ControlLoop<AnyController> {
     /// Builds the loop from its configuration.
     pub fn new(cfg: &LoopConfig) -> Result<Self, ConfigError> {
+        let cfg = &cfg.expanded()?;
         let mut lp = Self::with_controller(AnyController::new(&cfg.controller)?, &cfg.valve)?;
         if let Some(p) = cfg.payload {
             p.validate()?;

@@ -38,15 +38,107 @@ create_exception!(
     "Input data (a heave record, ...) is unusable; the message says where."
 );
 
+/// The Python exception of a Rust error, variant by variant, with the offending field's path as
+/// `.field` and (an out-of-range value) its `.bound` and `.value` as attributes.
 fn to_py_err(e: SimError) -> PyErr {
     match e {
-        SimError::Config(c) => ConfigError::new_err(c.to_string()),
-        SimError::Data { .. } => DataError::new_err(e.to_string()),
+        SimError::Config(c) => config_err(c),
+        SimError::Data { field, .. } => {
+            with_attrs(DataError::new_err(e.to_string()), field, None, None)
+        }
     }
 }
 
+fn config_err(c: heavecomp_core::ConfigError) -> PyErr {
+    use heavecomp_core::ConfigError as C;
+    let msg = c.to_string();
+    match c {
+        C::OutOfRange {
+            field,
+            value,
+            bound,
+        } => with_attrs(ConfigError::new_err(msg), field, Some(bound), Some(value)),
+        C::NotFinite { field, value } => with_attrs(
+            ConfigError::new_err(msg),
+            field,
+            Some("finite"),
+            Some(value),
+        ),
+        C::Inconsistent { field, .. } => with_attrs(ConfigError::new_err(msg), field, None, None),
+    }
+}
+
+fn with_attrs(err: PyErr, field: &str, bound: Option<&str>, value: Option<f64>) -> PyErr {
+    Python::attach(|py| {
+        let v = err.value(py);
+        // setting attributes on a fresh exception instance cannot fail
+        let _ = v.setattr("field", field);
+        let _ = v.setattr("bound", bound);
+        let _ = v.setattr("value", value);
+    });
+    err
+}
+
+/// Deepest nesting of dicts and lists accepted in a configuration (a scenario is 5 deep).
+const MAX_DEPTH: usize = 32;
+
+/// `obj` converted into a configuration struct, after checking its nesting iteratively (a deep or
+/// self-containing dict would otherwise overflow the stack). An error names the field's full path
+/// (`what` and the path inside) and suggests the nearest name for an unknown one.
 fn parse<T: serde::de::DeserializeOwned>(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<T> {
-    pythonize::depythonize(obj).map_err(|e| ConfigError::new_err(format!("{what}: {e}")))
+    check_nesting(what, obj)?;
+    let mut de = pythonize::Depythonizer::from_object(obj);
+    serde_path_to_error::deserialize(&mut de).map_err(|e| {
+        let inner = e.path().to_string();
+        let field = if inner == "." {
+            what.to_string()
+        } else {
+            format!("{what}.{inner}")
+        };
+        let msg = heavecomp_core::error::with_suggestion(&e.inner().to_string());
+        with_attrs(
+            ConfigError::new_err(format!("{field}: {msg}")),
+            &field,
+            None,
+            None,
+        )
+    })
+}
+
+/// Errors if `obj` nests dicts, lists or tuples deeper than [`MAX_DEPTH`] or contains itself.
+/// Iterative (an explicit stack), so it cannot overflow on what it rejects.
+fn check_nesting(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<()> {
+    use pyo3::types::{PyList, PyTuple};
+    let too_deep = || {
+        with_attrs(
+            ConfigError::new_err(format!(
+                "{what}: nested deeper than {MAX_DEPTH} levels (or contains itself)"
+            )),
+            what,
+            None,
+            None,
+        )
+    };
+    let mut stack = vec![(obj.clone(), 1usize)];
+    let mut visited = 0usize;
+    while let Some((o, depth)) = stack.pop() {
+        let children: Vec<Bound<'_, PyAny>> = if let Ok(d) = o.cast::<PyDict>() {
+            d.values().iter().collect()
+        } else if let Ok(l) = o.cast::<PyList>() {
+            l.iter().collect()
+        } else if let Ok(t) = o.cast::<PyTuple>() {
+            t.iter().collect()
+        } else {
+            continue;
+        };
+        visited += children.len();
+        // a container shared many times over (or itself) is walked once per reference: bound the work
+        if depth > MAX_DEPTH || visited > 50_000_000 {
+            return Err(too_deep());
+        }
+        stack.extend(children.into_iter().map(|c| (c, depth + 1)));
+    }
+    Ok(())
 }
 
 fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDict>> {
@@ -150,7 +242,7 @@ fn hydraulic_trajectory<'py>(
 
 fn hydraulic_plant(plant: &Bound<'_, PyAny>) -> PyResult<HydraulicPlant> {
     let p: HydraulicParams = parse("plant", plant)?;
-    HydraulicPlant::new(&p).map_err(|e| ConfigError::new_err(e.to_string()))
+    HydraulicPlant::new(&p).map_err(config_err)
 }
 
 /// Payload control for the plant's load (`heavecomp_core::pipeline::PayloadCompensation` from the
@@ -167,7 +259,8 @@ fn payload_compensation<'py>(
     }
 }
 
-/// The scenario with every default filled in (after merging `scenario`), as a dict.
+/// The scenario as it runs (`Scenario::resolve`: every rule applied, every default filled in), as
+/// a dict.
 #[pyfunction]
 #[pyo3(signature = (scenario=None))]
 fn resolve_scenario<'py>(
@@ -178,7 +271,54 @@ fn resolve_scenario<'py>(
         Some(s) => parse("scenario", s)?,
         None => Scenario::default(),
     };
-    Ok(pythonize::pythonize(py, &sc)?)
+    Ok(pythonize::pythonize(py, &sc.resolve().map_err(to_py_err)?)?)
+}
+
+/// The recorded identified model of a simulated plant (a dict in the layout of `PlantConfig`), or
+/// None if its parameters differ from the defaults whose models are recorded (`--controller best`
+/// then needs its model identified).
+#[pyfunction]
+fn recorded_model<'py>(
+    py: Python<'py>,
+    plant: &Bound<'py, PyAny>,
+) -> PyResult<Option<Bound<'py, PyAny>>> {
+    let p: heavecomp_sim::plant::PlantConfig = parse("plant", plant)?;
+    heavecomp_sim::scenario::recorded_model(&p)
+        .map(|m| Ok(pythonize::pythonize(py, &m)?))
+        .transpose()
+}
+
+/// The recorded values of a tuning profile of `best` (`default`, `noisy-sensor`, `cable`,
+/// `short-cable`), or the untuned values for `untuned`.
+#[pyfunction]
+fn best_profile<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyAny>> {
+    use heavecomp_core::best::{Profile, TunedValues};
+    let v = if name == "untuned" {
+        TunedValues::default()
+    } else {
+        let p = Profile::RECORDED
+            .into_iter()
+            .find(|p| p.name() == name)
+            .ok_or_else(|| {
+                let names: Vec<_> = Profile::RECORDED.iter().map(|p| p.name()).collect();
+                ConfigError::new_err(format!(
+                    "profile = {name:?} is not one of {}",
+                    names.join(", ")
+                ))
+            })?;
+        TunedValues::recorded(p).map_err(config_err)?
+    };
+    Ok(pythonize::pythonize(py, &v)?)
+}
+
+/// Tuned values (a dict; missing ones untuned) checked against the tuning space (`tuned.*`
+/// fields): the complete set as a dict.
+#[pyfunction]
+fn check_tuned<'py>(py: Python<'py>, values: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    use heavecomp_core::best::{Prefix, TunedValues};
+    let v: TunedValues = parse("tuned", values)?;
+    v.validate(Prefix::Tuned).map_err(config_err)?;
+    Ok(pythonize::pythonize(py, &v)?)
 }
 
 /// The set-point of a reference (a dict in the layout of `ReferenceConfig`) at t = k·ts for the
@@ -247,7 +387,7 @@ fn score_prediction<'py>(
 ) -> PyResult<Bound<'py, PyDict>> {
     let cfg = parse::<PredictorSpec>("method", method)?
         .resolve()
-        .map_err(|e| ConfigError::new_err(e.to_string()))?
+        .map_err(config_err)?
         .with_rate(rate_hz);
     let data = measured.as_slice()?.to_vec();
     let opt = ScoreOptions {
@@ -339,8 +479,7 @@ fn discretize_model(
         Some(m) => parse("model", m)?,
         None => PositionModel::default(),
     };
-    m.validate()
-        .map_err(|e| ConfigError::new_err(e.to_string()))?;
+    m.validate().map_err(config_err)?;
     if !(ts_s.is_finite() && ts_s > 0.0) {
         return Err(PyValueError::new_err(format!("ts_s = {ts_s} must be > 0")));
     }
@@ -357,6 +496,13 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("DataError", py.get_type::<DataError>())?;
     m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
+    m.add_function(wrap_pyfunction!(recorded_model, m)?)?;
+    m.add_function(wrap_pyfunction!(best_profile, m)?)?;
+    m.add_function(wrap_pyfunction!(check_tuned, m)?)?;
+    m.add(
+        "BEST_SPACE",
+        pythonize::pythonize(py, &heavecomp_core::best::SPACE)?,
+    )?;
     m.add_function(wrap_pyfunction!(payload_compensation, m)?)?;
     m.add_function(wrap_pyfunction!(discretize_model, m)?)?;
     m.add_function(wrap_pyfunction!(reference_series, m)?)?;

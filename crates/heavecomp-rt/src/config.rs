@@ -3,7 +3,7 @@
 
 use crate::failsafe::FailsafeConfig;
 use heavecomp_core::error::check_range as range;
-use heavecomp_core::pipeline::{ControllerConfig, LoopConfig};
+use heavecomp_core::pipeline::LoopConfig;
 use heavecomp_core::ConfigError;
 use heavecomp_sim::scenario::PreviewMode;
 use serde::{Deserialize, Serialize};
@@ -294,10 +294,7 @@ impl RtConfig {
         if let Some(u) = &self.telemetry.udp {
             address("telemetry.udp", u)?;
         }
-        let ts = match &self.control.controller {
-            ControllerConfig::Mpc(c) => c.ts_s,
-            ControllerConfig::Pid(c) => c.ts_s,
-        };
+        let ts = self.control.controller.ts_s();
         if (ts * self.rate_hz - 1.0).abs() > 1e-9 {
             return Err(ConfigError::Inconsistent {
                 field: "control.controller.ts_s",

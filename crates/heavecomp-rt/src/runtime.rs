@@ -328,7 +328,12 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let input = MotionInput::new(&cfg.motion);
     let mut failsafe = Failsafe::new(&cfg.failsafe);
     let edges = {
-        let d = &cfg.control.valve.deadband;
+        // a best controller's are its model's (LoopConfig::expanded)
+        let expanded = cfg
+            .control
+            .expanded()
+            .map_err(|e| RtError::Control(e.to_string()))?;
+        let d = expanded.valve.deadband.unwrap_or_default();
         (d.lower_edge_v, d.upper_edge_v)
     };
     let max_motion = (cfg.motion.max_rate_hz / cfg.rate_hz).ceil() as usize + 1;

@@ -90,9 +90,10 @@ struct Timing {
     delay_steps: usize,
 }
 
-/// Runs a scenario.
+/// Runs a scenario, resolved first ([`Scenario::resolve`]).
 pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
     let start = Instant::now();
+    let s = &s.resolve()?;
     let mut lp = ControlLoop::new(&s.loop_config())?;
     let ts = match s.record_dt_s {
         Some(r) if s.reference.is_open_loop() => {
@@ -138,10 +139,9 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
             simulate(p.as_ref(), &mut lp, &drive, heave, &mut preview, timing)
         }
     };
-    let controller = match (&drive, &s.controller) {
-        (Drive::Valve(_), _) => "open-loop",
-        (_, heavecomp_core::pipeline::ControllerConfig::Mpc(_)) => "mpc",
-        (_, heavecomp_core::pipeline::ControllerConfig::Pid(_)) => "pid",
+    let controller = match &drive {
+        Drive::Valve(_) => "open-loop",
+        _ => s.controller.name(),
     };
     let true_metrics = match &clean {
         Some(Drive::SetPoint(r)) => Some(metrics::tracking_against(&trace, r, from, to)),

@@ -3,9 +3,14 @@
 //! unknown fields.
 
 use crate::error::SimError;
+use crate::plant::hydraulic::cbv::CbvParams;
+use crate::plant::hydraulic::load::LoadParams;
+use crate::plant::hydraulic::HydraulicParams;
+use crate::plant::identified::IdentifiedParams;
 use crate::plant::PlantConfig;
 use crate::reference::ReferenceConfig;
 use crate::sensor::MotionSensor;
+use heavecomp_core::best::IdentifiedModel;
 use heavecomp_core::pipeline::{ControllerConfig, LoopConfig, PayloadCompensation};
 use heavecomp_core::predict::PredictorSpec;
 use heavecomp_core::valve::ValveCorrectionConfig;
@@ -93,6 +98,70 @@ impl Default for Scenario {
 }
 
 impl Scenario {
+    /// The scenario as it runs, every rule applied and every default filled in — the one place
+    /// where a scenario is resolved (the Python API, the CLI and `rt-config` all call it):
+    ///
+    /// * `valve.deadband` left out: the plant's own deadband on the hydraulic plant (as the thesis
+    ///   set its simulator's correction to its simulated valve's, §5.4: 5.286–7.145 V), the
+    ///   thesis's 5.34–7.14 V (§4.3.1) on the identified plant;
+    /// * a `best` controller ([`heavecomp_core::best`]): its profile made concrete and its values
+    ///   filled from it, its model the plant's recorded one (default plant parameters; another
+    ///   plant's must be given), the valve corrections its model's, and on an elastic cable the
+    ///   payload damping from the cable with the profile's ζ_a unless `payload` is given;
+    /// * `duration_s`, `score_from_s`, `score_to_s`: the reference's own, else 20 s, 0, the end.
+    ///
+    /// Resolving a resolved scenario changes nothing.
+    pub fn resolve(&self) -> Result<Scenario, SimError> {
+        let mut s = self.clone();
+        if s.valve.deadband.is_none() {
+            s.valve.deadband = Some(match &s.plant {
+                PlantConfig::Hydraulic(p) => heavecomp_core::valve::DeadbandCorrection {
+                    lower_edge_v: p.valve.deadband_low_v,
+                    upper_edge_v: p.valve.deadband_high_v,
+                    ..Default::default()
+                },
+                PlantConfig::Identified(_) => Default::default(),
+            });
+        }
+        if let ControllerConfig::Best(best) = &s.controller {
+            let cable = match &s.plant {
+                PlantConfig::Hydraulic(p) => match &p.load {
+                    LoadParams::Cable(c) => Some(c.payload_compensation()),
+                    LoadParams::Torque { .. } => None,
+                },
+                PlantConfig::Identified(_) => None,
+            };
+            let damped = s.payload.or(cable.filter(|_| best.damp_payload));
+            let mut best = best.resolved(damped.as_ref(), recorded_model(&s.plant))?;
+            best.encoder_counts_per_rev = s.plant.encoder_counts_per_rev();
+            if s.payload.is_none() && best.damp_payload {
+                s.payload = cable.map(|c| PayloadCompensation {
+                    damping_ratio: best.payload_damping_ratio.unwrap_or(c.damping_ratio),
+                    ..c
+                });
+            }
+            s.valve = best.expand(&s.valve).map_err(|e| match e {
+                ConfigError::Inconsistent { field: "controller.model", .. } => ConfigError::Inconsistent {
+                    field: "controller.model",
+                    reason: format!(
+                        "best needs the winch's identified model, and this {} plant's parameters differ from \
+                         the defaults whose models are recorded: identify it (heavecomp identify --model-out \
+                         FILE) and give the file as the model",
+                        s.plant.name()
+                    ),
+                },
+                e => e,
+            })?.1;
+            s.controller = ControllerConfig::Best(Box::new(best));
+        }
+        let duration = s.duration()?;
+        let (from, to) = s.score_window(duration)?;
+        s.duration_s = Some(duration);
+        s.score_from_s = Some(from);
+        s.score_to_s = Some(to);
+        Ok(s)
+    }
+
     /// The control-loop part of the scenario.
     pub fn loop_config(&self) -> LoopConfig {
         LoopConfig {
@@ -180,5 +249,27 @@ impl Scenario {
             .into());
         }
         Ok((from, to))
+    }
+}
+
+/// The recorded identified model ([`IdentifiedModel::recorded`]) of a simulated plant with its
+/// default parameters, identified unloaded and without the counter-balance valve as the thesis
+/// identified its winch (ch. 3): the load and the valve fitted to it do not matter; any other
+/// parameter does.
+pub fn recorded_model(plant: &PlantConfig) -> Option<IdentifiedModel> {
+    match plant {
+        PlantConfig::Identified(p) if *p == IdentifiedParams::default() => {
+            IdentifiedModel::recorded("identified")
+        }
+        PlantConfig::Hydraulic(p) => {
+            let unloaded = HydraulicParams {
+                load: LoadParams::default(),
+                cbv: CbvParams::default(),
+                ..(**p).clone()
+            };
+            (unloaded == HydraulicParams::default())
+                .then(|| IdentifiedModel::recorded("hydraulic"))?
+        }
+        PlantConfig::Identified(_) => None,
     }
 }

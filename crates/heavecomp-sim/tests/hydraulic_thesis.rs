@@ -20,7 +20,7 @@ fn sine(
     freq_hz: f64,
     from_s: f64,
 ) -> RunResult {
-    let mut s = Scenario {
+    let s = Scenario {
         controller,
         plant: PlantConfig::Hydraulic(Box::new(plant)),
         reference: ReferenceConfig::Sine {
@@ -32,9 +32,10 @@ fn sine(
         score_from_s: Some(from_s),
         ..Default::default()
     };
-    s.valve.deadband.upper_edge_v = 7.145;
-    s.valve.deadband.lower_edge_v = 5.286;
+    // the plant's own deadband, 5.286–7.145 V, is the correction's by default (Scenario::resolve)
     let r = run(&s).unwrap();
+    let d = s.resolve().unwrap().valve.deadband.unwrap();
+    assert_eq!((d.lower_edge_v, d.upper_edge_v), (5.286, 7.145));
     assert!(r.fault.is_none(), "{:?}", r.fault);
     r
 }

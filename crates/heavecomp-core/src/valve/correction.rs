@@ -85,8 +85,11 @@ pub struct ValveCorrectionConfig {
     /// Gain correction table, `[model volts, volts past the deadband edge]`, strictly increasing.
     /// Default: built from the identified curve ([`thesis_gain_table`]).
     pub gain_table: Vec<[f64; 2]>,
-    /// Deadband correction.
-    pub deadband: DeadbandCorrection,
+    /// Deadband correction. Default: the valve's own edges where the plant is known (the
+    /// simulator takes its hydraulic plant's, as the thesis's simulator did, §5.4), else the
+    /// thesis's 5.34–7.14 V ([`DeadbandCorrection::default`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub deadband: Option<DeadbandCorrection>,
     /// Dither added at the valve signal rate.
     pub dither: Dither,
 }
@@ -96,7 +99,7 @@ impl Default for ValveCorrectionConfig {
         Self {
             gain_correction: true,
             gain_table: thesis_gain_table(),
-            deadband: DeadbandCorrection::default(),
+            deadband: None,
             dither: Dither::default(),
         }
     }
@@ -113,7 +116,8 @@ pub struct ValveCorrection {
 impl ValveCorrection {
     /// Validates the configuration and builds the lookup table (the only allocation).
     pub fn new(cfg: &ValveCorrectionConfig) -> Result<Self, ConfigError> {
-        cfg.deadband.validate()?;
+        let deadband = cfg.deadband.unwrap_or_default();
+        deadband.validate()?;
         cfg.dither.validate()?;
         let gain = if cfg.gain_correction {
             let t = Table::new("valve.gain_table", &cfg.gain_table)?;
@@ -130,7 +134,7 @@ impl ValveCorrection {
         };
         Ok(Self {
             gain,
-            deadband: cfg.deadband,
+            deadband,
             dither: cfg.dither,
         })
     }
@@ -215,10 +219,10 @@ mod tests {
     #[test]
     fn bad_config_names_the_field() {
         let cfg = ValveCorrectionConfig {
-            deadband: DeadbandCorrection {
+            deadband: Some(DeadbandCorrection {
                 upper_edge_v: 9.5,
                 ..Default::default()
-            },
+            }),
             ..Default::default()
         };
         let e = ValveCorrection::new(&cfg).unwrap_err();

@@ -76,6 +76,14 @@ impl Default for PlantConfig {
 }
 
 impl PlantConfig {
+    /// The encoder's counts per revolution (0: not quantised).
+    pub fn encoder_counts_per_rev(&self) -> f64 {
+        match self {
+            PlantConfig::Identified(p) => p.encoder_counts_per_rev,
+            PlantConfig::Hydraulic(p) => p.encoder_counts_per_rev,
+        }
+    }
+
     /// Short name for reports (`identified`).
     pub fn name(&self) -> &'static str {
         match self {
