@@ -28,11 +28,12 @@ bench:
 	cargo bench -p heavecomp-sim --bench closed_loop
 	cargo run --release -q -p heavecomp-core --example qp_stats
 
-lint:
+lint: setup
 	cargo fmt --all -- --check
 	cargo clippy --workspace --all-targets -- -D warnings
 	$(BIN)/python -m pip install -q ruff
-	$(BIN)/python -m ruff check python tests
+	$(BIN)/python -m ruff check python tests docs
+	$(BIN)/python -m ruff format --check python tests docs
 
 clean:
 	rm -rf $(VENV) target

@@ -87,3 +87,33 @@ def test_tracking_figure_is_written(tmp_path):
     out = tmp_path / "f.png"
     tracking_figure(r, title="t").savefig(out)
     assert out.stat().st_size > 10_000
+
+
+def test_a_misspelt_key_is_refused_with_its_path_and_the_nearest_name():
+    with pytest.raises(ConfigError, match=r"did you mean `noise`\?") as e:
+        heavecomp.run_scenario({"reference": {"kind": "case", "case": "a", "noize": True}})
+    assert e.value.field.startswith("scenario.reference")
+    with pytest.raises(ConfigError, match=r"scenario.motion.rate: unknown field .*did you mean `rate_hz`") as e:
+        heavecomp.run_scenario({"motion": {"rate": 100}})
+    assert e.value.field == "scenario.motion.rate"
+
+
+def test_an_out_of_range_value_carries_its_field_and_bound():
+    with pytest.raises(ConfigError) as e:
+        heavecomp.run(controller="mpc", reference="sine", freq_hz=0.1, amplitude_rev=1, np=0)
+    assert (e.value.field, e.value.bound, e.value.value) == ("mpc.np", "in [1, 400]", 0.0)
+
+
+@pytest.mark.parametrize("depth", [40, 500, 10_000])
+def test_deep_or_self_containing_nesting_is_one_error_not_a_crash(depth):
+    deep: dict = {}
+    node = deep
+    for _ in range(depth):
+        node["reference"] = {}
+        node = node["reference"]
+    with pytest.raises(ConfigError, match="nested deeper than 32 levels"):
+        heavecomp.run_scenario(deep)
+    loop: dict = {"kind": "sine"}
+    loop["self"] = loop
+    with pytest.raises(ConfigError, match="contains itself"):
+        heavecomp.run_scenario({"reference": loop})

@@ -94,7 +94,8 @@ def test_best_damps_the_payload_on_a_long_cable():
 
     base = _cable_run(300.0)
     damped = best_controller(base)
-    assert resolved_scenario(damped)["payload"]["stiffness_n_per_m"] == pytest.approx(100e9 * 0.58 * math.pi / 4 * 0.012**2 / 300)
+    stiffness = resolved_scenario(damped)["payload"]["stiffness_n_per_m"]
+    assert stiffness == pytest.approx(100e9 * 0.58 * math.pi / 4 * 0.012**2 / 300)
     payload = {
         name: run_scenario(s).payload_metrics.error_std_rev
         for name, s in (

@@ -22,36 +22,74 @@ CASES: dict[str, dict] = {
     "identified/mpc/sine": {**SINE, "controller": "mpc"},
     "identified/pid/sine": {**SINE, "controller": "pid", "freq_hz": 0.1},
     "identified/best/sine": {**SINE, "controller": "best"},
-    "identified/mpc/step": {"controller": "mpc", "reference": "step", "amplitude_rev": 1.0, "step_at_s": 1.0,
-                            "duration_s": 5.0},  # fmt: skip
+    "identified/mpc/step": {
+        "controller": "mpc",
+        "reference": "step",
+        "amplitude_rev": 1.0,
+        "step_at_s": 1.0,
+        "duration_s": 5.0,
+    },  # fmt: skip
     "identified/pid/step": {"controller": "pid", "reference": "step", "amplitude_rev": 0.5, "duration_s": 5.0},
     "identified/mpc/case a": {**CASE, "controller": "mpc", "case": "a"},
     "identified/mpc/case b noisy, hold": {**CASE, "controller": "mpc", "case": "b", "noise": True, "preview": "hold"},
     "identified/best/case c, ar preview": {**CASE, "controller": "best", "case": "c", "preview": "ar"},
-    "identified/mpc/sea": {"controller": "mpc", "reference": "sea", "hs_m": 2.5, "tp_s": 8.0, "seed": 3,
-                           "duration_s": 10.0},  # fmt: skip
-    "identified/pid/sea, lever arm": {"controller": "pid", "reference": "sea", "hs_m": 2.0, "tp_s": 9.0, "seed": 4,
-                                      "lever_arm_m": (10.0, 2.0, 5.0), "duration_s": 10.0},  # fmt: skip
+    "identified/mpc/sea": {
+        "controller": "mpc",
+        "reference": "sea",
+        "hs_m": 2.5,
+        "tp_s": 8.0,
+        "seed": 3,
+        "duration_s": 10.0,
+    },  # fmt: skip
+    "identified/pid/sea, lever arm": {
+        "controller": "pid",
+        "reference": "sea",
+        "hs_m": 2.0,
+        "tp_s": 9.0,
+        "seed": 4,
+        "lever_arm_m": (10.0, 2.0, 5.0),
+        "duration_s": 10.0,
+    },  # fmt: skip
     "identified/open loop/voltage ramp": {"reference": "voltage-ramp", "duration_s": 20.0},
     "identified/mpc/heave file": {"controller": "mpc", "reference": "heave-file", "heave_file": "HEAVE"},
     "identified/mpc + integral/sine": {**SINE, "controller": "mpc", "integral": 10.0},
     "identified/mpc Np 10 Nc 2 R 1/sine": {**SINE, "controller": "mpc", "np": 10, "nc": 2, "r": 1.0},
-    "identified/mpc/sine, 1 cm sensor at 100 Hz": {**SINE, "controller": "mpc",
-                                                   "motion": {"resolution_m": 0.01, "rate_hz": 100.0,
-                                                              "smoothing_samples": 5}},  # fmt: skip
+    "identified/mpc/sine, 1 cm sensor at 100 Hz": {
+        **SINE,
+        "controller": "mpc",
+        "motion": {"resolution_m": 0.01, "rate_hz": 100.0, "smoothing_samples": 5},
+    },  # fmt: skip
     "hydraulic/mpc/sine": {**SINE, **HYD, "controller": "mpc"},
     "hydraulic/pid/sine": {**SINE, **HYD, "controller": "pid"},
     "hydraulic/best/case a": {**CASE, **HYD, "controller": "best", "case": "a"},
-    "hydraulic/mpc/case a, 1800 N·m + CBV": {**CASE, **HYD, "controller": "mpc", "case": "a", "load_nm": 1800.0,
-                                             "cbv": True},  # fmt: skip
-    "hydraulic/best/case a, 1800 N·m + CBV": {**CASE, **HYD, "controller": "best", "case": "a", "load_nm": 1800.0,
-                                              "cbv": True},  # fmt: skip
+    "hydraulic/mpc/case a, 1800 N·m + CBV": {
+        **CASE,
+        **HYD,
+        "controller": "mpc",
+        "case": "a",
+        "load_nm": 1800.0,
+        "cbv": True,
+    },  # fmt: skip
+    "hydraulic/best/case a, 1800 N·m + CBV": {
+        **CASE,
+        **HYD,
+        "controller": "best",
+        "case": "a",
+        "load_nm": 1800.0,
+        "cbv": True,
+    },  # fmt: skip
     "hydraulic/best/case a, 300 m cable": {**CASE, **HYD, "controller": "best", "case": "a", "cable_length_m": 300.0},
     "hydraulic/mpc/sine, 10 m cable": {**SINE, **HYD, "controller": "mpc", "cable_length_m": 10.0},
     "hydraulic/pid/step": {**HYD, "controller": "pid", "reference": "step", "amplitude_rev": 1.0, "duration_s": 4.0},
     "hydraulic/mpc/sine, 1 ms command delay": {**SINE, **HYD, "controller": "mpc", "command_delay_s": 0.001},
-    "hydraulic/best noisy-sensor/case b noisy": {**CASE, **HYD, "controller": "best", "case": "b", "noise": True,
-                                                 "tuned": "noisy-sensor"},  # fmt: skip
+    "hydraulic/best noisy-sensor/case b noisy": {
+        **CASE,
+        **HYD,
+        "controller": "best",
+        "case": "b",
+        "noise": True,
+        "tuned": "noisy-sensor",
+    },  # fmt: skip
 }
 # compared column by column; solve_ns is a wall-clock measurement
 COLUMNS = [c for c in heavecomp.Trace.__dataclass_fields__ if c != "solve_ns"]
@@ -86,21 +124,15 @@ def _same(a: dict[str, np.ndarray], b: dict[str, np.ndarray]) -> list[str]:
     return [c for c in COLUMNS if not (a[c].shape == b[c].shape and np.array_equal(a[c], b[c], equal_nan=True))]
 
 
-def test_the_cases_cover_every_kind():
-    resolved = [heavecomp.api.resolved_scenario(s) for s in _scenarios_quick()]
-    assert len(CASES) >= 20
+def test_the_cases_cover_every_kind(scenarios):
+    resolved = [heavecomp.api.resolved_scenario(s) for s in scenarios.values()]
+    assert len(resolved) >= 20
     assert {r["plant"]["kind"] for r in resolved} == {"identified", "hydraulic"}
     assert {r["controller"]["kind"] for r in resolved} == {"mpc", "pid", "best"}
     kinds = {r["reference"]["kind"] for r in resolved}
     assert kinds >= {"sine", "step", "case", "sea", "heave", "voltage_ramp"}, kinds
     loads = {r["plant"].get("load", {}).get("kind") for r in resolved if r["plant"]["kind"] == "hydraulic"}
     assert loads == {"torque", "cable"}
-
-
-def _scenarios_quick():
-    return [heavecomp.scenario(**{k: v for k, v in o.items() if k not in ("heave_file",)} | (
-        {"reference": "sine", "freq_hz": 0.1, "amplitude_rev": 1.0} if o.get("reference") == "heave-file" else {}))
-        for o in CASES.values()] + [{"reference": {"kind": "heave", "t_s": [0.0, 1.0], "heave_m": [0.0, 0.1]}}]  # fmt: skip
 
 
 def test_rust_alone_gives_the_python_apis_traces(scenarios, api_traces, tmp_path):

@@ -112,9 +112,7 @@ def scenario(
     mpc_set = {k: v for k, v in mpc.items() if v is not None}
     if mpc_set:
         if kind not in ("mpc", "best") or (kind == "best" and "p" in mpc_set):
-            raise ConfigError(
-                f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {kind})"
-            )
+            raise ConfigError(f"options {', '.join(sorted(mpc_set))} apply to the MPC only (controller is {kind})")
         integral = mpc_set.pop("integral", None)
         if integral is not None and integral is not False:
             # True: the §5.5.1 parallel integral with its defaults; a number: its gain Ki [V/(rev·s)]

@@ -36,7 +36,9 @@ from heavecomp.ioutil import atomic_write_text
 # name → (low, high, kind): "log" and "float" are continuous, "int" integer (heavecomp_core::best::SPACE)
 _SCALES = {"log": "log", "linear": "float", "int": "int"}
 SPACE: dict[str, tuple[float, float, str]] = {
-    d["name"]: (int(d["low"]), int(d["high"]), "int") if d["scale"] == "int" else (d["low"], d["high"], _SCALES[d["scale"]])
+    d["name"]: (int(d["low"]), int(d["high"]), "int")
+    if d["scale"] == "int"
+    else (d["low"], d["high"], _SCALES[d["scale"]])
     for d in _core.BEST_SPACE
 }
 

@@ -98,8 +98,10 @@ pub fn with_suggestion(message: &str) -> String {
         return String::from(message);
     };
     // a name that begins with what was given, else the nearest by edit distance
+    // serde lists "`a`, `b`, `c`" after "expected one of", or "`a` or `b`", or "`a`"
     let nearest = expected
-        .split(", ")
+        .split([',', ' '])
+        .filter(|e| e.starts_with('`'))
         .map(|e| e.trim_matches('`'))
         .filter(|e| !e.is_empty())
         .map(|e| (!e.starts_with(given), edit_distance(given, e), e))
@@ -166,6 +168,8 @@ mod tests {
         let m = "unknown variant `noisy`, expected one of `auto`, `default`, `noisy-sensor`";
         assert!(with_suggestion(m).ends_with("(did you mean `noisy-sensor`?)"));
         // far from every name: no guess
+        let m = "unknown field `noize`, expected `case` or `noise`";
+        assert!(with_suggestion(m).ends_with("(did you mean `noise`?)"));
         let m = "unknown field `zzzz`, expected one of `kind`, `case`";
         assert_eq!(with_suggestion(m), m);
         assert_eq!(

@@ -80,7 +80,10 @@ pub unsafe extern "C" fn hc_loop_new(
         let cfg: LoopConfig = if text.trim().is_empty() {
             LoopConfig::default()
         } else {
-            serde_json::from_str(text).map_err(|e| format!("configuration: {e}"))?
+            serde_json::from_str(text).map_err(|e| {
+                let msg = heavecomp_core::error::with_suggestion(&e.to_string());
+                format!("configuration: {msg}")
+            })?
         };
         ControlLoop::new(&cfg).map_err(|e| e.to_string())
     });

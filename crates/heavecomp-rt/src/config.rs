@@ -195,7 +195,7 @@ impl RtConfig {
     pub fn from_toml(text: &str) -> Result<Self, RtConfigError> {
         let cfg: RtConfig = toml::from_str(text).map_err(|e| RtConfigError::Parse {
             path: PathBuf::new(),
-            message: e.to_string(),
+            message: heavecomp_core::error::with_suggestion(&e.to_string()),
         })?;
         cfg.check()?;
         Ok(cfg)

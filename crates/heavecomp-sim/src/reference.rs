@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 /// The drive of a run (`{"kind": "sine", ...}` etc.).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ReferenceConfig {
     /// r(t) = offset + A sin(2π f t) (thesis §4.4.1: 2 rev peak, 0.1–0.2 Hz).
     Sine {

@@ -273,3 +273,87 @@ pub fn recorded_model(plant: &PlantConfig) -> Option<IdentifiedModel> {
         PlantConfig::Identified(_) => None,
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(json: &str) -> Result<Scenario, String> {
+        serde_json::from_str(json).map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn unknown_keys_are_refused_in_every_table() {
+        for bad in [
+            r#"{"reference": {"kind": "step", "at": 2.0}}"#,
+            r#"{"reference": {"kind": "case", "case": "a", "noize": true}}"#,
+            r#"{"controller": {"kind": "best", "npp": 3}}"#,
+            r#"{"plant": {"kind": "hydraulic", "valve": {"deadband_lo_v": 5.0}}}"#,
+            r#"{"motion": {"rate": 100}}"#,
+            r#"{"reference": {"kind": "sea", "spectrum": {"kind": "jonswap", "hs_m": 2, "tp_s": 8, "g": 3}}}"#,
+        ] {
+            let e = parse(bad).unwrap_err();
+            assert!(e.contains("unknown field"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn resolve_applies_the_deadband_rule_and_is_idempotent() {
+        let hyd =
+            parse(r#"{"plant": {"kind": "hydraulic"}, "controller": {"kind": "pid"}}"#).unwrap();
+        let r = hyd.resolve().unwrap();
+        let d = r.valve.deadband.unwrap();
+        assert_eq!((d.lower_edge_v, d.upper_edge_v), (5.286, 7.145));
+        assert_eq!(r.resolve().unwrap(), r);
+        // given, it stays; on the identified plant the thesis's 5.34–7.14 V
+        let mine = parse(
+            r#"{"plant": {"kind": "hydraulic"}, "valve": {"deadband": {"lower_edge_v": 5.3}}}"#,
+        )
+        .unwrap()
+        .resolve()
+        .unwrap();
+        assert_eq!(mine.valve.deadband.unwrap().lower_edge_v, 5.3);
+        assert_eq!(mine.valve.deadband.unwrap().upper_edge_v, 7.14);
+        let ident = Scenario::default().resolve().unwrap();
+        assert_eq!(ident.valve.deadband, Some(Default::default()));
+        assert_eq!(
+            (ident.duration_s, ident.score_from_s, ident.score_to_s),
+            (Some(20.0), Some(0.0), Some(20.0))
+        );
+    }
+
+    #[test]
+    fn best_resolves_with_the_recorded_model_and_a_cable_profile() {
+        let s = parse(
+            r#"{"plant": {"kind": "hydraulic", "load": {"kind": "cable", "length_m": 300}}, "controller": {"kind": "best"}}"#,
+        )
+        .unwrap();
+        let r = s.resolve().unwrap();
+        let ControllerConfig::Best(b) = &r.controller else {
+            panic!("{:?}", r.controller)
+        };
+        assert_eq!(b.profile, heavecomp_core::best::Profile::Cable);
+        assert_eq!(b.model.as_ref().unwrap().source, "plant:hydraulic");
+        assert_eq!(
+            r.payload.unwrap().damping_ratio,
+            b.payload_damping_ratio.unwrap()
+        );
+        assert_eq!(
+            r.valve.deadband,
+            Some(b.model.as_ref().unwrap().valve.deadband)
+        );
+        assert_eq!(r.resolve().unwrap(), r);
+        // undamped on request; another plant's model must be given
+        let undamped = parse(
+            r#"{"plant": {"kind": "hydraulic", "load": {"kind": "cable"}}, "controller": {"kind": "best", "damp_payload": false}}"#,
+        )
+        .unwrap();
+        assert!(undamped.resolve().unwrap().payload.is_none());
+        let other = parse(r#"{"plant": {"kind": "identified", "pole_rad_s": 30}, "controller": {"kind": "best"}}"#).unwrap();
+        let e = other.resolve().unwrap_err().to_string();
+        assert!(
+            e.starts_with("controller.model: best needs the winch's identified model"),
+            "{e}"
+        );
+    }
+}

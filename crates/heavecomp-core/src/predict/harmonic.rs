@@ -34,7 +34,7 @@ const N_MAX: usize = 2 * MAX_MODES + 1;
 
 /// How the observer gain is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum HarmonicGain {
     /// The thesis's hand-tuned gains (eq. 4.9).
     Thesis,

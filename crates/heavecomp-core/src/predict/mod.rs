@@ -31,7 +31,7 @@ pub use harmonic::{HarmonicConfig, HarmonicGain, HarmonicPredictor};
 
 /// What a predictor does with a missing sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum GapPolicy {
     /// Run the model without correction for up to `max_s` seconds, then reset. Default 2 s.
     Coast {
@@ -94,7 +94,7 @@ pub trait Predictor {
 /// Which predictor, in full (`{"kind": "harmonic", ...}` — defaults are the thesis predictor's —
 /// or `{"kind": "ar", ...}`). [`PredictorConfig::named`] gives the named methods.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum PredictorConfig {
     /// The harmonic model: the thesis predictor, or with a Kalman gain ([`HarmonicGain`]).
     Harmonic(HarmonicConfig),

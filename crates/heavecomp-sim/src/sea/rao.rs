@@ -22,7 +22,7 @@ use std::f64::consts::TAU;
 
 /// Which heave RAO (`{"kind": "small_vessel"}` or `{"kind": "table", ...}`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum RaoConfig {
     /// The assumed small-vessel RAO above.
     SmallVessel {

@@ -40,7 +40,7 @@ impl Default for Gamma {
 
 /// A wave spectrum (`{"kind": "jonswap", "hs_m": 2, "tp_s": 8}`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum Spectrum {
     /// JONSWAP.
     Jonswap {
