@@ -1,5 +1,6 @@
 """`heavecomp rt-config`: the controller a simulation runs, written as the real-time runtime's
-configuration (and the HIL plant's), with the same values — and accepted by `heavecomp-rt check`."""
+configuration (and the HIL plant's), with the same values — and accepted by `heavecomp-rt check` and
+`heavecomp-hil check`."""
 
 import shutil
 import subprocess
@@ -73,7 +74,7 @@ def heavecomp_rt():
     if not shutil.which("cargo"):
         pytest.skip("needs cargo to build heavecomp-rt")
     b = subprocess.run(
-        ["cargo", "build", "-q", "-p", "heavecomp-rt", "--bin", "heavecomp-rt"],
+        ["cargo", "build", "-q", "-p", "heavecomp-rt", "-p", "heavecomp-hil", "--bins"],
         cwd=REPO,
         capture_output=True,
         text=True,
@@ -97,8 +98,12 @@ def test_the_runtime_accepts_what_rt_config_writes(tmp_path, heavecomp_rt):
     cfg = tomllib.loads(rt.read_text())
     assert cfg["motion"]["format"] == "psxn23" and "payload" in cfg["control"]
     assert tomllib.loads(hil.read_text())["heave"]["format"] == "psxn23"
-    c = subprocess.run([heavecomp_rt, "check", "--config", rt, "--hil", hil], capture_output=True, text=True)
+    c = subprocess.run([heavecomp_rt, "check", "--config", rt], capture_output=True, text=True)
     assert c.returncode == 0, c.stderr
+    h = subprocess.run(
+        [heavecomp_rt.with_name("heavecomp-hil"), "check", "--config", hil], capture_output=True, text=True
+    )
+    assert h.returncode == 0, h.stderr
     # and a value out of range is named
     rt.write_text(rt.read_text().replace("rate_hz = 20.0", "rate_hz = 5000.0", 1))
     c = subprocess.run([heavecomp_rt, "check", "--config", rt], capture_output=True, text=True)

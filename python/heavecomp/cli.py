@@ -465,7 +465,7 @@ def rt_config(
 ) -> None:
     """Write the configuration that runs this controller in the real-time runtime (heavecomp-rt run),
     with the same values as `run` simulates — --controller best with its identified model, tuned values
-    and payload damping — and, with --hil-out, the HIL plant's (heavecomp-rt hil-plant)."""
+    and payload damping — and, with --hil-out, the HIL plant's (heavecomp-hil plant)."""
     from heavecomp import rtconfig
 
     s = _scenario_from_options(locals(), reference_needed=False)
@@ -475,7 +475,7 @@ def rt_config(
     typer.echo(f"wrote {out}", err=True)
     if hil_out is not None:
         hil = rtconfig.hil_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz)
-        comment = f"heavecomp-rt hil-plant --config {hil_out.name}  (written by heavecomp rt-config)"
+        comment = f"heavecomp-hil plant --config {hil_out.name}  (written by heavecomp rt-config)"
         rtconfig.write_toml(hil, hil_out, comment)
         typer.echo(f"wrote {hil_out}", err=True)
 

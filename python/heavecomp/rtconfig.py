@@ -1,7 +1,7 @@
 """Configurations for the real-time runtime from a scenario (docs/runtime.md): the controller a
 simulation runs — ``--controller best`` with its identified model, its tuned values and, on a cable,
 its payload damping — as a ``heavecomp-rt run --config`` file, and the plant and heave the
-simulation ran on as a ``heavecomp-rt hil-plant --config`` file. Both runtimes then run the same
+simulation ran on as a ``heavecomp-hil plant --config`` file. Both runtimes then run the same
 ``ControlLoop`` code on the same values: those of the resolved scenario
 (:func:`heavecomp.api.resolved_scenario`, with the hydraulic plant's own deadband), every default
 written out."""

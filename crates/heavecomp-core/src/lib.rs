@@ -10,6 +10,7 @@
 //! * [`pid`] — the thesis PID (eq. 4.15, LabVIEW form);
 //! * [`valve`] — the §4.3.1 valve corrections (non-linear gain, deadband, dither, signal clamp);
 //! * [`best`] — the project's recommended controller, a recipe on the thesis MPC;
+//! * [`preview`] — the set-point preview the controller sees (exact, held, or predicted);
 //! * [`pipeline`] — [`pipeline::ControlLoop`]: measurement → controller → valve command, per sample.
 //!
 //! Rules: SI units inside (the thesis's motor revolutions and volts are kept where the thesis's
@@ -32,6 +33,7 @@ pub mod mru;
 pub mod pid;
 pub mod pipeline;
 pub mod predict;
+pub mod preview;
 pub mod qp;
 pub mod signals;
 pub mod units;

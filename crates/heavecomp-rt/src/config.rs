@@ -4,8 +4,8 @@
 use crate::failsafe::FailsafeConfig;
 use heavecomp_core::error::check_range as range;
 use heavecomp_core::pipeline::LoopConfig;
+use heavecomp_core::preview::PreviewMode;
 use heavecomp_core::ConfigError;
-use heavecomp_sim::scenario::PreviewMode;
 use serde::{Deserialize, Serialize};
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};

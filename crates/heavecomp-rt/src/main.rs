@@ -1,8 +1,7 @@
-//! `heavecomp-rt run | hil-plant | replay` (docs/runtime.md).
+//! `heavecomp-rt run | check | replay` (docs/runtime.md). The HIL plant is `heavecomp-hil`.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use heavecomp_rt::config::{MotionFormat, RtConfig};
-use heavecomp_rt::hil::{self, HilConfig};
 use heavecomp_rt::replay::{self, ReplayConfig};
 use heavecomp_rt::runtime;
 use std::path::PathBuf;
@@ -26,12 +25,6 @@ enum Format {
     Psxn23,
 }
 
-#[derive(Clone, Copy, ValueEnum)]
-enum PlantKind {
-    Identified,
-    Hydraulic,
-}
-
 #[derive(Subcommand)]
 enum Cmd {
     /// Run the controller against a motion sensor and a plant (a TOML configuration).
@@ -43,26 +36,11 @@ enum Cmd {
         #[arg(long)]
         duration_s: Option<f64>,
     },
-    /// Run the simulator's plant at real time behind the plant I/O protocol.
-    HilPlant {
-        /// A TOML file with a HilConfig (plant, valve, addresses, faults).
-        #[arg(long)]
-        config: Option<PathBuf>,
-        /// The plant (overrides the file's).
-        #[arg(long, value_enum)]
-        plant: Option<PlantKind>,
-        /// Stop after this long [s].
-        #[arg(long)]
-        duration_s: Option<f64>,
-    },
-    /// Check configurations as `run` and `hil-plant` would at start-up, without opening sockets.
+    /// Check a configuration as `run` would at start-up, without opening sockets.
     Check {
         /// A runtime configuration (`run --config`).
         #[arg(long)]
-        config: Option<PathBuf>,
-        /// A HIL plant configuration (`hil-plant --config`).
-        #[arg(long)]
-        hil: Option<PathBuf>,
+        config: PathBuf,
     },
     /// Send a heave record (CSV) or a motion log (.nmea, .nmea.gz) as MRU datagrams at real time.
     Replay {
@@ -95,15 +73,6 @@ fn fail(e: impl std::fmt::Display) -> ! {
     std::process::exit(1);
 }
 
-/// Reads a HIL plant configuration, or exits naming the file and the problem.
-fn hil_config(p: &std::path::Path) -> HilConfig {
-    let text = std::fs::read_to_string(p).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
-    toml::from_str::<HilConfig>(&text).unwrap_or_else(|e| {
-        let msg = heavecomp_core::error::with_suggestion(&e.to_string());
-        fail(format!("{}: {msg}", p.display()))
-    })
-}
-
 fn main() {
     let cli = Cli::parse();
     let stop = Arc::new(AtomicBool::new(false));
@@ -122,42 +91,10 @@ fn main() {
             let s = runtime::run(&cfg, &stop).unwrap_or_else(|e| fail(e));
             println!("{}", serde_json::to_string(&s).unwrap_or_default());
         }
-        Cmd::Check { config, hil } => {
-            if config.is_none() && hil.is_none() {
-                fail("check: give --config FILE, --hil FILE or both");
-            }
-            if let Some(p) = config {
-                let cfg = RtConfig::load(&p).unwrap_or_else(|e| fail(e));
-                runtime::check(&cfg).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
-                println!("{}: ok", p.display());
-            }
-            if let Some(p) = hil {
-                hil::check(&hil_config(&p))
-                    .unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
-                println!("{}: ok", p.display());
-            }
-        }
-        Cmd::HilPlant {
-            config,
-            plant,
-            duration_s,
-        } => {
-            let mut cfg = config
-                .as_deref()
-                .map_or_else(HilConfig::default, hil_config);
-            if let Some(k) = plant {
-                cfg.plant = match k {
-                    PlantKind::Identified => heavecomp_sim::plant::PlantConfig::default(),
-                    PlantKind::Hydraulic => {
-                        heavecomp_sim::plant::PlantConfig::Hydraulic(Box::default())
-                    }
-                };
-            }
-            if duration_s.is_some() {
-                cfg.duration_s = duration_s;
-            }
-            let s = hil::run(&cfg, &stop).unwrap_or_else(|e| fail(e));
-            println!("{}", serde_json::to_string(&s).unwrap_or_default());
+        Cmd::Check { config } => {
+            let cfg = RtConfig::load(&config).unwrap_or_else(|e| fail(e));
+            runtime::check(&cfg).unwrap_or_else(|e| fail(format!("{}: {e}", config.display())));
+            println!("{}: ok", config.display());
         }
         Cmd::Replay {
             input,

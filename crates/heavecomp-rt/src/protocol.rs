@@ -1,5 +1,5 @@
 //! The plant I/O protocol: how the runtime talks to the valve driver, the encoder and the load cell
-//! (a DAQ, a PLC, or `heavecomp-rt hil-plant`). UDP datagrams, little-endian, fixed length,
+//! (a DAQ, a PLC, or `heavecomp-hil plant`). UDP datagrams, little-endian, fixed length,
 //! versioned, CRC-checked.
 //!
 //! ```text

@@ -35,9 +35,9 @@ use crate::protocol::{Command, Feedback, COMMAND_LEN};
 use crate::stats::RunningStd;
 use heavecomp_core::mru::smoothing::LineFit;
 use heavecomp_core::pipeline::ControlLoop;
+use heavecomp_core::preview::Previewer;
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
-use heavecomp_sim::preview::Previewer;
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::io::{BufWriter, Write};
@@ -125,7 +125,7 @@ fn bind(field: &'static str, addr: &str) -> Result<UdpSocket, RtError> {
 
 /// A socket that sends to `to` from an ephemeral loopback port of its address family (`what`
 /// names it in an error).
-pub(crate) fn sender(to: std::net::SocketAddr, what: &str) -> Result<UdpSocket, RtError> {
+pub fn sender(to: std::net::SocketAddr, what: &str) -> Result<UdpSocket, RtError> {
     let local = if to.is_ipv4() {
         "127.0.0.1:0"
     } else {

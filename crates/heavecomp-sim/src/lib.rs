@@ -18,7 +18,6 @@ pub mod error;
 pub mod metrics;
 pub mod plant;
 pub mod prediction;
-pub mod preview;
 pub mod reference;
 pub mod runner;
 pub mod scenario;

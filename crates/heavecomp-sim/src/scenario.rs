@@ -12,7 +12,7 @@ use crate::reference::ReferenceConfig;
 use crate::sensor::MotionSensor;
 use heavecomp_core::best::IdentifiedModel;
 use heavecomp_core::pipeline::{ControllerConfig, LoopConfig, PayloadCompensation};
-use heavecomp_core::predict::PredictorSpec;
+pub use heavecomp_core::preview::PreviewMode;
 use heavecomp_core::valve::ValveCorrectionConfig;
 use heavecomp_core::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -21,21 +21,6 @@ use serde::{Deserialize, Serialize};
 pub const MAX_DURATION_S: f64 = 86_400.0;
 /// Largest plant step accepted [s] (the requirement: ≤ 1 ms).
 pub const MAX_DT_S: f64 = 1e-3;
-
-/// What the controller is told about the future set-point (`"exact"`, `"hold"`, or
-/// `{"predicted": "ar"}` / `{"predicted": {"kind": "ar", "order": 40}}`).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum PreviewMode {
-    /// The exact future reference (the thesis's "optimal" preview, Table 4.2).
-    #[default]
-    Exact,
-    /// No preview: the current set-point held over the horizon.
-    Hold,
-    /// A heave predictor fed with the set-point as it arrives (the thesis's "heave" preview,
-    /// Table 4.2; §4.2). It runs at the controller rate; until it is ready the preview holds.
-    Predicted(PredictorSpec),
-}
 
 /// One closed-loop (or open-loop) run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -16,12 +16,12 @@
 //! cell over a window, or restart the plant (fresh state, sequence from 0, the restart flag set
 //! for 0.5 s).
 
-use crate::config::address;
-use crate::protocol::{Command, Feedback, FEEDBACK_LEN};
-use crate::runtime::RtError;
 use crate::ship::{HeaveConfig, HeaveSummary, ShipMotion};
 use heavecomp_core::units::VALVE_NEUTRAL_V;
 use heavecomp_core::valve::{ValveCorrection, ValveCorrectionConfig};
+use heavecomp_rt::config::address;
+use heavecomp_rt::protocol::{Command, Feedback, FEEDBACK_LEN};
+use heavecomp_rt::runtime::RtError;
 use heavecomp_sim::plant::{AnyPlant, Plant, PlantConfig};
 use serde::{Deserialize, Serialize};
 use std::net::UdpSocket;

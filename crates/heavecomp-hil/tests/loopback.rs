@@ -5,8 +5,8 @@
 //! recovered from; nothing may crash.
 
 use heavecomp_core::mru::tss1;
+use heavecomp_hil::plant::{self as hil, HilConfig, HilFaults};
 use heavecomp_rt::config::RtConfig;
-use heavecomp_rt::hil::{self, HilConfig, HilFaults};
 use heavecomp_rt::protocol::{Feedback, FEEDBACK_LEN};
 use heavecomp_rt::runtime;
 use serde_json::Value;
@@ -282,9 +282,9 @@ format = "tss1"
 /// 2 s on agrees within 20 %.
 #[test]
 fn hil_tracks_like_the_offline_simulation() {
+    use heavecomp_core::preview::PreviewMode;
     use heavecomp_core::units::M_PER_REV;
     use heavecomp_sim::reference::ReferenceConfig;
-    use heavecomp_sim::scenario::PreviewMode;
 
     let (motion, feedback, command) = ports();
     let (motion, feedback, command) = (motion + 10, feedback + 10, command + 10);
@@ -390,7 +390,7 @@ fn hil_damps_the_payload_from_the_cable_tension() {
                 tension_lost_s: lost,
                 ..Default::default()
             },
-            heave: Some(heavecomp_rt::ship::HeaveConfig {
+            heave: Some(heavecomp_hil::ship::HeaveConfig {
                 reference: reference.clone(),
                 send_to: format!("127.0.0.1:{}", motion + off),
                 format: heavecomp_rt::config::MotionFormat::Tss1,

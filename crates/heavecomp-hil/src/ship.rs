@@ -12,11 +12,11 @@
 //! A noisy thesis case sends the noisy heave, while the winch moves with the noise-free one and the
 //! scores are taken against it, as the offline `true_metrics`.
 
-use crate::config::{address, MotionFormat};
-use crate::replay::{encode, Sample};
-use crate::runtime::{sender, RtError};
-use crate::stats::RunningStd;
 use heavecomp_core::units::M_PER_REV;
+use heavecomp_rt::config::{address, MotionFormat};
+use heavecomp_rt::replay::{encode, Sample};
+use heavecomp_rt::runtime::{sender, RtError};
+use heavecomp_rt::stats::RunningStd;
 use heavecomp_sim::reference::{Drive, ReferenceConfig};
 use heavecomp_sim::winch;
 use serde::{Deserialize, Serialize};

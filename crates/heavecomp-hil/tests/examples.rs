@@ -1,9 +1,10 @@
-//! Every configuration in examples/rt passes the start-up checks (`heavecomp-rt check`), so the
+//! Every configuration in examples/rt passes the start-up checks (`heavecomp-rt check`,
+//! `heavecomp-hil check`), so the
 //! documented examples cannot rot: `rt-*.toml` as a runtime configuration, `hil-*.toml` as a HIL
 //! plant's.
 
+use heavecomp_hil::plant::{self as hil, HilConfig};
 use heavecomp_rt::config::RtConfig;
-use heavecomp_rt::hil::{self, HilConfig};
 use heavecomp_rt::runtime;
 use std::path::Path;
 

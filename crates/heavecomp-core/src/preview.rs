@@ -4,10 +4,28 @@
 //! The same object serves the offline runner (which knows the future) and the real-time runtime
 //! (which knows only the present and predicts the rest).
 
-use crate::error::SimError;
-use crate::scenario::PreviewMode;
-use heavecomp_core::predict::{AnyPredictor, PredictStatus, Predictor};
-use heavecomp_core::units::M_PER_REV;
+use crate::error::ConfigError;
+use crate::predict::{AnyPredictor, PredictStatus, Predictor, PredictorSpec};
+use crate::units::M_PER_REV;
+use alloc::format;
+use alloc::vec;
+use alloc::vec::Vec;
+use serde::{Deserialize, Serialize};
+
+/// What the controller is told about the future set-point (`"exact"`, `"hold"`, or
+/// `{"predicted": "ar"}` / `{"predicted": {"kind": "ar", "order": 40}}`).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum PreviewMode {
+    /// The exact future reference (the thesis's "optimal" preview, Table 4.2).
+    #[default]
+    Exact,
+    /// No preview: the current set-point held over the horizon.
+    Hold,
+    /// A heave predictor fed with the set-point as it arrives (the thesis's "heave" preview,
+    /// Table 4.2; §4.2). It runs at the controller rate; until it is ready the preview holds.
+    Predicted(PredictorSpec),
+}
 
 /// Produces r(k), r(k+1) … r(k+len−1) for the controller.
 #[allow(clippy::large_enum_variant)] // one per run
@@ -37,7 +55,12 @@ impl Previewer {
     /// A previewer for a controller sampled every `ts` [s] that reads `len` samples, whose
     /// predicted window may be shifted up to `max_lead` samples ahead ([`Self::window_ahead`]: the
     /// runtime's latency compensation; 0 offline).
-    pub fn new(mode: &PreviewMode, ts: f64, len: usize, max_lead: f64) -> Result<Self, SimError> {
+    pub fn new(
+        mode: &PreviewMode,
+        ts: f64,
+        len: usize,
+        max_lead: f64,
+    ) -> Result<Self, ConfigError> {
         Ok(match mode {
             PreviewMode::Exact => Previewer::Exact,
             PreviewMode::Hold => Previewer::Hold,
@@ -49,10 +72,10 @@ impl Previewer {
                     0.0
                 };
                 // r(k) and the predictions up to the last sample a shifted window interpolates
-                let n = len + max_lead.ceil() as usize + usize::from(max_lead > 0.0);
+                let n = len + libm::ceil(max_lead) as usize + usize::from(max_lead > 0.0);
                 let ahead = (n - 1) as f64 * ts;
                 if ahead > cfg.max_horizon_s() + 1e-9 {
-                    return Err(heavecomp_core::ConfigError::Inconsistent {
+                    return Err(ConfigError::Inconsistent {
                         field: "preview",
                         reason: format!(
                             "the controller previews {ahead} s ahead but the predictor's max_horizon_s is {} s",
@@ -115,7 +138,7 @@ impl Previewer {
                 } else {
                     lead.clamp(0.0, *max_lead)
                 };
-                let l = lead.floor() as usize;
+                let l = libm::floor(lead) as usize;
                 let f = lead - l as f64;
                 if f == 0.0 {
                     return &buf[l..l + *len];
@@ -151,7 +174,6 @@ impl Previewer {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use heavecomp_core::predict::PredictorSpec;
 
     /// An AR previewer at 20 Hz fed 20 s of a 0.1 Hz, 1 rev sine (ready after 5 s), and the sine.
     fn fed(max_lead: f64) -> (Previewer, impl Fn(f64) -> f64) {
