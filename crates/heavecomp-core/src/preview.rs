@@ -81,8 +81,7 @@ impl Previewer {
                             "the controller previews {ahead} s ahead but the predictor's max_horizon_s is {} s",
                             cfg.max_horizon_s()
                         ),
-                    }
-                    .into());
+                    });
                 }
                 Previewer::Predicted {
                     predictor: AnyPredictor::new(&cfg)?,
