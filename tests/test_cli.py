@@ -127,7 +127,7 @@ def test_user_mistakes_give_one_line(args, needle, code):
 @pytest.mark.parametrize(
     "text, needle",
     [
-        ("time_s,heave_m\n0,0.1\n1,NaN\n", "line 3: heave_m is nan"),
+        ("time_s,heave_m\n0,0.1\n1,NaN\n", "line 3: missing sample (heave_m is nan)"),
         ("time_s,height\n0,0.1\n1,0.2\n", "missing column heave_m"),
         ("time_s,heave_m\n0,0.1\n2,0.2\n1,0.3\n", "line 4: time_s = 1.0 does not increase"),
     ],

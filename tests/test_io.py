@@ -17,7 +17,7 @@ def test_reads_columns_in_any_order_and_skips_comments(heave_csv):
     [
         ("time_s,heave\n0,1\n1,2\n", "missing column heave_m (found: time_s, heave)"),
         ("t,h\n0,1\n", "missing columns time_s, heave_m"),
-        ("time_s,heave_m\n0,0.1\n1,nan\n", "line 3: heave_m is nan"),
+        ("time_s,heave_m\n0,0.1\n1,nan\n", "line 3: missing sample (heave_m is nan)"),
         ("time_s,heave_m\n0,0.1\n1,abc\n", "line 3: heave_m = 'abc' is not a number"),
         ("time_s,heave_m\n0,0.1\n1,0.2\n1,0.3\n", "line 4: time_s = 1.0 does not increase (previous 1.0)"),
         ("time_s,heave_m\n0,0.1\n", "needs at least 2 samples"),

@@ -19,6 +19,7 @@ import numpy as np
 from heavecomp import _core
 from heavecomp.errors import ConfigError, DataError
 from heavecomp.io import read_heave, read_rao
+from heavecomp.ioutil import check_nesting
 from heavecomp.results import RunResult
 
 CONTROLLERS = ("mpc", "pid", "best")
@@ -92,6 +93,8 @@ def scenario(
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
     :data:`heavecomp.tune.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
+    if base:
+        check_nesting(base, "scenario")
     s: dict[str, Any] = copy.deepcopy(base) if base else {}
     mpc = {k: options.pop(k) for k in MPC_OPTIONS if k in options}
     ref_opts = {k: v for k, v in options.items() if v is not None}
@@ -116,11 +119,12 @@ def scenario(
         integral = mpc_set.pop("integral", None)
         if integral is not None and integral is not False:
             # True: the §5.5.1 parallel integral with its defaults; a number: its gain Ki [V/(rev·s)]
+            ki = None if integral is True else _num("integral", integral)
             if kind == "best":
-                if integral is not True:
-                    ctrl["ki_v_per_rev_s"] = float(integral)
+                if ki is not None:
+                    ctrl["ki_v_per_rev_s"] = ki
             else:
-                ctrl["integral"] = {} if integral is True else {"ki_v_per_rev_s": float(integral)}
+                ctrl["integral"] = {} if ki is None else {"ki_v_per_rev_s": ki}
         ctrl.update(mpc_set)
     if plant is not None:
         _choice("plant", plant, PLANTS)
@@ -146,7 +150,7 @@ def scenario(
         extra = set(ref_opts) - set(REFERENCE_OPTIONS[reference])
         if extra:
             raise ConfigError(f"option(s) {', '.join(sorted(extra))} do not apply to reference {reference}")
-        s["reference"] = _reference(reference, ref_opts)
+        s["reference"] = _reference(reference, ref_opts, duration_s if duration_s is not None else s.get("duration_s"))
     elif ref_opts:
         raise ConfigError(f"option(s) {', '.join(sorted(ref_opts))} need a reference kind")
     for key, val in (
@@ -174,6 +178,8 @@ def _tuned_fields(tuned: dict[str, Any] | str | Path) -> dict[str, Any]:
 
     if isinstance(tuned, dict):
         return {k: v for k, v in tuned.items()}
+    if not isinstance(tuned, str | Path):
+        raise ConfigError(f"tuned = {tuned!r} is not a profile name ({', '.join(tune.PROFILES)}), a file or a dict")
     if str(tuned) in tune.PROFILES:
         return {"profile": str(tuned)}
     return dict(tune.read_tuned(tuned))
@@ -218,30 +224,65 @@ def _identified_model(plant: dict[str, Any]) -> dict[str, Any]:
 
 
 def _choice(name: str, value: str, allowed: tuple[str, ...]) -> None:
-    if value not in allowed:
+    if not isinstance(value, str) or value not in allowed:
         raise ConfigError(f"{name} = {value!r} is not one of {', '.join(allowed)}")
 
 
-def _reference(kind: str, o: dict[str, Any]) -> dict[str, Any]:
+def _num(name: str, value: Any, integer: bool = False) -> float | int:
+    """``value`` as a number for option ``name`` (a bool, a string or an integral float where an
+    integer is wanted are errors naming the option)."""
+    ok = isinstance(value, int | float | np.integer | np.floating) and not isinstance(value, bool)
+    if integer and ok and float(value) != int(value):
+        ok = False
+    if not ok:
+        kind = "an integer" if integer else "a number"
+        raise ConfigError(f"{name} = {value!r} is not {kind}")
+    return int(value) if integer else float(value)
+
+
+def _flag(name: str, value: Any) -> bool:
+    if not isinstance(value, bool | np.bool_):
+        raise ConfigError(f"{name} = {value!r} is not true or false")
+    return bool(value)
+
+
+def _path(name: str, value: Any) -> str | Path:
+    if not isinstance(value, str | Path):
+        raise ConfigError(f"{name} = {value!r} is not a file name")
+    return value
+
+
+def _reference(kind: str, o: dict[str, Any], duration_s: float | None = None) -> dict[str, Any]:
     if kind == "sine":
         if "freq_hz" not in o or "amplitude_rev" not in o:
             raise ConfigError("reference sine needs freq_hz and amplitude_rev")
-        return {"kind": "sine", "freq_hz": float(o["freq_hz"]), "amplitude_rev": float(o["amplitude_rev"])}
+        return {
+            "kind": "sine",
+            "freq_hz": _num("freq_hz", o["freq_hz"]),
+            "amplitude_rev": _num("amplitude_rev", o["amplitude_rev"]),
+        }
     if kind == "step":
-        ref: dict[str, Any] = {"kind": "step", "amplitude_rev": float(o.get("amplitude_rev", 1.0))}
+        ref: dict[str, Any] = {"kind": "step"}
+        if "amplitude_rev" in o:
+            ref["amplitude_rev"] = _num("amplitude_rev", o["amplitude_rev"])
         if "step_at_s" in o:
-            ref["at_s"] = float(o["step_at_s"])
+            ref["at_s"] = _num("step_at_s", o["step_at_s"])
         return ref
     if kind == "heave-file":
         if "heave_file" not in o:
             raise ConfigError("reference heave-file needs heave_file (a CSV or Parquet file with time_s, heave_m)")
-        t, h = _heave_record(o["heave_file"], bool(o.get("fill_gaps")))
+        fill = _flag("fill_gaps", o.get("fill_gaps", False))
+        t, h = _heave_record(_path("heave_file", o["heave_file"]), fill, duration_s)
         return {"kind": "heave", "t_s": t.tolist(), "heave_m": h.tolist()}
     if kind == "case":
         if "case" not in o:
             raise ConfigError(f"reference case needs case (one of {', '.join(CASES)})")
-        _choice("case", str(o["case"]).lower(), CASES)
-        return {"kind": "case", "case": str(o["case"]).lower(), "noise": bool(o.get("noise", False))}
+        case = o["case"].lower() if isinstance(o["case"], str) else o["case"]
+        _choice("case", case, CASES)
+        ref = {"kind": "case", "case": case}
+        if "noise" in o:
+            ref["noise"] = _flag("noise", o["noise"])
+        return ref
     if kind == "sea":
         return _sea(o)
     return {"kind": "voltage_ramp"}
@@ -253,37 +294,43 @@ def _sea(o: dict[str, Any]) -> dict[str, Any]:
     spectrum_name = str(o.get("spectrum", "jonswap")).lower()
     if spectrum_name not in SPECTRA:
         raise ConfigError(f"spectrum = {spectrum_name!r} is not one of jonswap, pm")
-    spectrum: dict[str, Any] = {"kind": SPECTRA[spectrum_name], "hs_m": float(o["hs_m"]), "tp_s": float(o["tp_s"])}
+    spectrum: dict[str, Any] = {
+        "kind": SPECTRA[spectrum_name],
+        "hs_m": _num("hs_m", o["hs_m"]),
+        "tp_s": _num("tp_s", o["tp_s"]),
+    }
     if "gamma" in o:
         if spectrum["kind"] != "jonswap":
             raise ConfigError("gamma applies to the JONSWAP spectrum only")
         g = o["gamma"]
-        spectrum["gamma"] = "dnv" if str(g).lower() == "dnv" else float(g)
+        spectrum["gamma"] = "dnv" if str(g).lower() == "dnv" else _num("gamma", g)
     sea: dict[str, Any] = {"kind": "sea", "spectrum": spectrum}
     for key in ("seed", "components"):
         if key in o:
-            sea[key] = int(o[key])
+            sea[key] = _num(key, o[key], integer=True)
     for key in ("speed_mps", "heading_deg"):
         if key in o:
-            sea[key] = float(o[key])
+            sea[key] = _num(key, o[key])
     if "lever_arm_m" in o:
-        arm = [float(v) for v in o["lever_arm_m"]]
+        if not isinstance(o["lever_arm_m"], list | tuple | np.ndarray):
+            raise ConfigError(f"lever_arm_m = {o['lever_arm_m']!r} needs 3 values (x forward, y to port, z up)")
+        arm = [_num("lever_arm_m", v) for v in o["lever_arm_m"]]
         if len(arm) != 3:
             raise ConfigError(f"lever_arm_m needs 3 values (x forward, y to port, z up), got {len(arm)}")
         sea["lever_arm_m"] = arm
     if "rao" in o:
         rao = o["rao"]
-        sea["rao"] = rao if isinstance(rao, dict) else read_rao(rao)
+        sea["rao"] = rao if isinstance(rao, dict) else read_rao(_path("rao", rao))
     return sea
 
 
-def _heave_record(path, fill_gaps: bool):
+def _heave_record(path, fill_gaps: bool, until_s: float | None = None):
     """A heave file (CSV/Parquet) or a motion-sensor log (.nmea[.gz], .tss1) as (t, heave).
     Rejected log lines and gaps are errors unless `fill_gaps` (then interpolated across)."""
     from heavecomp.motion import LOG_SUFFIXES, read_record
 
     if not str(path).lower().endswith(LOG_SUFFIXES):
-        return read_heave(path, gaps="interpolate" if fill_gaps else "error")
+        return read_heave(path, gaps="interpolate" if fill_gaps else "error", until_s=until_s)
     rec = read_record(path)
     if not fill_gaps:
         if rec.rejected:

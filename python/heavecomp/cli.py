@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import sys
 import tomllib
 from enum import Enum
@@ -304,10 +303,13 @@ _FIELD_TO_OPTION = {
 }
 
 
-def _option_names(msg: str) -> str:
-    m = re.match(r"([a-z_.]+)\b", msg)
-    if m and m.group(1) in _FIELD_TO_OPTION:
-        return f"{_FIELD_TO_OPTION[m.group(1)]} ({m.group(1)}){msg[m.end() :]}"
+def _option_names(e: Exception) -> str:
+    """The error's message, led by the option that sets its field (the field Rust names, ``.field``)."""
+    msg = str(e)
+    field = getattr(e, "field", None) or ""
+    path = field.removeprefix("scenario.")
+    if path in _FIELD_TO_OPTION and msg.startswith(field):
+        return f"{_FIELD_TO_OPTION[path]} ({path}){msg[len(field) :]}"
     return msg
 
 
@@ -321,14 +323,17 @@ def _click_exception() -> type[Exception] | None:
 
 def _load_scenario_file(path: Path) -> dict[str, Any]:
     from heavecomp.errors import DataError
+    from heavecomp.ioutil import check_nesting, read_text
 
-    if not path.is_file():
-        raise DataError(f"{path}: no such file")
-    text = path.read_text()
+    text = read_text(path)
     try:
-        return json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
+        doc = json.loads(text) if path.suffix == ".json" else tomllib.loads(text)
     except (json.JSONDecodeError, tomllib.TOMLDecodeError) as e:
         raise DataError(f"{path}: {e}") from None
+    except RecursionError:
+        raise DataError(f"{path}: nested too deep to be a scenario") from None
+    check_nesting(doc, str(path))
+    return doc
 
 
 def _version(value: bool) -> None:
@@ -829,7 +834,7 @@ def main(argv: list[str] | None = None) -> None:
         print(f"heavecomp: error: {e.format_message()}{_help_hint(e)}", file=sys.stderr)
         sys.exit(getattr(e, "exit_code", 2))
     except HeavecompError as e:
-        print(f"heavecomp: error: {_option_names(str(e))}", file=sys.stderr)
+        print(f"heavecomp: error: {_option_names(e)}", file=sys.stderr)
         sys.exit(1)
     except OSError as e:
         print(f"heavecomp: error: {e.filename or ''}: {e.strerror}", file=sys.stderr)

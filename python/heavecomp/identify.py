@@ -83,7 +83,7 @@ def read_record(path: str | Path) -> OpenLoopRecord:
     t, v = tab.numbers("time_s"), tab.numbers("voltage_v")
     if np.any(np.diff(t) <= 0):
         i = int(np.argmax(np.diff(t) <= 0)) + 1
-        raise DataError(f"{tab.path} {tab.where[i]}: time_s = {t[i]} does not increase")
+        raise DataError(f"{tab.path} {tab.where(i)}: time_s = {t[i]} does not increase")
     if "velocity_rps" in tab.columns:
         w = tab.numbers("velocity_rps")
     elif "position_rev" in tab.columns:

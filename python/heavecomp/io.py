@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import csv
 import math
+from array import array
 from pathlib import Path
 
 import numpy as np
@@ -26,75 +27,119 @@ import numpy as np
 from heavecomp.errors import DataError
 
 MISSING_FLAG = 9
-SENTINEL_M = -999.0  # values at or below are the "missing" sentinel (-999.99 in CDIP records)
+# values in [-1000, -999] m are the "missing" sentinel (-999.99 in CDIP records); anything further
+# out is not a heave at all, and the simulator refuses it
+SENTINEL_M = (-1000.0, -999.0)
 GAP_FACTOR = 3.0
+# how far past a run's end a controller may preview the record [s]: the MPC's longest horizon,
+# 400 samples at 20 Hz, with room to spare
+PREVIEW_MARGIN_S = 60.0
 
 
 class _Table:
-    """Raw cells of the wanted columns, with a location label per row ("line 7", "row 3")."""
+    """The wanted columns as float arrays (NaN where a cell is empty or "nan"), with where each row
+    came from (a line of the file, or a Parquet row) for error messages."""
 
-    def __init__(self, path: Path, columns: dict[str, list], where: list[str]):
-        self.path, self.columns, self.where = path, columns, where
+    def __init__(self, path: Path, columns: dict[str, np.ndarray], lines: np.ndarray | None, n: int):
+        self.path, self.columns, self._lines, self.n = path, columns, lines, n
+
+    def where(self, i: int) -> str:
+        return f"line {int(self._lines[i])}" if self._lines is not None else f"row {i}"
+
+    def values(self, name: str) -> np.ndarray:
+        """The column as it is (NaN where missing)."""
+        return self.columns[name]
 
     def numbers(self, name: str) -> np.ndarray:
-        out = np.empty(len(self.where))
-        for i, cell in enumerate(self.columns[name]):
-            try:
-                v = float(cell)
-            except (TypeError, ValueError):
-                raise DataError(
-                    f"{self.path} {self.where[i]}: {name} = {str(cell).strip()!r} is not a number"
-                ) from None
-            if not math.isfinite(v):
-                raise DataError(f"{self.path} {self.where[i]}: {name} is {v}")
-            out[i] = v
-        return out
+        """The column, every value finite (else a :class:`DataError` naming the line)."""
+        v = self.columns[name]
+        bad = ~np.isfinite(v)
+        if bad.any():
+            i = int(np.argmax(bad))
+            raise DataError(f"{self.path} {self.where(i)}: {name} is {v[i]}")
+        return v
+
+    def select(self, keep: np.ndarray) -> _Table:
+        """The rows where ``keep`` holds."""
+        lines = self._lines[keep] if self._lines is not None else None
+        return _Table(self.path, {c: v[keep] for c, v in self.columns.items()}, lines, int(keep.sum()))
 
 
 def read_table(path: str | Path, required: tuple[str, ...], optional: tuple[str, ...] = ()) -> _Table:
-    """The `required` (and present `optional`) columns of a CSV or Parquet table as raw cells, with a
-    location per row for error messages; missing file or columns are a :class:`DataError`."""
+    """The `required` (and present `optional`) columns of a CSV or Parquet table as float arrays, with
+    a location per row for error messages; a missing file or column, text that is not UTF-8 and a
+    cell that is not a number are a :class:`DataError` naming the line and column.
+
+    A CSV is read in one streaming pass into packed arrays (8 bytes a value and a line number per
+    row), so memory stays within a few times the file's size (``docs/analysis/big_heave_file.py``
+    measures it); a UTF-8 byte-order mark is skipped."""
     p = Path(path)
     if not p.is_file():
         raise DataError(f"{p}: no such file")
     if p.suffix.lower() in (".parquet", ".pq"):
         return _read_parquet(p, required, optional)
-    with p.open(newline="") as fh:
-        lines = [(n, s) for n, s in enumerate(fh, start=1) if s.strip() and not s.lstrip().startswith("#")]
-    if not lines:
+    try:
+        with p.open(newline="", encoding="utf-8-sig") as fh:
+            return _read_csv(p, fh, required, optional)
+    except UnicodeDecodeError as e:
+        raise DataError(f"{p}: not UTF-8 text (byte 0x{e.object[e.start]:02x})") from None
+    except csv.Error as e:
+        raise DataError(f"{p}: not a CSV file ({e})") from None
+
+
+def _read_csv(p: Path, fh, required: tuple[str, ...], optional: tuple[str, ...]) -> _Table:
+    reader = csv.reader(fh)
+    header = None
+    for row in reader:
+        if row and row[0].strip() and not row[0].lstrip().startswith("#"):
+            header = [c.strip() for c in row]
+            break
+    if header is None:
         raise DataError(f"{p}: empty file (expected a header with {', '.join(required)})")
-    rows = list(csv.reader(s for _, s in lines))
-    header = [c.strip() for c in rows[0]]
     _check_columns(p, header, required)
-    wanted = [c for c in (*required, *optional) if c in header]
-    cols: dict[str, list] = {c: [] for c in wanted}
-    where = []
-    for (line_no, _), row in zip(lines[1:], rows[1:]):
-        for c in wanted:
-            i = header.index(c)
-            if i >= len(row):
-                if c in required:
-                    raise DataError(f"{p} line {line_no}: no value for {c}")
-                cols[c].append("")
-            else:
-                cols[c].append(row[i])
-        where.append(f"line {line_no}")
-    return _Table(p, cols, where)
+    wanted = [(c, header.index(c), c in required) for c in (*required, *optional) if c in header]
+    cols = {c: array("d") for c, _, _ in wanted}
+    lines = array("q")
+    nan = math.nan
+    for row in reader:
+        if not row or (len(row) == 1 and not row[0].strip()) or row[0].lstrip().startswith("#"):
+            continue
+        for c, i, req in wanted:
+            cell = row[i].strip() if i < len(row) else ""
+            if not cell:
+                if req:
+                    raise DataError(f"{p} line {reader.line_num}: no value for {c}")
+                cols[c].append(nan)
+                continue
+            try:
+                cols[c].append(float(cell))
+            except ValueError:
+                raise DataError(f"{p} line {reader.line_num}: {c} = {cell!r} is not a number") from None
+        lines.append(reader.line_num)
+    arrays = {c: np.frombuffer(v, dtype=float) if len(v) else np.empty(0) for c, v in cols.items()}
+    return _Table(p, arrays, np.frombuffer(lines, dtype=np.int64) if len(lines) else np.empty(0, np.int64), len(lines))
 
 
 def _read_parquet(p: Path, required: tuple[str, ...], optional: tuple[str, ...]) -> _Table:
     try:
         import pyarrow.parquet as pq
     except ImportError:
-        raise DataError(f"{p}: reading Parquet needs pyarrow (pip install pyarrow)") from None
+        raise DataError(f"{p}: reading Parquet needs pyarrow (pip install 'heavecomp[parquet]')") from None
     try:
         table = pq.read_table(p)
     except Exception as e:  # pyarrow raises several types for unreadable files
         raise DataError(f"{p}: not a readable Parquet file ({e})") from None
     header = table.column_names
     _check_columns(p, header, required)
-    cols = {c: table.column(c).to_pylist() for c in (*required, *optional) if c in header}
-    return _Table(p, cols, [f"row {i}" for i in range(table.num_rows)])
+    cols = {}
+    for c in (*required, *optional):
+        if c not in header:
+            continue
+        try:
+            cols[c] = np.array([math.nan if v is None else float(v) for v in table.column(c).to_pylist()])
+        except (TypeError, ValueError):
+            raise DataError(f"{p}: column {c} is not numeric ({table.schema.field(c).type})") from None
+    return _Table(p, cols, None, table.num_rows)
 
 
 def _check_columns(p: Path, header: list[str], required: tuple[str, ...]) -> None:
@@ -105,47 +150,60 @@ def _check_columns(p: Path, header: list[str], required: tuple[str, ...]) -> Non
         )
 
 
-def read_heave(path: str | Path, gaps: str = "error") -> tuple[np.ndarray, np.ndarray]:
+def read_heave(path: str | Path, gaps: str = "error", until_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Reads ``time_s, heave_m`` from a CSV or Parquet file.
 
     Returns ``(t_s, heave_m)`` as float arrays. Raises :class:`DataError` for a missing file, missing
     columns, a non-numeric or NaN value, time that does not strictly increase, and — unless
-    ``gaps="interpolate"`` — missing samples or gaps (see the module docstring).
+    ``gaps="interpolate"`` — missing samples or gaps (see the module docstring). With ``until_s``
+    only the record up to that time and :data:`PREVIEW_MARGIN_S` beyond (what a controller may
+    preview past the run's end) is used and checked: what lies further cannot spoil the run.
     """
-    t, h, _ = read_heave_counted(path, gaps)
+    t, h, _ = read_heave_counted(path, gaps, until_s)
     return t, h
 
 
-def read_heave_counted(path: str | Path, gaps: str = "error") -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
+def read_heave_counted(
+    path: str | Path, gaps: str = "error", until_s: float | None = None
+) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
     """:func:`read_heave`, also returning how many samples were dropped and why
-    (``{"flagged_missing": n, "sentinel": n}``, with ``gaps="interpolate"``)."""
+    (``{"flagged_missing": n, "sentinel": n, "not_a_number": n}``, with ``gaps="interpolate"``)."""
     if gaps not in ("error", "interpolate"):
         raise DataError(f"gaps = {gaps!r} is not one of error, interpolate")
     tab = read_table(path, ("time_s", "heave_m"), ("flag_primary",))
-    t, h = tab.numbers("time_s"), tab.numbers("heave_m")
+    t = tab.numbers("time_s")
+    if len(t) >= 2 and np.any(np.diff(t) <= 0):
+        i = int(np.argmax(np.diff(t) <= 0)) + 1
+        raise DataError(f"{tab.path} {tab.where(i)}: time_s = {t[i]} does not increase (previous {t[i - 1]})")
+    if until_s is not None and len(t):
+        # up to the run's end and the longest preview past it, and one sample more (interpolation)
+        last = min(int(np.searchsorted(t, t[0] + until_s + PREVIEW_MARGIN_S, side="left")), len(t) - 1)
+        tab = tab.select(np.arange(len(t)) <= last)
+        t = tab.numbers("time_s")
+    h = tab.values("heave_m")
     flags = tab.columns.get("flag_primary")
-    sentinel = h <= SENTINEL_M
-    flagged = np.zeros(len(h), dtype=bool)
-    if flags is not None:
-        flagged = np.array([str(f).strip() in (str(MISSING_FLAG), f"{MISSING_FLAG}.0") for f in flags], dtype=bool)
-    missing = sentinel | flagged
-    counts = {"flagged_missing": int((flagged & ~sentinel).sum()), "sentinel": int(sentinel.sum())}
-    for i in range(1, len(t)):
-        if t[i] <= t[i - 1]:
-            raise DataError(f"{tab.path} {tab.where[i]}: time_s = {t[i]} does not increase (previous {t[i - 1]})")
+    nonfinite = ~np.isfinite(h)
+    sentinel = (h >= SENTINEL_M[0]) & (h <= SENTINEL_M[1])
+    flagged = np.zeros(len(h), dtype=bool) if flags is None else flags == MISSING_FLAG
+    missing = sentinel | flagged | nonfinite
+    counts = {
+        "flagged_missing": int((flagged & ~sentinel & ~nonfinite).sum()),
+        "sentinel": int(sentinel.sum()),
+        "not_a_number": int((nonfinite & ~flagged).sum()),
+    }
     if missing.any():
         if gaps == "error":
             i = int(np.argmax(missing))
-            why = (
-                f"flag_primary = {MISSING_FLAG}"
-                if h[i] > SENTINEL_M
-                else f"heave_m = {h[i]} is the missing-value sentinel"
-            )
-            raise DataError(f"{tab.path} {tab.where[i]}: missing sample ({why}); use gaps='interpolate' (--fill-gaps)")
+            if flagged[i]:
+                why = f"flag_primary = {MISSING_FLAG}"
+            elif nonfinite[i]:
+                why = f"heave_m is {h[i]}"
+            else:
+                why = f"heave_m = {h[i]} is the missing-value sentinel"
+            raise DataError(f"{tab.path} {tab.where(i)}: missing sample ({why}); use gaps='interpolate' (--fill-gaps)")
         keep = ~missing
-        t, h, where = t[keep], h[keep], [w for w, k in zip(tab.where, keep) if k]
-    else:
-        where = tab.where
+        tab = tab.select(keep)
+        t, h = t[keep], h[keep]
     if len(t) < 2:
         raise DataError(f"{tab.path}: needs at least 2 samples, has {len(t)}")
     if len(t) >= 3 and gaps == "error":
@@ -154,7 +212,7 @@ def read_heave_counted(path: str | Path, gaps: str = "error") -> tuple[np.ndarra
         med = float(np.median(dt))
         if dt[k] > GAP_FACTOR * med:
             raise DataError(
-                f"{tab.path} {where[k + 1]}: gap of {dt[k]:g} s in time_s (median step {med:g} s); "
+                f"{tab.path} {tab.where(k + 1)}: gap of {dt[k]:g} s in time_s (median step {med:g} s); "
                 "use gaps='interpolate' (--fill-gaps)"
             )
     return t, h, counts
@@ -165,8 +223,8 @@ def read_rao(path: str | Path) -> dict[str, list[float]]:
     simulator takes (``{"kind": "table", ...}``); the simulator checks the values (increasing positive
     frequencies, non-negative amplitudes) and names the row of any problem."""
     tab = read_table(path, ("freq_hz", "amplitude", "phase_deg"))
-    if len(tab.where) < 2:
-        raise DataError(f"{tab.path}: an RAO table needs at least 2 rows, has {len(tab.where)}")
+    if tab.n < 2:
+        raise DataError(f"{tab.path}: an RAO table needs at least 2 rows, has {tab.n}")
     return {
         "kind": "table",
         "freq_hz": tab.numbers("freq_hz").tolist(),

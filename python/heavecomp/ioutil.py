@@ -20,3 +20,36 @@ def atomic_write_text(path: str | Path, text: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def read_text(path: str | Path) -> str:
+    """A text file's contents (UTF-8, a byte-order mark skipped); a missing file or bytes that are
+    not UTF-8 are a :class:`~heavecomp.DataError` naming the file and where."""
+    from heavecomp.errors import DataError
+
+    p = Path(path)
+    if not p.is_file():
+        raise DataError(f"{p}: no such file")
+    data = p.read_bytes()
+    try:
+        return data.decode("utf-8-sig")
+    except UnicodeDecodeError as e:
+        line = data[: e.start].count(b"\n") + 1
+        raise DataError(f"{p} line {line}: not UTF-8 text (byte 0x{data[e.start]:02x})") from None
+
+
+def check_nesting(obj: object, what: str) -> None:
+    """Refuses dicts and lists nested deeper than the Rust configuration reader accepts (or
+    containing themselves), before anything recurses into them. Iterative, so it cannot overflow."""
+    from heavecomp import _core
+    from heavecomp.errors import ConfigError
+
+    stack = [(obj, 1)]
+    while stack:
+        o, depth = stack.pop()
+        children = o.values() if isinstance(o, dict) else o if isinstance(o, list | tuple) else None
+        if children is None:
+            continue
+        if depth > _core.MAX_DEPTH:
+            raise ConfigError(f"{what}: nested deeper than {_core.MAX_DEPTH} levels (or contains itself)")
+        stack.extend((c, depth + 1) for c in children)

@@ -18,6 +18,7 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 create_exception!(
     _core,
@@ -43,6 +44,9 @@ create_exception!(
 fn to_py_err(e: SimError) -> PyErr {
     match e {
         SimError::Config(c) => config_err(c),
+        SimError::Interrupted { .. } => {
+            pyo3::exceptions::PyKeyboardInterrupt::new_err(e.to_string())
+        }
         SimError::Data { field, .. } => {
             with_attrs(DataError::new_err(e.to_string()), field, None, None)
         }
@@ -185,8 +189,46 @@ fn run_scenario<'py>(
     scenario: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc: Scenario = parse("scenario", scenario)?;
-    let r = py.detach(|| heavecomp_sim::run(&sc)).map_err(to_py_err)?;
-    result_to_py(py, r)
+    let r = interruptible(py, |stop| heavecomp_sim::runner::run_until(&sc, stop))?;
+    result_to_py(py, r.map_err(to_py_err)?)
+}
+
+/// Runs `f` on a worker thread with the GIL released while this thread checks for signals every
+/// 50 ms: Ctrl-C sets the stop flag `f` polls, and its `KeyboardInterrupt` is raised once `f` has
+/// returned (within one controller sample).
+fn interruptible<T: Send>(py: Python<'_>, f: impl FnOnce(&AtomicBool) -> T + Send) -> PyResult<T> {
+    use std::sync::mpsc::{channel, RecvTimeoutError};
+    let stop = AtomicBool::new(false);
+    std::thread::scope(|scope| {
+        let (done, finished) = channel();
+        let finished = std::sync::Mutex::new(finished); // shared with the GIL-free closure below
+        let stop = &stop;
+        let worker = scope.spawn(move || {
+            let out = f(stop);
+            let _ = done.send(()); // the receiver waits for it; a closed channel changes nothing
+            out
+        });
+        let mut signal = Ok(());
+        loop {
+            let wait = py.detach(|| match finished.lock() {
+                Ok(rx) => rx.recv_timeout(std::time::Duration::from_millis(50)),
+                Err(_) => Err(RecvTimeoutError::Disconnected),
+            });
+            if !matches!(wait, Err(RecvTimeoutError::Timeout)) {
+                break;
+            }
+            if signal.is_ok() {
+                signal = py.check_signals();
+                if signal.is_err() {
+                    stop.store(true, Ordering::Relaxed);
+                }
+            }
+        }
+        let out = worker
+            .join()
+            .map_err(|_| HeavecompError::new_err("the simulation thread panicked"))?;
+        signal.map(|()| out)
+    })
 }
 
 /// The hydraulic plant's right-hand side ẏ = f(y) at state `y` (10 slots, see
@@ -499,6 +541,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(recorded_model, m)?)?;
     m.add_function(wrap_pyfunction!(best_profile, m)?)?;
     m.add_function(wrap_pyfunction!(check_tuned, m)?)?;
+    m.add("MAX_DEPTH", MAX_DEPTH)?;
     m.add(
         "BEST_SPACE",
         pythonize::pythonize(py, &heavecomp_core::best::SPACE)?,

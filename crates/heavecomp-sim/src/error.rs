@@ -16,4 +16,10 @@ pub enum SimError {
         /// What is wrong, with the offending index or value.
         reason: String,
     },
+    /// The run was stopped from outside ([`crate::runner::run_until`]) before its end.
+    #[error("interrupted at t = {time_s} s")]
+    Interrupted {
+        /// The controller sample it stopped at [s].
+        time_s: f64,
+    },
 }

@@ -472,6 +472,11 @@ fn finite(field: &'static str, v: f64) -> Result<(), SimError> {
     }
 }
 
+/// The largest heave a record may hold [m] (**assumed**: twice the crest of the largest measured
+/// ocean waves, ~25 m; a ship heaves less than the sea). Anything beyond is a corrupt record or a
+/// missing-value marker, not motion.
+pub const MAX_HEAVE_M: f64 = 50.0;
+
 /// Checks a heave record and resamples it, through the drum, to `n` instants k·ts measured from the
 /// record's first sample (linear interpolation; the last value is held past the end).
 pub fn resample_heave(
@@ -501,6 +506,14 @@ pub fn resample_heave(
             return Err(data(
                 "reference.heave_m",
                 format!("sample {i} (t = {t} s) is {h}"),
+            ));
+        }
+        if h.abs() > MAX_HEAVE_M {
+            return Err(data(
+                "reference.heave_m",
+                format!(
+                    "sample {i} (t = {t} s) is {h} m: not a ship's heave (|heave| <= {MAX_HEAVE_M} m)"
+                ),
             ));
         }
         if i > 0 && t <= t_s[i - 1] {

@@ -26,6 +26,7 @@ use heavecomp_core::preview::Previewer;
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
 use serde::Serialize;
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 /// Everything a run produces.
@@ -92,6 +93,12 @@ struct Timing {
 
 /// Runs a scenario, resolved first ([`Scenario::resolve`]).
 pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
+    run_until(s, &AtomicBool::new(false))
+}
+
+/// [`run`], stopping with [`SimError::Interrupted`] at the first controller sample after `stop` is
+/// set (the Python bindings set it on Ctrl-C).
+pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError> {
     let start = Instant::now();
     let s = &s.resolve()?;
     let mut lp = ControlLoop::new(&s.loop_config())?;
@@ -134,11 +141,17 @@ pub fn run(s: &Scenario) -> Result<RunResult, SimError> {
         fault,
         hydraulics,
     } = match AnyPlant::new(&s.plant)? {
-        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, heave, &mut preview, timing),
-        AnyPlant::Hydraulic(p) => {
-            simulate(p.as_ref(), &mut lp, &drive, heave, &mut preview, timing)
-        }
-    };
+        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, heave, &mut preview, timing, stop),
+        AnyPlant::Hydraulic(p) => simulate(
+            p.as_ref(),
+            &mut lp,
+            &drive,
+            heave,
+            &mut preview,
+            timing,
+            stop,
+        ),
+    }?;
     let controller = match &drive {
         Drive::Valve(_) => "open-loop",
         _ => s.controller.name(),
@@ -177,7 +190,8 @@ fn simulate<P: Plant, C: Controller>(
     heave: &Drive,
     preview: &mut Previewer,
     timing: Timing,
-) -> Simulated {
+    stop: &AtomicBool,
+) -> Result<Simulated, SimError> {
     let Timing {
         n,
         substeps,
@@ -193,6 +207,9 @@ fn simulate<P: Plant, C: Controller>(
     let preview_len = lp.controller().preview_len();
     for k in 0..n {
         let t_k = k as f64 * ts;
+        if stop.load(Ordering::Relaxed) {
+            return Err(SimError::Interrupted { time_s: t_k });
+        }
         let theta = plant.measured_position_rev(&x);
         let (r0, model_v, valve_v, status, solve_ns, profile): (
             f64,
@@ -259,16 +276,23 @@ fn simulate<P: Plant, C: Controller>(
             break;
         }
     }
-    Simulated {
+    Ok(Simulated {
         trace: tr,
         fault,
         hydraulics: plant.hydraulic_report(&x),
-    }
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_stop_request_ends_the_run_at_the_next_sample() {
+        let stop = AtomicBool::new(true);
+        let e = run_until(&Scenario::default(), &stop).unwrap_err();
+        assert_eq!(e, SimError::Interrupted { time_s: 0.0 });
+    }
     use crate::reference::ReferenceConfig;
     use heavecomp_core::pid::PidConfig;
     use heavecomp_core::pipeline::ControllerConfig;

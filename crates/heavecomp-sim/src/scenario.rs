@@ -19,8 +19,11 @@ use serde::{Deserialize, Serialize};
 
 /// Longest run accepted [s] (bounds the trace memory: one row per controller sample).
 pub const MAX_DURATION_S: f64 = 86_400.0;
-/// Largest plant step accepted [s] (the issue's requirement: ≤ 1 ms).
+/// Largest plant step accepted [s] (≤ 1 ms: the hydraulic plant's stiff modes need it).
 pub const MAX_DT_S: f64 = 1e-3;
+/// Most plant steps a run may take: a day at the 1 ms step (bounds a run's time, not its memory,
+/// which is one trace row per controller sample).
+pub const MAX_PLANT_STEPS: f64 = 8.64e7;
 
 /// One closed-loop (or open-loop) run.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -173,7 +176,8 @@ impl Scenario {
         Ok(d)
     }
 
-    /// Plant sub-steps per controller sample, validating `dt_s` against the sample time `ts_s`.
+    /// Plant sub-steps per controller sample, validating `dt_s` against the sample time `ts_s` and
+    /// the run's plant steps against [`MAX_PLANT_STEPS`].
     pub fn substeps(&self, ts_s: f64) -> Result<usize, SimError> {
         let dt = self.dt_s;
         if !(dt.is_finite() && dt > 0.0 && dt <= MAX_DT_S) {
@@ -189,6 +193,18 @@ impl Scenario {
             return Err(ConfigError::Inconsistent {
                 field: "dt_s",
                 reason: format!("dt_s = {dt} s must divide the controller sample time {ts_s} s"),
+            }
+            .into());
+        }
+        let steps = self.duration()? / dt;
+        if steps > MAX_PLANT_STEPS {
+            return Err(ConfigError::Inconsistent {
+                field: "dt_s",
+                reason: format!(
+                    "dt_s = {dt} s over duration_s = {} s is {steps:.3e} plant steps, more than the \
+                     {MAX_PLANT_STEPS:.0e} a run may take (a day at 1 ms)",
+                    self.duration()?
+                ),
             }
             .into());
         }
