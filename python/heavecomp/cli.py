@@ -402,6 +402,10 @@ def run(
     """Run one closed-loop simulation and print its tracking metrics."""
     from heavecomp.api import run_scenario
 
+    if plot:
+        from heavecomp.plots import check_figure_path
+
+        check_figure_path(plot)
     res = run_scenario(_scenario_from_options(locals()))
     if trace_csv:
         res.trace.to_csv(trace_csv)
@@ -565,6 +569,10 @@ def predict(
     except ValueError:
         raise typer.BadParameter(f"--horizons-s {horizons_s!r}: expected numbers separated by commas") from None
     methods = list(METHODS) if method == Method.all else [method.value]
+    if plot:
+        from heavecomp.plots import check_figure_path
+
+        check_figure_path(plot)
     snapshot_at = warmup_s + 60.0 if plot else None
     with Progress(transient=True, disable=json_out) as bar:
         task = bar.add_task("scoring", total=len(methods))

@@ -9,6 +9,23 @@ from __future__ import annotations
 from heavecomp.units import M_PER_REV
 
 
+def check_figure_path(path) -> None:
+    """Refuses, before any work, a figure file whose extension matplotlib cannot write, and says
+    which extra to install when matplotlib is missing."""
+    from pathlib import Path
+
+    from heavecomp.errors import ConfigError
+
+    try:
+        from matplotlib.backend_bases import FigureCanvasBase
+    except ImportError:
+        raise ConfigError("--plot needs matplotlib (pip install 'heavecomp[plot]')") from None
+    kinds = FigureCanvasBase.get_supported_filetypes()
+    suffix = Path(path).suffix.lstrip(".").lower()
+    if suffix not in kinds:
+        raise ConfigError(f"--plot {path}: cannot write a .{suffix} figure; use one of {', '.join(sorted(kinds))}")
+
+
 def _metres_axis(ax, label: str):
     sec = ax.secondary_yaxis("right", functions=(lambda r: r * M_PER_REV, lambda m: m / M_PER_REV))
     sec.set_ylabel(label)

@@ -91,22 +91,110 @@ const MAX_DEPTH: usize = 32;
 /// (`what` and the path inside) and suggests the nearest name for an unknown one.
 fn parse<T: serde::de::DeserializeOwned>(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<T> {
     check_nesting(what, obj)?;
+    let (path, msg) = match deserialize::<T>(obj) {
+        Ok(v) => return Ok(v),
+        Err(e) => e,
+    };
+    let path = refine_path::<T>(obj, path);
+    let field = std::iter::once(what.to_string())
+        .chain(path)
+        .collect::<Vec<_>>()
+        .join(".");
+    let msg = heavecomp_core::error::with_suggestion(&msg);
+    Err(with_attrs(
+        ConfigError::new_err(format!("{field}: {msg}")),
+        &field,
+        None,
+        None,
+    ))
+}
+
+/// Deserialises `obj`; an error as (the path serde reached, the message).
+fn deserialize<T: serde::de::DeserializeOwned>(
+    obj: &Bound<'_, PyAny>,
+) -> Result<T, (Vec<String>, String)> {
     let mut de = pythonize::Depythonizer::from_object(obj);
     serde_path_to_error::deserialize(&mut de).map_err(|e| {
-        let inner = e.path().to_string();
-        let field = if inner == "." {
-            what.to_string()
-        } else {
-            format!("{what}.{inner}")
-        };
-        let msg = heavecomp_core::error::with_suggestion(&e.inner().to_string());
-        with_attrs(
-            ConfigError::new_err(format!("{field}: {msg}")),
-            &field,
-            None,
-            None,
-        )
+        let path = e
+            .path()
+            .iter()
+            .map(|s| s.to_string())
+            .filter(|s| s != "?")
+            .collect();
+        (path, e.inner().to_string())
     })
+}
+
+/// serde loses the path inside an internally tagged table (`{"kind": ...}`: the reference, the
+/// plant, the controller): find the key at fault below `path` — the one whose removal (or, for a
+/// required one, a neutral number in its place) makes the error go away, or a table below holding
+/// such a key — and descend to it.
+fn refine_path<T: serde::de::DeserializeOwned>(
+    root: &Bound<'_, PyAny>,
+    path: Vec<String>,
+) -> Vec<String> {
+    culprit::<T>(root, &path).unwrap_or(path)
+}
+
+fn culprit<T: serde::de::DeserializeOwned>(
+    root: &Bound<'_, PyAny>,
+    path: &[String],
+) -> Option<Vec<String>> {
+    if path.len() >= MAX_DEPTH {
+        return None;
+    }
+    let table = lookup(root, path)?.cast_into::<PyDict>().ok()?;
+    let keys: Vec<String> = table
+        .keys()
+        .iter()
+        .filter_map(|k| k.extract().ok())
+        .filter(|k| k != "kind")
+        .collect();
+    let zero = 0.0_f64.into_pyobject(root.py()).ok()?.into_any();
+    let below = |key: &String| [path, std::slice::from_ref(key)].concat();
+    for key in &keys {
+        for value in [None, Some(zero.clone())] {
+            let fixed =
+                replaced(root, path, key, value).is_ok_and(|c| deserialize::<T>(&c).is_ok());
+            if fixed {
+                return Some(culprit::<T>(root, &below(key)).unwrap_or_else(|| below(key)));
+            }
+        }
+    }
+    // a required table whose own field is at fault
+    keys.iter().find_map(|key| culprit::<T>(root, &below(key)))
+}
+
+fn lookup<'py>(root: &Bound<'py, PyAny>, path: &[String]) -> Option<Bound<'py, PyAny>> {
+    let mut node = root.clone();
+    for key in path {
+        node = node.cast::<PyDict>().ok()?.get_item(key).ok()??;
+    }
+    Some(node)
+}
+
+/// `root` with the table at `path` copied and its `key` removed (`None`) or replaced; the tables
+/// on the way are copied, the rest shared.
+fn replaced<'py>(
+    root: &Bound<'py, PyAny>,
+    path: &[String],
+    key: &str,
+    value: Option<Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let table = root.cast::<PyDict>()?.copy()?;
+    match path.split_first() {
+        None => match value {
+            None => table.del_item(key)?,
+            Some(v) => table.set_item(key, v)?,
+        },
+        Some((head, rest)) => {
+            let child = table
+                .get_item(head)?
+                .ok_or_else(|| ConfigError::new_err("path"))?;
+            table.set_item(head, replaced(&child, rest, key, value)?)?;
+        }
+    }
+    Ok(table.into_any())
 }
 
 /// Errors if `obj` nests dicts, lists or tuples deeper than [`MAX_DEPTH`] or contains itself.
