@@ -159,7 +159,7 @@ def test_cli_errors_for_sea_and_cases_are_one_line():
     for args, needle in [
         (["run", "--reference", "sea", "--hs-m", "0", "--tp-s", "8"], "--hs-m (reference.hs_m) = 0"),
         (["run", "--reference", "sea", "--hs-m", "2", "--tp-s", "40"], "--tp-s (reference.tp_s) = 40"),
-        (["run", "--reference", "sea", "--hs-m", "2"], "needs --hs-m and --tp-s"),
+        (["run", "--reference", "sea", "--hs-m", "2"], "--reference sea needs --tp-s"),
         (["run", "--reference", "case", "--case", "e"], "'e' is not one of"),
         (
             ["run", "--reference", "sea", "--hs-m", "2", "--tp-s", "8", "--lever-arm-m", "1,x,3"],

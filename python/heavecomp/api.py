@@ -254,13 +254,7 @@ def _path(name: str, value: Any) -> str | Path:
 
 def _reference(kind: str, o: dict[str, Any], duration_s: float | None = None) -> dict[str, Any]:
     if kind == "sine":
-        if "freq_hz" not in o or "amplitude_rev" not in o:
-            raise ConfigError("reference sine needs freq_hz and amplitude_rev")
-        return {
-            "kind": "sine",
-            "freq_hz": _num("freq_hz", o["freq_hz"]),
-            "amplitude_rev": _num("amplitude_rev", o["amplitude_rev"]),
-        }
+        return {"kind": "sine", **{k: _num(k, o[k]) for k in ("freq_hz", "amplitude_rev") if k in o}}
     if kind == "step":
         ref: dict[str, Any] = {"kind": "step"}
         if "amplitude_rev" in o:

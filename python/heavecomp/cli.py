@@ -19,6 +19,15 @@ from typing import Annotated, Any
 import typer
 
 from heavecomp import _core
+from heavecomp.cli_options import (
+    FIELD_TO_OPTION,
+    REFERENCE_OPTIONS,
+    PlantName,
+    reference_options,
+    resolved_default,
+    scenario_keywords,
+    scenario_options,
+)
 
 app = typer.Typer(
     name="heavecomp",
@@ -30,277 +39,27 @@ app = typer.Typer(
 )
 
 
-class Controller(str, Enum):
-    pid = "pid"
-    mpc = "mpc"
-    best = "best"
-
-
-class PlantName(str, Enum):
-    identified = "identified"
-    hydraulic = "hydraulic"
-
-
-class Reference(str, Enum):
-    sine = "sine"
-    step = "step"
-    heave_file = "heave-file"
-    case = "case"
-    sea = "sea"
-    voltage_ramp = "voltage-ramp"
-
-
-class Case(str, Enum):
-    benchmark = "benchmark"
-    a = "a"
-    b = "b"
-    c = "c"
-
-
-class SpectrumName(str, Enum):
-    jonswap = "jonswap"
-    pm = "pm"
-
-
-# "exact", "hold", or predicted by one of the core's methods (thesis, kalman, ar, ar-aic)
-Preview = Enum("Preview", {m: m for m in ("exact", "hold", *_core.PREDICT_METHODS)}, type=str)
-
-
-# reference options, shared by `run` and `scenario export`
-RefKind = Annotated[
-    Reference | None,
-    typer.Option(
-        "--reference",
-        help="Set-point: sine, step, a heave record, a thesis test case, a sea state, or an open-loop "
-        "3-9-3 V ramp. [default: sine]",
-    ),
-]
-FreqHz = Annotated[float | None, typer.Option(help="Sine frequency [Hz]. [default: 0.1, as thesis Table 4.1]")]
-AmplitudeRev = Annotated[float | None, typer.Option(help="Sine/step amplitude [motor rev]. [default: 2]")]
-StepAtS = Annotated[float | None, typer.Option(help="Step time [s].")]
-HeaveFile = Annotated[
-    Path | None,
-    typer.Option(help="CSV/Parquet with time_s, heave_m (positive up), or a motion log (.nmea[.gz]: $PSXN,23)."),
-]
-FillGaps = Annotated[
-    bool, typer.Option("--fill-gaps", help="Interpolate across missing samples and gaps in --heave-file.")
-]
-CaseOpt = Annotated[Case | None, typer.Option("--case", help="Thesis test case (with --reference case).")]
-Noise = Annotated[bool, typer.Option("--noise", help="The noisy variant of the case (20 Hz, 0.05 m peak).")]
-HsM = Annotated[float | None, typer.Option(help="Significant wave height Hs [m] (with --reference sea).")]
-TpS = Annotated[float | None, typer.Option(help="Peak period Tp [s], 2-30.")]
-GammaOpt = Annotated[str | None, typer.Option("--gamma", help="JONSWAP peak enhancement, or 'dnv'. [default: 3.3]")]
-SpectrumOpt = Annotated[SpectrumName | None, typer.Option("--spectrum", help="Wave spectrum. [default: jonswap]")]
-Seed = Annotated[int | None, typer.Option(help="Seed of the sea state's random phases. [default: 0]")]
-RaoFile = Annotated[Path | None, typer.Option("--rao", help="Heave RAO table: freq_hz, amplitude, phase_deg.")]
-LeverArm = Annotated[
-    str | None, typer.Option("--lever-arm-m", help="Winch position X,Y,Z [m] (forward, port, up) from the heave point.")
-]
-SpeedMps = Annotated[float | None, typer.Option(help="Forward speed [m/s] (encounter frequency). [default: 0]")]
-HeadingDeg = Annotated[float | None, typer.Option(help="Wave heading [deg], 180 = head seas. [default: 180]")]
-DurationS = Annotated[float | None, typer.Option(help="Run length [s]. [default: the reference's own length, else 20]")]
-ScenarioFile = Annotated[
-    Path | None, typer.Option("--scenario", help="Scenario file (TOML or JSON); the options given override it.")
-]
-
-ControllerOpt = Annotated[
-    Controller | None,
-    typer.Option(
-        help="Controller: the thesis MPC or PID, or best (the MPC with the plant's identified model "
-        "and an integral term). [default: mpc]"
-    ),
-]
-PlantOpt = Annotated[PlantName | None, typer.Option(help="Plant model. [default: identified]")]
-ScoreFromS = Annotated[
-    float | None, typer.Option(help="Start of the scoring window [s]. [default: the case's, else 0]")
-]
-ScoreToS = Annotated[
-    float | None, typer.Option(help="End of the scoring window [s]. [default: the case's, else the end]")
-]
-NpOpt = Annotated[int | None, typer.Option("--np", help="MPC prediction horizon [samples]. [default: 5]")]
-NcOpt = Annotated[int | None, typer.Option(help="MPC control horizon [samples]. [default: 1]")]
-QOpt = Annotated[float | None, typer.Option(help="MPC tracking weight Q. [default: 10]")]
-ROpt = Annotated[float | None, typer.Option(help="MPC input-rate weight R. [default: 0.5]")]
-IntegralOpt = Annotated[
-    float | None,
-    typer.Option(help="Add the thesis's parallel integral term to the MPC (§5.5.1), with this gain [V/(rev·s)]."),
-]
-PreviewOpt = Annotated[
-    Preview | None,
-    typer.Option(help="MPC set-point preview: exact, hold (none), or predicted by thesis/kalman/ar. [default: exact]"),
-]
-DtS = Annotated[float | None, typer.Option(help="Plant integration step [s]. [default: 0.001]")]
-MotionResolutionM = Annotated[
-    float | None,
-    typer.Option(
-        help="The motion sensor's heave resolution [m]: the controller sees the heave rounded to it (TSS1: 0.01); "
-        "scored against the true heave too. [default: none]"
-    ),
-]
-MotionRateHz = Annotated[
-    float | None,
-    typer.Option(help="The motion sensor's rate [Hz], a multiple of the controller's. [default: the controller's]"),
-]
-MotionLatencyS = Annotated[
-    float | None,
-    typer.Option(help="How old the sensor's newest sample is at the controller's instant [s]. [default: 0]"),
-]
-CommandDelayS = Annotated[
-    float | None,
-    typer.Option(help="How long a command takes to reach the valve [s] (I/O latency). [default: 0]"),
-]
-MotionSmoothing = Annotated[
-    int | None,
-    typer.Option(
-        help="Smooth the sensor's heave over its last N samples, as heavecomp-rt's motion.smoothing_samples. "
-        "[default: 1, none]"
-    ),
-]
-LoadNm = Annotated[
-    float | None,
-    typer.Option(help="Hydraulic plant: constant load torque on the drum [N·m] (thesis §5.5.1: 1800). [default: 0]"),
-]
-CbvOpt = Annotated[
-    bool | None,
-    typer.Option("--cbv/--no-cbv", help="Hydraulic plant: fit the counter-balance valve. [default: no]"),
-]
-CableLengthM = Annotated[
-    float | None,
-    typer.Option(
-        help="Hydraulic plant: hang the 903 kg payload on this length of elastic cable [m] instead of a "
-        "torque load (reports the payload's motion; best damps it)."
-    ),
-]
-ModelOpt = Annotated[
-    Path | None,
-    typer.Option(
-        help="An identified model (from `heavecomp identify --model-out`): its deadband, gain table and MPC model."
-    ),
-]
-TunedOpt = Annotated[
-    str | None,
-    typer.Option(
-        help="--controller best: a recorded tuning profile (default; noisy-sensor: for a motion sensor with "
-        "±0.05 m noise; cable, short-cable) or a file from `heavecomp tune --out`. [default: default, or on a "
-        "cable the cable profile for its length]"
-    ),
-]
-
-
-# the reference options shared by `run` and `scenario export` (their parameter names)
-REFERENCE_KEYS = (
-    "freq_hz", "amplitude_rev", "step_at_s", "heave_file", "fill_gaps", "case", "noise", "hs_m", "tp_s", "gamma",
-    "spectrum", "seed", "rao", "lever_arm_m", "speed_mps", "heading_deg",
-)  # fmt: skip
-
-
-def _reference_options(
-    reference: Reference | None,
-    base: dict[str, Any],
-    **given: Any,
-) -> tuple[str | None, dict[str, Any]]:
-    """The reference kind and its options from the CLI's (None = not given)."""
-    ref = reference.value if reference else None
-    if ref is None and "reference" not in base:
-        ref = "sine"
-    opts = {k: (v.value if isinstance(v, Enum) else v) for k, v in given.items() if v is not None and v is not False}
-    if "lever_arm_m" in opts:
-        try:
-            opts["lever_arm_m"] = [float(v) for v in opts["lever_arm_m"].split(",")]
-        except ValueError:
-            raise typer.BadParameter(f"--lever-arm-m {opts['lever_arm_m']!r}: expected three numbers X,Y,Z") from None
-    if ref == "sine":
-        opts.setdefault("freq_hz", 0.1)
-        opts.setdefault("amplitude_rev", 2.0)
-    if ref is None and opts:
-        raise typer.BadParameter(f"{', '.join('--' + k.replace('_', '-') for k in opts)} need --reference")
-    if ref == "heave-file" and "heave_file" not in opts:
-        raise typer.BadParameter("--reference heave-file needs --heave-file FILE.csv")
-    if ref == "case" and "case" not in opts:
-        raise typer.BadParameter("--reference case needs --case {benchmark,a,b,c}")
-    if ref == "sea" and ("hs_m" not in opts or "tp_s" not in opts):
-        raise typer.BadParameter("--reference sea needs --hs-m and --tp-s")
-    return ref, opts
-
-
 def _value(choice: Enum | None) -> str | None:
     return choice.value if choice is not None else None
 
 
 def _scenario_from_options(o: dict[str, Any], reference_needed: bool = True) -> dict[str, Any]:
-    """The scenario of `run`'s options (a command's ``locals()``): the file, then the options over it.
+    """The scenario of a command's options (cli_options.OPTIONS): the file, then the options over it.
     Without ``reference_needed`` no reference is added unless one is given."""
     from heavecomp.api import scenario
 
-    base = _load_scenario_file(o["scenario_file"]) if o["scenario_file"] else {}
-    given = {k: v for k, v in o.items() if k in REFERENCE_KEYS}
-    if reference_needed or o["reference"] is not None or "reference" in base:
-        ref, opts = _reference_options(o["reference"], base, **given)
-    else:
-        ref, opts = None, {k: v for k, v in given.items() if v is not None and v is not False}
-    s = scenario(
-        base,
-        controller=_value(o["controller"]),
-        plant=_value(o["plant"]),
-        reference=ref,
-        duration_s=o["duration_s"],
-        score_from_s=o["score_from_s"],
-        score_to_s=o.get("score_to_s"),
-        dt_s=o.get("dt_s"),
-        motion={
-            "resolution_m": o.get("motion_resolution_m"),
-            "rate_hz": o.get("motion_rate_hz"),
-            "smoothing_samples": o.get("motion_smoothing"),
-            "latency_s": o.get("motion_latency_s"),
-        },
-        command_delay_s=o.get("command_delay_s"),
-        preview=_value(o["preview"]),
-        np=o["np_"],
-        nc=o["nc"],
-        q=o["q"],
-        r=o["r"],
-        integral=o["integral"],
-        load_nm=o["load_nm"],
-        cbv=o["cbv"],
-        cable_length_m=o["cable_length_m"],
-        tuned=o["tuned"],
-        **opts,
-    )
-    if o["model"] is not None:
+    base = _load_scenario_file(o["scenario_file"]) if o.get("scenario_file") else {}
+    ref, opts = reference_options(o, base)
+    if ref is None and opts and "reference" in base:
+        raise typer.BadParameter("reference options need --reference (the scenario file's is not overridden)")
+    s = scenario(base, reference=ref, **scenario_keywords(o), **opts)
+    if not reference_needed and ref is None and "reference" not in base:
+        s.pop("reference", None)
+    if o.get("model") is not None:
         from heavecomp.identify import apply_model, read_model
 
         s = apply_model(s, read_model(o["model"]))
     return s
-
-
-# scenario field → CLI option, so that errors from Rust name what the user typed
-_FIELD_TO_OPTION = {
-    "reference.freq_hz": "--freq-hz",
-    "reference.amplitude_rev": "--amplitude-rev",
-    "reference.at_s": "--step-at-s",
-    "duration_s": "--duration-s",
-    "score_from_s": "--score-from-s",
-    "score_to_s": "--score-to-s",
-    "dt_s": "--dt-s",
-    "motion.resolution_m": "--motion-resolution-m",
-    "motion.rate_hz": "--motion-rate-hz",
-    "motion.smoothing_samples": "--motion-smoothing",
-    "motion.latency_s": "--motion-latency-s",
-    "command_delay_s": "--command-delay-s",
-    "mpc.np": "--np",
-    "mpc.nc": "--nc",
-    "mpc.q": "--q",
-    "mpc.r": "--r",
-    "mpc.p": "--p",
-    "mpc.integral.ki_v_per_rev_s": "--integral",
-    "reference.hs_m": "--hs-m",
-    "reference.tp_s": "--tp-s",
-    "reference.gamma": "--gamma",
-    "reference.speed_mps": "--speed-mps",
-    "reference.heading_deg": "--heading-deg",
-    "reference.lever_arm_m": "--lever-arm-m",
-    "reference.rao": "--rao",
-}
 
 
 def _option_names(e: Exception) -> str:
@@ -308,8 +67,8 @@ def _option_names(e: Exception) -> str:
     msg = str(e)
     field = getattr(e, "field", None) or ""
     path = field.removeprefix("scenario.")
-    if path in _FIELD_TO_OPTION and msg.startswith(field):
-        return f"{_FIELD_TO_OPTION[path]} ({path}){msg[len(field) :]}"
+    if path in FIELD_TO_OPTION and msg.startswith(field):
+        return f"{FIELD_TO_OPTION[path]} ({path}){msg[len(field) :]}"
     return msg
 
 
@@ -354,50 +113,12 @@ def _root(
 
 
 @app.command()
+@scenario_options()
 def run(
-    controller: ControllerOpt = None,
-    plant: PlantOpt = None,
-    reference: RefKind = None,
-    freq_hz: FreqHz = None,
-    amplitude_rev: AmplitudeRev = None,
-    step_at_s: StepAtS = None,
-    heave_file: HeaveFile = None,
-    fill_gaps: FillGaps = False,
-    case: CaseOpt = None,
-    noise: Noise = False,
-    hs_m: HsM = None,
-    tp_s: TpS = None,
-    gamma: GammaOpt = None,
-    spectrum: SpectrumOpt = None,
-    seed: Seed = None,
-    rao: RaoFile = None,
-    lever_arm_m: LeverArm = None,
-    speed_mps: SpeedMps = None,
-    heading_deg: HeadingDeg = None,
-    duration_s: DurationS = None,
-    score_from_s: ScoreFromS = None,
-    score_to_s: ScoreToS = None,
-    np_: NpOpt = None,
-    nc: NcOpt = None,
-    q: QOpt = None,
-    r: ROpt = None,
-    integral: IntegralOpt = None,
-    preview: PreviewOpt = None,
-    dt_s: DtS = None,
-    motion_resolution_m: MotionResolutionM = None,
-    motion_rate_hz: MotionRateHz = None,
-    motion_smoothing: MotionSmoothing = None,
-    motion_latency_s: MotionLatencyS = None,
-    command_delay_s: CommandDelayS = None,
-    load_nm: LoadNm = None,
-    cbv: CbvOpt = None,
-    cable_length_m: CableLengthM = None,
-    scenario_file: ScenarioFile = None,
-    model: ModelOpt = None,
-    tuned: TunedOpt = None,
     json_out: Annotated[bool, typer.Option("--json", help="Print one JSON object instead of a table.")] = False,
     trace_csv: Annotated[Path | None, typer.Option("--trace", help="Write the trace to this CSV file.")] = None,
     plot: Annotated[Path | None, typer.Option(help="Save a position/error figure (PNG, SVG, PDF).")] = None,
+    **options: Any,
 ) -> None:
     """Run one closed-loop simulation and print its tracking metrics."""
     from heavecomp.api import run_scenario
@@ -406,7 +127,7 @@ def run(
         from heavecomp.plots import check_figure_path
 
         check_figure_path(plot)
-    res = run_scenario(_scenario_from_options(locals()))
+    res = run_scenario(_scenario_from_options(options))
     if trace_csv:
         res.trace.to_csv(trace_csv)
     if plot:
@@ -427,57 +148,26 @@ MotionFormat = Enum("MotionFormat", {m: m for m in ("tss1", "psxn23")}, type=str
 
 
 @app.command("rt-config")
+@scenario_options()
 def rt_config(
     out: Annotated[Path, typer.Option("--out", help="The runtime's configuration to write (TOML).")],
     hil_out: Annotated[
         Path | None,
         typer.Option(help="Also write the matching HIL plant's configuration (TOML): the plant, and the heave given."),
     ] = None,
-    controller: ControllerOpt = None,
-    plant: PlantOpt = None,
-    reference: RefKind = None,
-    freq_hz: FreqHz = None,
-    amplitude_rev: AmplitudeRev = None,
-    step_at_s: StepAtS = None,
-    heave_file: HeaveFile = None,
-    fill_gaps: FillGaps = False,
-    case: CaseOpt = None,
-    noise: Noise = False,
-    hs_m: HsM = None,
-    tp_s: TpS = None,
-    gamma: GammaOpt = None,
-    spectrum: SpectrumOpt = None,
-    seed: Seed = None,
-    rao: RaoFile = None,
-    lever_arm_m: LeverArm = None,
-    speed_mps: SpeedMps = None,
-    heading_deg: HeadingDeg = None,
-    duration_s: DurationS = None,
-    score_from_s: ScoreFromS = None,
-    np_: NpOpt = None,
-    nc: NcOpt = None,
-    q: QOpt = None,
-    r: ROpt = None,
-    integral: IntegralOpt = None,
-    preview: PreviewOpt = None,
-    load_nm: LoadNm = None,
-    cbv: CbvOpt = None,
-    cable_length_m: CableLengthM = None,
-    scenario_file: ScenarioFile = None,
-    model: ModelOpt = None,
-    tuned: TunedOpt = None,
     motion_format: Annotated[MotionFormat, typer.Option(help="The motion sensor's message format.")] = "tss1",
     mru_rate_hz: Annotated[
         float, typer.Option(help="The motion sensor's message rate [Hz] (the HIL plant sends at it).")
     ] = 200.0,
     telemetry: Annotated[str, typer.Option(help="The runtime's telemetry file.")] = "telemetry.jsonl",
+    **options: Any,
 ) -> None:
     """Write the configuration that runs this controller in the real-time runtime (heavecomp-rt run),
     with the same values as `run` simulates — --controller best with its identified model, tuned values
     and payload damping — and, with --hil-out, the HIL plant's (heavecomp-hil plant)."""
     from heavecomp import rtconfig
 
-    s = _scenario_from_options(locals(), reference_needed=False)
+    s = _scenario_from_options(options, reference_needed=False)
     fmt = MotionFormat(motion_format).value
     rt = rtconfig.runtime_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz, telemetry=telemetry)
     rtconfig.write_toml(rt, out, f"heavecomp-rt run --config {out.name}  (written by heavecomp rt-config)")
@@ -494,36 +184,21 @@ app.add_typer(scenario_app, name="scenario")
 
 
 @scenario_app.command("export")
+@scenario_options("reference", *REFERENCE_OPTIONS, "duration_s", "scenario_file")
 def scenario_export(
     out: Annotated[Path, typer.Option("--out", help="CSV file to write: time_s, heave_m, reference_rev.")],
-    reference: RefKind = None,
-    freq_hz: FreqHz = None,
-    amplitude_rev: AmplitudeRev = None,
-    step_at_s: StepAtS = None,
-    heave_file: HeaveFile = None,
-    fill_gaps: FillGaps = False,
-    case: CaseOpt = None,
-    noise: Noise = False,
-    hs_m: HsM = None,
-    tp_s: TpS = None,
-    gamma: GammaOpt = None,
-    spectrum: SpectrumOpt = None,
-    seed: Seed = None,
-    rao: RaoFile = None,
-    lever_arm_m: LeverArm = None,
-    speed_mps: SpeedMps = None,
-    heading_deg: HeadingDeg = None,
-    duration_s: DurationS = None,
-    ts_s: Annotated[float, typer.Option(help="Sample interval [s]. [default: 0.05, the controller's]")] = 0.05,
-    scenario_file: ScenarioFile = None,
+    ts_s: Annotated[float | None, typer.Option(help="Sample interval [s]. [default: the controller's]")] = None,
+    **options: Any,
 ) -> None:
     """Write the heave and motor set-point a reference produces, as CSV (heave positive up)."""
     from heavecomp.api import reference_series
     from heavecomp.ioutil import atomic_write_text
 
-    base = _load_scenario_file(scenario_file) if scenario_file else {}
-    ref, opts = _reference_options(reference, base, **{k: v for k, v in locals().items() if k in REFERENCE_KEYS})
-    series = reference_series(base, ts_s=ts_s, duration_s=duration_s, reference=ref, **opts)
+    base = _load_scenario_file(options["scenario_file"]) if options.get("scenario_file") else {}
+    ref, opts = reference_options(options, base)
+    if ts_s is None:
+        ts_s = resolved_default("default", "controller.ts_s")
+    series = reference_series(base, ts_s=ts_s, duration_s=options.get("duration_s"), reference=ref, **opts)
     rows = zip(series["time_s"], series["heave_m"], series["reference_rev"])
     text = "time_s,heave_m,reference_rev\n" + "".join(f"{t:.6f},{h:.9g},{r:.9g}\n" for t, h, r in rows)
     atomic_write_text(out, text)

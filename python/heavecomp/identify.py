@@ -53,10 +53,14 @@ def _plant_record(reference: dict[str, Any], record_dt_s: float, plant: str | di
 
 def plant_experiment(experiment: str, plant: str | dict = "identified", edges: tuple[float, float] | None = None):
     """Runs the thesis's identification experiment on a simulated plant (a name, or a plant dict
-    such as ``{"kind": "identified", "pole_rad_s": 40}``)."""
+    such as ``{"kind": "identified", "pole_rad_s": 40}``). The steps and the sweep are placed past
+    the deadband ``edges``: given, or identified by a ramp on the same plant first."""
     if experiment == "ramp":
         return _plant_record({"kind": "voltage_ramp"}, 0.01, plant)
-    lo, hi = edges if edges else (5.37, 7.125)
+    if edges is None:
+        ramp = identify_ramp(plant_experiment("ramp", plant))
+        edges = (ramp["deadband_low_v"], ramp["deadband_high_v"])
+    lo, hi = edges
     if experiment == "step":
         levels = []
         for d in (0.2, 0.4, 0.6):

@@ -1,10 +1,9 @@
-"""Unit conversions of the thesis testbed: one motor revolution pays out π · 0.4064 m of line
-(16 in drum, thesis §3.2)."""
+"""Unit conversions of the thesis testbed: one motor revolution pays out π × the drum's diameter of
+line (a 16 in drum, thesis §3.2); the constants are heavecomp-core's (``heavecomp_core::units``)."""
 
-import math
+from heavecomp._core import DRUM_DIAMETER_M, M_PER_REV
 
-DRUM_DIAMETER_M = 0.4064
-M_PER_REV = math.pi * DRUM_DIAMETER_M
+__all__ = ["DRUM_DIAMETER_M", "M_PER_REV", "rev_to_m", "m_to_rev"]
 
 
 def rev_to_m(rev):

@@ -630,6 +630,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(best_profile, m)?)?;
     m.add_function(wrap_pyfunction!(check_tuned, m)?)?;
     m.add("MAX_DEPTH", MAX_DEPTH)?;
+    m.add("M_PER_REV", M_PER_REV)?;
+    m.add("DRUM_DIAMETER_M", heavecomp_core::units::DRUM_DIAMETER_M)?;
     m.add(
         "BEST_SPACE",
         pythonize::pythonize(py, &heavecomp_core::best::SPACE)?,

@@ -20,9 +20,11 @@ use serde::{Deserialize, Serialize};
 pub enum ReferenceConfig {
     /// r(t) = offset + A sin(2π f t) (thesis §4.4.1: 2 rev peak, 0.1–0.2 Hz).
     Sine {
-        /// Frequency f [Hz], in (0, 1/(2 ts)).
+        /// Frequency f [Hz], in (0, 1/(2 ts)). Default 0.1 (thesis Table 4.1).
+        #[serde(default = "sine_freq_hz")]
         freq_hz: f64,
-        /// Peak amplitude A [rev].
+        /// Peak amplitude A [rev]. Default 2 (thesis §4.4.1).
+        #[serde(default = "two")]
         amplitude_rev: f64,
         /// Offset [rev]. Default 0.
         #[serde(default)]
@@ -30,7 +32,8 @@ pub enum ReferenceConfig {
     },
     /// r(t) = 0 before `at_s`, `amplitude_rev` after (thesis §4.3.5, Fig. 4.10).
     Step {
-        /// Step height [rev].
+        /// Step height [rev]. Default 1.
+        #[serde(default = "one")]
         amplitude_rev: f64,
         /// Step time [s], ≥ 0. Default 1.
         #[serde(default = "one")]
@@ -116,11 +119,19 @@ fn five() -> usize {
 impl Default for ReferenceConfig {
     fn default() -> Self {
         ReferenceConfig::Sine {
-            freq_hz: 0.1,
-            amplitude_rev: 2.0,
+            freq_hz: sine_freq_hz(),
+            amplitude_rev: two(),
             offset_rev: 0.0,
         }
     }
+}
+
+fn sine_freq_hz() -> f64 {
+    0.1
+}
+
+fn two() -> f64 {
+    2.0
 }
 
 /// The reference of a run, ready for the runner.

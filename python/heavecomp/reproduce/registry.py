@@ -13,6 +13,8 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
+from heavecomp import _core
+
 MPC = {"kind": "mpc"}
 PID = {"kind": "pid"}
 
@@ -178,11 +180,13 @@ def _noise_rows(m: dict[str, dict]) -> list[Row]:
 
 # --- Fig. 4.20: model corner frequency -----------------------------------------------------------
 CORNERS = (0.1, 0.6, 0.8, 1.0, 1.2, 1.4, 10.0)
+# the MPC model's corner that Fig. 4.20 scales (eq. 3.3; the Rust default)
+_MODEL_CORNER = _core.resolve_scenario({})["controller"]["model"]["corner_rad_s"]
 
 
 def _f420_runs(quick: bool) -> list[Run]:
     return [
-        Run(f"{case}@{k}", {**_case(case), "controller": {**MPC, "model": {"corner_rad_s": 23.78 * k}}})
+        Run(f"{case}@{k}", {**_case(case), "controller": {**MPC, "model": {"corner_rad_s": _MODEL_CORNER * k}}})
         for case in CASES
         for k in CORNERS
     ]
