@@ -115,15 +115,15 @@ def test_best_takes_the_cable_profiles_by_the_bounce_frequency():
     """A 10 m cable bounces at 4.3 Hz (short-cable profile), a 300 m one at 0.78 Hz (cable profile);
     on the 10 m cable best keeps the payload stiller than the thesis MPC too (the default profile's
     values ring it)."""
-    from heavecomp import tune
+    from heavecomp import tuned
     from heavecomp.api import best_controller, run_scenario
 
     short, long_ = best_controller(_cable_run(10.0)), best_controller(_cable_run(300.0))
     for s, profile in ((short, "short-cable"), (long_, "cable")):
         c = resolved_scenario(s)["controller"]
         assert c["profile"] == profile
-        assert c["np"] == tune.RECORDED_PROFILES[profile]["np"]
-        assert c["r"] == tune.RECORDED_PROFILES[profile]["r"]
+        assert c["np"] == tuned.RECORDED_PROFILES[profile]["np"]
+        assert c["r"] == tuned.RECORDED_PROFILES[profile]["r"]
     best = run_scenario(short).payload_metrics.error_std_rev
     mpc = run_scenario({**_cable_run(10.0), "controller": {"kind": "mpc"}}).payload_metrics.error_std_rev
     assert best < 0.7 * mpc, (best, mpc)

@@ -53,7 +53,8 @@ def test_run_rt_config_and_scenario_export_share_the_table():
 # encoder's counts, the drum
 RUST_DEFAULTS = ("23.78", "26.6167", "1.1193", "5.34", "7.14", "5.37", "7.125", "5.286", "7.145", "57600",
                  "57_600", "0.4064")  # fmt: skip
-BUILDERS = ("api.py", "cli.py", "cli_options.py", "tune.py", "identify.py", "rtconfig.py", "units.py", "io.py")
+BUILDERS = ("api.py", "cli.py", "cli_options.py", "tune.py", "tuned.py", "identify.py", "rtconfig.py", "units.py",
+            "io.py")  # fmt: skip
 
 
 @pytest.mark.parametrize("module", BUILDERS)

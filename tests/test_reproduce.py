@@ -8,8 +8,7 @@ import sys
 
 import pytest
 from heavecomp import ConfigError
-from heavecomp.reproduce import EXPERIMENTS, reproduce
-from heavecomp.reproduce import runner as runner_mod
+from heavecomp.reproduce import EXPERIMENTS, engine, reproduce
 
 
 def cli(*args: str) -> subprocess.CompletedProcess:
@@ -49,19 +48,18 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
 
 def test_unknown_experiment_is_a_clear_error():
     with pytest.raises(ConfigError, match="unknown experiment"):
-        runner_mod.select(["table-9.9"], False)
+        engine.select(["table-9.9"], False)
     p = cli("reproduce", "--only", "nope")
     assert p.returncode == 1 and "unknown experiment(s) nope" in p.stderr and len(p.stderr.splitlines()) == 1
 
 
 def test_an_interrupted_run_leaves_no_half_written_report(tmp_path, monkeypatch):
     (tmp_path / "report.html").write_text("previous")
-    import heavecomp.reproduce.report as report
 
     def boom(*a, **k):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(report, "render", boom)
+    monkeypatch.setattr(engine, "render", boom)
     with pytest.raises(KeyboardInterrupt):
         reproduce(only=["table-4.4"], out_dir=tmp_path, progress=False, workers=1)
     assert (tmp_path / "report.html").read_text() == "previous"

@@ -3,28 +3,28 @@
 import math
 
 import pytest
-from heavecomp import ConfigError, DataError, tune
+from heavecomp import ConfigError, DataError, tune, tuned
 from heavecomp.api import best_controller, resolved_scenario, scenario
 
 
 def test_tuned_values_are_checked_by_name_and_range():
-    assert tune.check_params({}) == tune.UNTUNED
+    assert tuned.check_params({}) == tuned.UNTUNED
     with pytest.raises(ConfigError, match="tuned.bogus: unknown field `bogus`"):
-        tune.check_params({"bogus": 1.0})
+        tuned.check_params({"bogus": 1.0})
     with pytest.raises(ConfigError, match=r"tuned.r = 99 is out of range"):
-        tune.check_params({"r": 99})
+        tuned.check_params({"r": 99})
     with pytest.raises(ConfigError, match=r"tuned.payload_damping_ratio = 2 is out of range"):
-        tune.check_params({"payload_damping_ratio": 2})
+        tuned.check_params({"payload_damping_ratio": 2})
     with pytest.raises(ConfigError, match=r"tuned.np = 2 is out of range: must be in \[3, 12\]"):
-        tune.check_params({"np": 2})
+        tuned.check_params({"np": 2})
 
 
 def test_tuned_values_override_the_profile_and_user_options_override_them():
     s = scenario(plant="identified", reference="sine", freq_hz=0.1, amplitude_rev=2)
-    tuned = resolved_scenario(best_controller(s, tuned={"corner_scale": 2.0, "r": 0.2, "np": 6, "ki_v_per_rev_s": 3.0}))
-    c = tuned["controller"]
+    given = {"corner_scale": 2.0, "r": 0.2, "np": 6, "ki_v_per_rev_s": 3.0}
+    c = resolved_scenario(best_controller(s, tuned=given))["controller"]
     assert (c["corner_scale"], c["r"], c["np"], c["ki_v_per_rev_s"]) == (2.0, 0.2, 6, 3.0)
-    assert c["nc"] == tune.RECORDED["nc"]  # not given: the profile's
+    assert c["nc"] == tuned.RECORDED["nc"]  # not given: the profile's
     # options the user gave stay theirs
     mine = scenario(plant="identified", controller="best", np=4, integral=7.0, reference="sine", freq_hz=0.1,
                     amplitude_rev=2, tuned={"np": 8, "ki_v_per_rev_s": 30.0})  # fmt: skip
@@ -34,73 +34,73 @@ def test_tuned_values_override_the_profile_and_user_options_override_them():
 
 
 def test_the_tuned_damping_ratio_applies_to_a_cable_only_and_a_users_damping_stays():
-    tuned = {"payload_damping_ratio": 0.5}
-    cable = best_controller(scenario(plant="hydraulic", cable_length_m=300, reference="case", case="a"), tuned=tuned)
+    values = {"payload_damping_ratio": 0.5}
+    cable = best_controller(scenario(plant="hydraulic", cable_length_m=300, reference="case", case="a"), tuned=values)
     payload = resolved_scenario(cable)["payload"]
     assert payload["damping_ratio"] == 0.5
     assert payload["stiffness_n_per_m"] == pytest.approx(21865.5, rel=1e-4)
-    rigid = best_controller(scenario(plant="hydraulic", reference="case", case="a"), tuned=tuned)
+    rigid = best_controller(scenario(plant="hydraulic", reference="case", case="a"), tuned=values)
     assert not resolved_scenario(rigid).get("payload")
     mine = {"stiffness_n_per_m": 2.0e4, "static_tension_n": 8855.4, "damping_ratio": 0.3, "leak_s": 5.0}
     s = scenario(plant="hydraulic", cable_length_m=300, reference="case", case="a") | {"payload": mine}
-    assert resolved_scenario(best_controller(s, tuned=tuned))["payload"] == mine
+    assert resolved_scenario(best_controller(s, tuned=values))["payload"] == mine
 
 
 def test_tuned_file_round_trip_and_errors(tmp_path):
-    res = tune.TuneResult({**tune.UNTUNED, "r": 0.25}, 0.4, {'case "a"': 0.5, "b": 0.3}, [], ["a"], 3, 0.6)
+    res = tuned.TuneResult({**tuned.UNTUNED, "r": 0.25}, 0.4, {'case "a"': 0.5, "b": 0.3}, [], ["a"], 3, 0.6)
     f = tmp_path / "t.toml"
-    tune.write_tuned(f, res, "heavecomp tune --trials 1")
-    assert tune.read_tuned(f)["r"] == 0.25
+    tuned.write_tuned(f, res, "heavecomp tune --trials 1")
+    assert tuned.read_tuned(f)["r"] == 0.25
     assert "seed = 3" in f.read_text()
     with pytest.raises(DataError, match="no such file"):
-        tune.read_tuned(tmp_path / "missing.toml")
+        tuned.read_tuned(tmp_path / "missing.toml")
     (tmp_path / "bad.toml").write_text("[tuned\n")
     with pytest.raises(DataError, match="not TOML"):
-        tune.read_tuned(tmp_path / "bad.toml")
+        tuned.read_tuned(tmp_path / "bad.toml")
     (tmp_path / "empty.toml").write_text("x = 1\n")
     with pytest.raises(DataError, match=r"no \[tuned\] table"):
-        tune.read_tuned(tmp_path / "empty.toml")
+        tuned.read_tuned(tmp_path / "empty.toml")
 
 
 def test_the_recorded_values_are_valid_and_used_by_default():
-    assert tune.check_params(tune.RECORDED) == tune.RECORDED
+    assert tuned.check_params(tuned.RECORDED) == tuned.RECORDED
     s = scenario(plant="identified", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2)
-    assert resolved_scenario(s)["controller"]["np"] == tune.RECORDED["np"]
+    assert resolved_scenario(s)["controller"]["np"] == tuned.RECORDED["np"]
 
 
 def test_recorded_profiles_are_selected_by_name_file_or_cli(tmp_path):
     from heavecomp.reproduce.registry import TUNING_ENSEMBLES
 
-    assert set(tune.PROFILES) == set(TUNING_ENSEMBLES) == {"default", "noisy-sensor", "cable", "short-cable"}
-    for name in tune.PROFILES:  # every profile is shipped with the package, each its own tuning
-        assert tune.RECORDED_PROFILES[name] != tune.UNTUNED, name
-    noisy = tune.RECORDED_PROFILES["noisy-sensor"]
-    assert tune.check_params(noisy) == noisy and noisy not in (tune.RECORDED, tune.UNTUNED)  # shipped, its own
+    assert set(tuned.PROFILES) == set(TUNING_ENSEMBLES) == {"default", "noisy-sensor", "cable", "short-cable"}
+    for name in tuned.PROFILES:  # every profile is shipped with the package, each its own tuning
+        assert tuned.RECORDED_PROFILES[name] != tuned.UNTUNED, name
+    noisy = tuned.RECORDED_PROFILES["noisy-sensor"]
+    assert tuned.check_params(noisy) == noisy and noisy not in (tuned.RECORDED, tuned.UNTUNED)  # shipped, its own
     s = scenario(plant="identified", controller="best", reference="case", case="a", noise=True, tuned="noisy-sensor")
     assert resolved_scenario(s)["controller"]["ki_v_per_rev_s"] == noisy["ki_v_per_rev_s"]
-    res = tune.TuneResult({**tune.UNTUNED, "np": 7}, 0.4, {"a": 0.4}, [], ["a"], 0, 0.6)
-    tune.write_tuned(tmp_path / "t.toml", res)
+    res = tuned.TuneResult({**tuned.UNTUNED, "np": 7}, 0.4, {"a": 0.4}, [], ["a"], 0, 0.6)
+    tuned.write_tuned(tmp_path / "t.toml", res)
     assert scenario(plant="identified", controller="best", reference="sine", freq_hz=0.1, amplitude_rev=2,
                     tuned=str(tmp_path / "t.toml"))["controller"]["np"] == 7  # fmt: skip
     with pytest.raises(ConfigError, match="profile"):
         resolved_scenario({"controller": {"kind": "best", "profile": "noisy"}})
     with pytest.raises(DataError, match="neither a recorded tuning profile .*default, noisy-sensor, cable"):
-        tune.tuned_values("noisy")
+        tuned.tuned_values("noisy")
 
 
 def test_search_starts_from_the_untuned_and_recorded_values_and_never_ends_worse():
     pytest.importorskip("optuna")
     sine = {"reference": {"kind": "sine", "freq_hz": 0.15, "amplitude_rev": 2.0}, "duration_s": 8.0}
     cases = {"sine": {**sine, "plant": {"kind": "identified"}, "preview": "exact"}}
-    start = {**tune.UNTUNED, "r": 0.2, "nc": 2}
+    start = {**tuned.UNTUNED, "r": 0.2, "nc": 2}
     res = tune.tune(cases, trials=4, seed=1, parallel=2, workers=1, start=start)
-    assert len(res.trials) == 4 and res.trials[0]["params"] == tune.UNTUNED and res.trials[1]["params"] == start
+    assert len(res.trials) == 4 and res.trials[0]["params"] == tuned.UNTUNED and res.trials[1]["params"] == start
     assert res.objective <= res.trials[1]["objective"]
     assert math.isfinite(res.objective) and res.objective <= res.untuned_objective
     # several start points, queued in order after the untuned one, duplicates once
-    other = {**tune.UNTUNED, "np": 7}
-    res = tune.tune(cases, trials=4, seed=1, parallel=2, workers=1, start=[start, tune.UNTUNED, other, start])
-    assert [t["params"] for t in res.trials[:3]] == [tune.UNTUNED, start, other]
+    other = {**tuned.UNTUNED, "np": 7}
+    res = tune.tune(cases, trials=4, seed=1, parallel=2, workers=1, start=[start, tuned.UNTUNED, other, start])
+    assert [t["params"] for t in res.trials[:3]] == [tuned.UNTUNED, start, other]
     assert res.objective <= min(t["objective"] for t in res.trials[:3])
     assert set(res.ratios) == {"sine"}
     with pytest.raises(ConfigError, match="trials"):

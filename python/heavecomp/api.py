@@ -11,6 +11,7 @@ default. ``scenario(**options)`` returns that dict; ``run(**options)`` runs it;
 from __future__ import annotations
 
 import copy
+import json
 from pathlib import Path
 from typing import Any
 
@@ -18,9 +19,12 @@ import numpy as np
 
 from heavecomp import _core
 from heavecomp.errors import ConfigError, DataError
+from heavecomp.identify import identify_plant_model
 from heavecomp.io import read_heave, read_rao
 from heavecomp.ioutil import check_nesting
+from heavecomp.motion import LOG_SUFFIXES, read_record
 from heavecomp.results import RunResult
+from heavecomp.tuned import PROFILES, read_tuned
 
 CONTROLLERS = ("mpc", "pid", "best")
 DEFAULT_CONTROLLER: str = _core.resolve_scenario({})["controller"]["kind"]
@@ -91,7 +95,7 @@ def scenario(
     the scores against the true heave are ``true_metrics``. ``command_delay_s`` is the time a command
     takes to reach the valve. ``tuned`` (``controller="best"`` only) replaces
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
-    :data:`heavecomp.tune.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
+    :data:`heavecomp.tuned.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
     if base:
         check_nesting(base, "scenario")
@@ -174,15 +178,13 @@ def scenario(
 def _tuned_fields(tuned: dict[str, Any] | str | Path) -> dict[str, Any]:
     """A best controller's fields for ``tuned``: a recorded profile's name, a file ``heavecomp
     tune`` wrote, or a dict of tuned values (checked in Rust)."""
-    from heavecomp import tune
-
     if isinstance(tuned, dict):
         return {k: v for k, v in tuned.items()}
     if not isinstance(tuned, str | Path):
-        raise ConfigError(f"tuned = {tuned!r} is not a profile name ({', '.join(tune.PROFILES)}), a file or a dict")
-    if str(tuned) in tune.PROFILES:
+        raise ConfigError(f"tuned = {tuned!r} is not a profile name ({', '.join(PROFILES)}), a file or a dict")
+    if str(tuned) in PROFILES:
         return {"profile": str(tuned)}
-    return dict(tune.read_tuned(tuned))
+    return dict(read_tuned(tuned))
 
 
 def best_controller(s: dict[str, Any], tuned: dict[str, Any] | str | Path | None = None) -> dict[str, Any]:
@@ -210,16 +212,12 @@ def _identified_model(plant: dict[str, Any]) -> dict[str, Any]:
     """The identified model of a simulated plant whose model Rust has not recorded (parameters
     other than the defaults), identified unloaded as the thesis identified its winch (ch. 3), once
     per plant configuration per process."""
-    import json
-
-    from heavecomp import identify as ident
-
     plant = dict(plant)
     if plant.get("kind") == "hydraulic":
         plant.update(load={"kind": "torque", "torque_nm": 0.0}, cbv={"enabled": False})
     key = json.dumps(plant, sort_keys=True)
     if key not in _IDENTIFIED_MODELS:
-        _IDENTIFIED_MODELS[key] = ident.identify_plant_model(plant)
+        _IDENTIFIED_MODELS[key] = identify_plant_model(plant)
     return _IDENTIFIED_MODELS[key]
 
 
@@ -321,8 +319,6 @@ def _sea(o: dict[str, Any]) -> dict[str, Any]:
 def _heave_record(path, fill_gaps: bool, until_s: float | None = None):
     """A heave file (CSV/Parquet) or a motion-sensor log (.nmea[.gz], .tss1) as (t, heave).
     Rejected log lines and gaps are errors unless `fill_gaps` (then interpolated across)."""
-    from heavecomp.motion import LOG_SUFFIXES, read_record
-
     if not str(path).lower().endswith(LOG_SUFFIXES):
         return read_heave(path, gaps="interpolate" if fill_gaps else "error", until_s=until_s)
     rec = read_record(path)

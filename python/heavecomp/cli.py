@@ -367,7 +367,7 @@ def reproduce(
     from rich.table import Table
 
     from heavecomp.reproduce import EXPERIMENTS
-    from heavecomp.reproduce.runner import reproduce as run_all
+    from heavecomp.reproduce.engine import reproduce as run_all
 
     console = Console()
     if list_:
@@ -416,8 +416,8 @@ def tune(
     from rich.table import Table
 
     from heavecomp.reproduce.registry import TUNING_ENSEMBLES
-    from heavecomp.tune import RECORDED_PROFILES, write_tuned
     from heavecomp.tune import tune as run_tune
+    from heavecomp.tuned import RECORDED_PROFILES, write_tuned
 
     if workers is not None and workers < 1:
         raise typer.BadParameter(f"--workers {workers}: must be at least 1")

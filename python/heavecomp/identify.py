@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from heavecomp import _core
 from heavecomp.errors import ConfigError, DataError
 
 EXPERIMENTS = ("ramp", "step", "frequency")
@@ -44,11 +45,9 @@ class OpenLoopRecord:
 
 
 def _plant_record(reference: dict[str, Any], record_dt_s: float, plant: str | dict) -> OpenLoopRecord:
-    from heavecomp.api import run_scenario
-
     plant_cfg = plant if isinstance(plant, dict) else {"kind": plant}
-    r = run_scenario({"plant": plant_cfg, "reference": reference, "record_dt_s": record_dt_s})
-    return OpenLoopRecord(r.trace.time_s, r.trace.valve_v, r.trace.velocity_rps)
+    trace = _core.run_scenario({"plant": plant_cfg, "reference": reference, "record_dt_s": record_dt_s})["trace"]
+    return OpenLoopRecord(trace["time_s"], trace["valve_v"], trace["velocity_rps"])
 
 
 def plant_experiment(experiment: str, plant: str | dict = "identified", edges: tuple[float, float] | None = None):

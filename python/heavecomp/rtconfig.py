@@ -11,6 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 from typing import Any
 
+from heavecomp.api import resolved_scenario
 from heavecomp.errors import ConfigError
 from heavecomp.ioutil import atomic_write_text
 
@@ -51,8 +52,6 @@ def runtime_config(
     ``motion.smoothing_samples`` says, else over :func:`smoothing_samples`), the default addresses
     and fail-safe. The
     preview must be one a runtime can have (``hold`` or a predictor: it cannot see the future)."""
-    from heavecomp.api import resolved_scenario
-
     smoothing = s.get("motion", {}).get("smoothing_samples") or smoothing_samples(mru_rate_hz)
     given_duration = s.get("duration_s")  # the runtime runs until stopped unless one was given
     s = resolved_scenario(s)
@@ -85,8 +84,6 @@ def hil_config(s: dict[str, Any], *, motion_format: str = "tss1", mru_rate_hz: f
     plant, the valve whose dither the driver adds and, if ``s`` has a reference, the ship sending it
     as ``motion_format`` datagrams at ``mru_rate_hz`` (over the scenario's duration and scoring
     window, else the reference's own)."""
-    from heavecomp.api import resolved_scenario
-
     given = s
     s = resolved_scenario(s)
     cfg: dict[str, Any] = {"plant": s["plant"], "valve": s["valve"]}

@@ -1,103 +1,30 @@
-"""Automated tuning of the ``best`` controller (``heavecomp tune``): Optuna over an ensemble of scenarios.
-
-The tuned quantities sit on top of :func:`heavecomp.api.best_controller` (thesis MPC + parallel
-integral + the plant's identified model):
-
-* ``corner_scale`` and ``gain_scale`` — factors on the identified first-order model's corner and
-  static gain. The step fit sees the spool's rate-limited deadband crossing as lag, so its corner
-  (17 rad/s on the hydraulic plant) is below the frequency response's (57 rad/s); where between
-  them the MPC's model works best is an empirical question (the thesis's Fig. 4.20 varies the same
-  knob);
-* ``r`` — the MPC's input-rate weight R (Q stays 10, eq. 4.1: only the ratio matters);
-* ``np`` and ``nc`` — the horizons;
-* ``ki_v_per_rev_s`` — the parallel integral gain (§5.5.1).
+"""Automated tuning of the ``best`` controller (``heavecomp tune``): Optuna over an ensemble of
+scenarios, on the values of :mod:`heavecomp.tuned`.
 
 Objective: the geometric mean over the ensemble of error std(best) / error std(thesis MPC), each
 case against the thesis MPC on the same plant and preview, so that every case weighs the same
 whatever its size. A run that faults (a plant integration failure) scores +∞. Trials are evaluated
 in batches of ``parallel`` (Optuna's ask/tell), each batch's runs spread over the local process pool
-or a Dask cluster (the reproduce backends), so the result does not depend on the executor.
+or a Dask cluster (:mod:`heavecomp.sweep`), so the result does not depend on the executor.
 """
 
 from __future__ import annotations
 
 import math
-import tomllib
 from collections.abc import Iterable
-from dataclasses import dataclass, field
-from datetime import UTC, datetime
-from pathlib import Path
 from typing import Any
 
-from heavecomp import _core
-from heavecomp.errors import ConfigError, DataError
-from heavecomp.ioutil import atomic_write_text
-
-# name → (low, high, kind): "log" and "float" are continuous, "int" integer (heavecomp_core::best::SPACE)
-_SCALES = {"log": "log", "linear": "float", "int": "int"}
-SPACE: dict[str, tuple[float, float, str]] = {
-    d["name"]: (int(d["low"]), int(d["high"]), "int")
-    if d["scale"] == "int"
-    else (d["low"], d["high"], _SCALES[d["scale"]])
-    for d in _core.BEST_SPACE
-}
-
-# the untuned controller (the thesis MPC's weights and horizons, the identified model as it is,
-# Ki = 10): the search's first point (heavecomp_core::best::TunedValues::default)
-UNTUNED: dict[str, float] = _core.best_profile("untuned")
-
-# the recorded tuning profiles (heavecomp_core::best::Profile, recorded in heavecomp-core's
-# recorded/tuned_*.toml by `heavecomp tune --profile NAME`), each tuned on its own ensemble
-# (heavecomp.reproduce.registry.TUNING_ENSEMBLES): "default" on clean motion-sensor data,
-# "noisy-sensor" on the thesis's noisy test cases (a sensor with ±0.05 m noise), "cable" and
-# "short-cable" on elastic-cable loads (100–1000 m and 10–30 m long), scored by the payload's motion
-PROFILES: tuple[str, ...] = ("default", "noisy-sensor", "cable", "short-cable")
-
-
-def tuned_values(source: str | Path) -> dict[str, float]:
-    """Tuned values from a recorded profile's name (:data:`PROFILES`) or a file ``heavecomp tune`` wrote."""
-    if str(source) in PROFILES:
-        return dict(RECORDED_PROFILES[str(source)])
-    if not Path(source).is_file():
-        raise DataError(f"{source}: neither a recorded tuning profile ({', '.join(PROFILES)}) nor a file")
-    return read_tuned(source)
-
-
-def check_params(p: dict[str, Any]) -> dict[str, float]:
-    """The tuned values, checked in Rust against :data:`SPACE` (names and ranges), missing ones untuned."""
-    return _core.check_tuned(p)
-
-
-def apply(best_scenario: dict[str, Any], params: dict[str, Any], keep: Iterable[str] = ()) -> dict[str, Any]:
-    """The ``best`` scenario (from :func:`~heavecomp.api.best_controller`) with tuned values as
-    its controller's fields; the fields named in ``keep`` stay as the scenario has them."""
-    p = check_params(params)
-    keep = set(keep)
-    s = dict(best_scenario)
-    s["controller"] = {**s["controller"], **{k: v for k, v in p.items() if k not in keep}}
-    return s
-
-
-@dataclass
-class TuneResult:
-    """The best trial, its objective and per-case ratios, and every trial."""
-
-    params: dict[str, float]
-    objective: float
-    ratios: dict[str, float]
-    trials: list[dict[str, Any]] = field(default_factory=list)
-    cases: list[str] = field(default_factory=list)
-    seed: int = 0
-    untuned_objective: float = math.nan
+from heavecomp.api import best_controller, run_scenario
+from heavecomp.errors import ConfigError, DataError, HeavecompError
+from heavecomp.reproduce.registry import TUNING_CASES
+from heavecomp.sweep import execute
+from heavecomp.tuned import SPACE, UNTUNED, TuneResult, apply, check_params
 
 
 def score_one(scenario: dict[str, Any], _keep: bool = False) -> float:
     """Error std [rev] of one run — on an elastic cable the payload's motion std — +∞ if the plant's
     integration fails (top level, so it pickles).
     Any other error is the caller's and is raised (every point of SPACE is a valid controller)."""
-    from heavecomp.api import run_scenario
-    from heavecomp.errors import HeavecompError
-
     try:
         r = run_scenario(scenario)
     except HeavecompError as e:
@@ -134,12 +61,7 @@ def tune(
         import optuna
     except ImportError:
         raise ConfigError("heavecomp tune needs optuna (pip install 'heavecomp[tune]')") from None
-    from heavecomp.api import best_controller
-    from heavecomp.reproduce.runner import _execute
-
     if cases is None:
-        from heavecomp.reproduce.registry import TUNING_CASES
-
         cases = TUNING_CASES
     if not cases:
         raise ConfigError("tune needs at least one case")
@@ -152,7 +74,7 @@ def tune(
     tick = progress or (lambda: None)
 
     def run_all(scenarios: list[dict[str, Any]]) -> list[float]:
-        return _execute([(s, False) for s in scenarios], workers, dask_scheduler, tick, fn=score_one)
+        return execute([(s, False) for s in scenarios], workers, dask_scheduler, tick, fn=score_one)
 
     baseline = run_all([{**cases[n], "controller": {"kind": "mpc"}} for n in names])
     if not all(math.isfinite(b) for b in baseline):
@@ -194,49 +116,3 @@ def tune(
     best = min(history, key=lambda h: h["objective"])
     untuned = history[0]["objective"]  # trial 0 is the untuned controller
     return TuneResult(check_params(best["params"]), best["objective"], best["ratios"], history, names, seed, untuned)
-
-
-def write_tuned(path: str | Path, result: TuneResult, command: str = "") -> None:
-    """Writes the tuned values and their provenance as TOML (read back by :func:`read_tuned`)."""
-    when = datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ")
-    lines = [
-        "# heavecomp tune: values for --controller best (heavecomp.tune.SPACE), and how they were found",
-        "[tuned]",
-        *(f"{k} = {v!r}" for k, v in result.params.items()),
-        "",
-        "[provenance]",
-        f'date = "{when}"',
-        f"command = {command!r}" if command else 'command = ""',
-        f"seed = {result.seed}",
-        f"trials = {len(result.trials)}",
-        f"objective = {result.objective:.6g}  # geometric mean of error std(best) / error std(thesis MPC)",
-        f"untuned_objective = {result.untuned_objective:.6g}",
-        "",
-        "[provenance.ratios]  # per tuning case: error std(best) / error std(thesis MPC)",
-        *(f"{_toml_key(n)} = {r:.6g}" for n, r in result.ratios.items()),
-        "",
-    ]
-    atomic_write_text(Path(path), "\n".join(lines))
-
-
-def _toml_key(name: str) -> str:
-    return '"' + name.replace("\\", "\\\\").replace('"', '\\"') + '"'
-
-
-def read_tuned(path: str | Path) -> dict[str, float]:
-    """The ``[tuned]`` table of a file written by :func:`write_tuned`, checked."""
-    p = Path(path)
-    if not p.is_file():
-        raise DataError(f"{p}: no such file")
-    try:
-        doc = tomllib.loads(p.read_text())
-    except tomllib.TOMLDecodeError as e:
-        raise DataError(f"{p}: not TOML ({e})") from None
-    if not isinstance(doc.get("tuned"), dict):
-        raise DataError(f"{p}: no [tuned] table")
-    return check_params(doc["tuned"])
-
-
-# the recorded profiles (read once at import); `--controller best` uses the default one
-RECORDED_PROFILES: dict[str, dict[str, float]] = {name: _core.best_profile(name) for name in PROFILES}
-RECORDED: dict[str, float] = RECORDED_PROFILES["default"]

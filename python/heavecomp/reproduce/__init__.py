@@ -1,7 +1,7 @@
 """``heavecomp reproduce``: every thesis experiment that heavecomp can run today, side by side with
 the thesis's numbers, as console tables, ``results.json`` and a self-contained ``report.html``."""
 
+from heavecomp.reproduce.engine import reproduce
 from heavecomp.reproduce.registry import EXPERIMENTS, Experiment, Row
-from heavecomp.reproduce.runner import reproduce
 
 __all__ = ["EXPERIMENTS", "Experiment", "Row", "reproduce"]

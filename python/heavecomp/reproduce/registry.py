@@ -14,6 +14,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 from heavecomp import _core
+from heavecomp.api import best_controller, reference_series
+from heavecomp.identify import identify
+from heavecomp.tuned import RECORDED
 
 MPC = {"kind": "mpc"}
 PID = {"kind": "pid"}
@@ -233,7 +236,6 @@ def _prediction_rows() -> list[Row]:
     import numpy as np
 
     from heavecomp import _core
-    from heavecomp.api import reference_series
     from heavecomp.units import M_PER_REV
 
     h = reference_series(reference="case", case="a")["heave_m"]
@@ -255,8 +257,6 @@ def _prediction_rows() -> list[Row]:
 
 # --- Chapter 3: identification ---------------------------------------------------------------
 def _identification_rows(plant: str, edges: tuple[float, float], corner: float, corner_label: str) -> list[Row]:
-    from heavecomp.identify import identify
-
     ramp = identify("ramp", plant)
     found = (ramp["deadband_low_v"], ramp["deadband_high_v"])
     step, freq = identify("step", plant, edges=found), identify("frequency", plant, edges=found)
@@ -436,7 +436,7 @@ def _cable_cases(cases: tuple[tuple[float, str], ...]) -> dict[str, dict[str, An
 SHORT_CABLE_TUNING_CASES = _cable_cases(((10, "a"), (10, "sea Hs 4 m, seed 14"), (30, "a")))
 CABLE_TUNING_CASES = _cable_cases(((100, "a"), (100, "sea Hs 4 m, seed 14"), (300, "a"), (1000, "sea Hs 4 m, seed 14")))
 
-# `heavecomp tune --profile NAME` tunes on TUNING_ENSEMBLES[NAME] (heavecomp.tune.PROFILES)
+# `heavecomp tune --profile NAME` tunes on TUNING_ENSEMBLES[NAME] (heavecomp.tuned.PROFILES)
 TUNING_ENSEMBLES: dict[str, dict[str, dict[str, Any]]] = {
     "default": TUNING_CASES,
     "noisy-sensor": NOISY_TUNING_CASES,
@@ -446,8 +446,7 @@ TUNING_ENSEMBLES: dict[str, dict[str, dict[str, Any]]] = {
 
 
 def _recorded_summary() -> str:
-    from heavecomp.tune import RECORDED as t
-
+    t = RECORDED
     return (
         f"model corner ×{t['corner_scale']:.3g}, gain ×{t['gain_scale']:.3g}, R {t['r']:.2g}, Np {t['np']}, "
         f"Nc {t['nc']}, Ki {t['ki_v_per_rev_s']:.3g}"
@@ -455,8 +454,6 @@ def _recorded_summary() -> str:
 
 
 def _best_runs(quick: bool) -> list[Run]:
-    from heavecomp.api import best_controller
-
     runs = []
     for load, plant in (("unloaded", HYDRAULIC), ("1800 N·m + CBV", LOADED_CBV)):
         for name, sc in BEST_CASES.items():

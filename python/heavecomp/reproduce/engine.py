@@ -1,51 +1,21 @@
-"""Running the experiments: a local process pool by default, or a Dask cluster.
-
-Every run is a pure function of its scenario (the simulator is deterministic), so the tables are
-the same whichever executor ran them; timings are reported apart and never compared.
-"""
+"""Running the thesis's experiments (:data:`~heavecomp.reproduce.registry.EXPERIMENTS`) on a
+sweep executor (:mod:`heavecomp.sweep`) and writing ``results.json`` and ``report.html``."""
 
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import time
 from collections.abc import Iterable
-from concurrent.futures import ProcessPoolExecutor
-from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
+from heavecomp import __version__
 from heavecomp.errors import ConfigError
 from heavecomp.ioutil import atomic_write_text
 from heavecomp.reproduce.registry import EXPERIMENTS, Experiment
-
-
-def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
-    """Runs one scenario; returns its metrics (and its trace if asked). Top level, so it pickles."""
-    from heavecomp.api import run_scenario
-    from heavecomp.errors import HeavecompError
-
-    try:
-        r = run_scenario(scenario)
-    except HeavecompError as e:
-        # the extension's exception classes do not pickle across processes; the message does
-        raise RuntimeError(f"{type(e).__name__}: {e}") from None
-    metrics = asdict(r.metrics)
-    if r.true_metrics is not None:
-        metrics["true_error_std_rev"] = r.true_metrics.error_std_rev
-    if r.payload_metrics is not None:
-        metrics["payload_error_std_rev"] = r.payload_metrics.error_std_rev
-    if r.hydraulics is not None:
-        h = r.hydraulics
-        metrics.update(cavitation=h.cavitation, peak_pressure_b_bar=h.peak_pressure_bar["b"])
-    if r.fault is not None:
-        raise RuntimeError(f"{scenario.get('reference', {}).get('kind')}: {r.fault.message()}")
-    out: dict[str, Any] = {"metrics": metrics, "wall_time_s": r.wall_time_s}
-    if keep_trace:
-        t = r.trace
-        out["trace"] = {k: getattr(t, k) for k in ("time_s", "reference_rev", "position_rev", "error_rev")}
-    return out
+from heavecomp.reproduce.report import render
+from heavecomp.sweep import execute
 
 
 def select(only: Iterable[str] | None, quick: bool) -> list[Experiment]:
@@ -57,42 +27,6 @@ def select(only: Iterable[str] | None, quick: bool) -> list[Experiment]:
             raise ConfigError(f"unknown experiment(s) {', '.join(unknown)}; known: {', '.join(EXPERIMENTS)}")
         return [EXPERIMENTS[n] for n in names]
     return [e for e in EXPERIMENTS.values() if e.quick or not quick]
-
-
-def _execute(
-    jobs: list[tuple[dict, bool]], workers: int | None, dask_scheduler: str | None, advance, fn=run_one
-) -> list:
-    """``fn(scenario, keep_trace)`` for every job, in order, on a Dask cluster, a local process pool
-    or (one worker) in this process; ``advance()`` after each."""
-    scenarios = [j[0] for j in jobs]
-    keeps = [j[1] for j in jobs]
-    if dask_scheduler:
-        try:
-            from dask.distributed import Client, as_completed
-        except ImportError:
-            raise ConfigError("--dask-scheduler needs dask.distributed (pip install 'heavecomp[dask]')") from None
-        with Client(dask_scheduler, timeout=30) as client:
-            futures = client.map(fn, scenarios, keeps, pure=False)
-            index = {f.key: i for i, f in enumerate(futures)}
-            results: list[dict] = [{}] * len(futures)
-            for f in as_completed(futures):
-                results[index[f.key]] = f.result()
-                advance()
-            return results
-    n = workers or os.cpu_count() or 1
-    if n <= 1:
-        out = []
-        for s, k in jobs:
-            out.append(fn(s, k))
-            advance()
-        return out
-    with ProcessPoolExecutor(max_workers=n) as pool:
-        futures = [pool.submit(fn, s, k) for s, k in jobs]
-        out = []
-        for f in futures:
-            out.append(f.result())
-            advance()
-        return out
 
 
 def git_revision() -> str | None:
@@ -115,8 +49,6 @@ def reproduce(
 ) -> dict[str, Any]:
     """Runs the experiments and writes ``results.json`` and ``report.html`` into ``out_dir``
     (atomically: an interrupted run leaves the previous files, never half-written ones)."""
-    from heavecomp import __version__
-
     exps = select(only, quick)
     jobs, where = [], []
     for e in exps:
@@ -128,7 +60,7 @@ def reproduce(
 
     with Progress(transient=True, disable=not progress) as bar:
         task = bar.add_task(f"{len(jobs)} runs", total=len(jobs))
-        outputs = _execute(jobs, workers, dask_scheduler, lambda: bar.advance(task))
+        outputs = execute(jobs, workers, dask_scheduler, lambda: bar.advance(task))
     per_exp: dict[str, dict[str, dict]] = {e.name: {} for e in exps}
     for (name, key), o in zip(where, outputs):
         per_exp[name][key] = o
@@ -153,8 +85,6 @@ def reproduce(
     wall = time.perf_counter() - t0
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
-    from heavecomp.reproduce.report import render
-
     html = render(results, exps, per_exp, wall)
     atomic_write_text(out / "results.json", json.dumps(results, indent=1, sort_keys=True))
     atomic_write_text(out / "report.html", html)
