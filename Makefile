@@ -34,6 +34,8 @@ lint: setup
 	$(BIN)/python -m pip install -q ruff
 	$(BIN)/python -m ruff check python tests docs
 	$(BIN)/python -m ruff format --check python tests docs
+	$(BIN)/python -m pip install -q mypy
+	$(BIN)/python -m mypy.stubtest heavecomp._core   # the extension's type stubs match it
 
 clean:
 	rm -rf $(VENV) target
