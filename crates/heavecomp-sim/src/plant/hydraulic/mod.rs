@@ -86,7 +86,7 @@ pub struct HydraulicParams {
     pub motor: MotorParams,
     /// Line volumes.
     pub lines: LineParams,
-    /// Counter-balance valve on line A.
+    /// Counter-balance valve on the load-holding line B, piloted from line A ([`cbv`]).
     pub cbv: CbvParams,
     /// Drum, cable and load.
     pub load: LoadParams,
