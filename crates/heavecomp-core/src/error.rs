@@ -7,7 +7,7 @@ use alloc::string::String;
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
     /// A number outside its valid range.
-    #[error("{field} = {value} is out of range: must be {bound}")]
+    #[error("{field} = {} is out of range: must be {bound}", Num(*value))]
     OutOfRange {
         /// Configuration path of the field.
         field: &'static str,
@@ -17,7 +17,7 @@ pub enum ConfigError {
         bound: &'static str,
     },
     /// A number that is NaN or infinite where a finite value is required.
-    #[error("{field} = {value} is not finite")]
+    #[error("{field} = {} is not finite", Num(*value))]
     NotFinite {
         /// Configuration path of the field.
         field: &'static str,
@@ -32,6 +32,20 @@ pub enum ConfigError {
         /// What is wrong, in words.
         reason: String,
     },
+}
+
+/// A number as a message shows it: as Rust prints it, but in scientific notation beyond 1e15 (so
+/// 1e300 is not three hundred digits).
+struct Num(f64);
+
+impl core::fmt::Display for Num {
+    fn fmt(&self, f: &mut core::fmt::Formatter<'_>) -> core::fmt::Result {
+        if self.0.is_finite() && self.0.abs() >= 1e15 {
+            write!(f, "{:e}", self.0)
+        } else {
+            write!(f, "{}", self.0)
+        }
+    }
 }
 
 /// `Ok` if `value` is finite and `ok` holds, else an out-of-range error naming `field` and

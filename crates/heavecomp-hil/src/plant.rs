@@ -240,7 +240,7 @@ fn hil_loop<P: Plant>(
             plant.set_support_acceleration(&mut x, ship.acceleration_mps2(t));
         }
         plant.step(&mut x, valve.with_dither(v, t), dt);
-        if i % cfg.feedback_every_ms as u64 == 0 {
+        if i.is_multiple_of(cfg.feedback_every_ms as u64) {
             let measured = plant.measured_position_rev(&x);
             let in_freeze = within(cfg.faults.freeze_encoder_s, t);
             let tension = plant.tension_n(&x);

@@ -37,6 +37,7 @@ format = "tss1"
 [plant]
 bind = "127.0.0.1:{feedback}"
 command_to = "127.0.0.1:{command}"
+peer = "127.0.0.1"  # the faults below are injected from another port of the plant's address
 [control.controller]
 kind = "pid"
 [telemetry]
@@ -47,9 +48,12 @@ path = "{}"
     .unwrap()
 }
 
-/// The motion sensor: a 0.1 Hz, 0.6 m heave at 20 Hz, with faults.
+/// The motion sensor: a 0.1 Hz, 0.6 m heave at 20 Hz, with faults; and an attacker on another
+/// loopback address sending a fake 2 m heave and forged feedback (sequence 0xF0000000, plant clock
+/// 1e6 s) from 2.0 to 2.2 s.
 fn sensor(to: u16, feedback: u16) {
     let s = UdpSocket::bind("127.0.0.1:0").unwrap();
+    let spoofer = UdpSocket::bind("127.0.0.2:0").unwrap();
     let t0 = Instant::now();
     let mut k = 0u64;
     loop {
@@ -78,6 +82,26 @@ fn sensor(to: u16, feedback: u16) {
                 drop(s.send_to(&m, ("127.0.0.1", to)));
             }
             _ => drop(s.send_to(&m, ("127.0.0.1", to))),
+        }
+        if (2.0..2.2).contains(&t) {
+            let mut fake = [0u8; 27];
+            tss1::format(2.0, 0.0, 0.0, true, &mut fake);
+            drop(spoofer.send_to(&fake, ("127.0.0.1", to)));
+            let mut fb = [0u8; FEEDBACK_LEN];
+            Feedback {
+                restarted: false,
+                seq: 0xF000_0000,
+                time_s: 1e6,
+                position_rev: 782.0,
+                tension_n: None,
+            }
+            .encode(&mut fb);
+            drop(spoofer.send_to(&fb, ("127.0.0.1", feedback)));
+        }
+        if (2.5..2.55).contains(&t) {
+            // one implausible heave from the real sensor (TSS1 carries up to ±99.99 m)
+            tss1::format(99.0, 0.0, 0.0, true, &mut m);
+            drop(s.send_to(&m, ("127.0.0.1", to)));
         }
         if (1.5..1.7).contains(&t) {
             // corrupted and stale feedback into the runtime's plant port
@@ -199,7 +223,15 @@ fn faults_hold_the_valve_neutral_and_the_runtime_recovers() {
     hold("motion_invalid", 7.3, 7.3 + SLACK_S);
     // a frozen encoder from 9.0 s while the valve drives: 0.5 s without a count
     // (the last count may land a period after the freeze starts, and the check is strict)
-    hold("encoder_frozen", 9.0, 9.0 + 0.5 + 0.1 + SLACK_S);
+    let frozen = hold("encoder_frozen", 9.0, 9.0 + 0.5 + 0.1 + SLACK_S);
+    // and no control while it stays frozen (until 10.2 s): the valve is not driven blind again
+    assert!(
+        !transitions.iter().any(|t| {
+            let at = t["t_s"].as_f64().unwrap();
+            t["to"]["mode"] == "run" && at > frozen && at < 10.2
+        }),
+        "resumed on a frozen encoder: {transitions:?}"
+    );
     // the plant restarts at 12.0 s
     hold("plant_restart", 12.0, 12.0 + SLACK_S);
     // and after each, control resumes
@@ -231,6 +263,27 @@ fn faults_hold_the_valve_neutral_and_the_runtime_recovers() {
         r.get("feedback.out_of_order").copied().unwrap_or(0) > 0,
         "{r:?}"
     );
+    // the attacker's datagrams never touched state, nor did the implausible heave: counted, and
+    // no hold from 1 s to the dropout at 3 s
+    for reason in [
+        "motion.foreign",
+        "feedback.foreign",
+        "motion.implausible_heave",
+    ] {
+        assert!(r.get(reason).copied().unwrap_or(0) > 0, "{reason}: {r:?}");
+    }
+    assert!(
+        !transitions.iter().any(|t| {
+            let at = t["t_s"].as_f64().unwrap();
+            t["to"]["mode"] == "hold" && (1.0..2.9).contains(&at)
+        }),
+        "a rejected datagram caused a hold: {transitions:?}"
+    );
+    let max_setpoint = ticks
+        .iter()
+        .filter_map(|x| x["setpoint_rev"].as_f64())
+        .fold(0.0f64, |a, b| a.max(b.abs()));
+    assert!(max_setpoint < 0.6 / 1.2767 + 0.05, "{max_setpoint} rev");
     // the last line is the summary
     assert!(lines.last().unwrap().get("summary").is_some());
     std::fs::remove_dir_all(&dir).ok();

@@ -49,6 +49,109 @@ pub struct MotionConfig {
     /// 200 Hz (95 ms). Default 1: each sample as it is.
     #[serde(default = "default_smoothing")]
     pub smoothing_samples: usize,
+    /// The only sender accepted: `IP` (any source port, as most sensors send from one that
+    /// varies) or `IP:port`. Datagrams from anywhere else are counted as `motion.foreign` and
+    /// never read. Default: the bound address's own IP when it is a loopback one; binding any other
+    /// address needs a peer.
+    #[serde(default)]
+    pub peer: Option<String>,
+    /// What a heave may be before it moves the valve.
+    #[serde(default)]
+    pub limits: MotionLimits,
+}
+
+impl MotionConfig {
+    /// A sensor of `format` with every other field at its default.
+    pub fn of_format(format: MotionFormat) -> Self {
+        Self {
+            bind: default_motion_bind(),
+            format,
+            heave_sign: None,
+            lever_arm_m: [0.0; 2],
+            latency_s: 0.0,
+            max_rate_hz: default_max_rate(),
+            smoothing_samples: default_smoothing(),
+            peer: None,
+            limits: MotionLimits::default(),
+        }
+    }
+}
+
+/// Physical bounds on the sensor's heave at the winch: a sample outside them is rejected and
+/// counted (`motion.implausible_heave`, `motion.implausible_speed`), and if no plausible sample
+/// comes for `failsafe.motion_timeout_s` the runtime holds. A vessel's heave acceleration is not
+/// bounded per sample: a 1 cm sensor at 200 Hz already differentiates to 400 m/s² of rounding.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MotionLimits {
+    /// Largest |heave| [m], > 0. Default 15 (**assumed**: a ship's heave stays within half of the
+    /// largest significant wave heights met in operation, Hs ≈ 15 m).
+    pub max_heave_m: f64,
+    /// Largest vertical speed between two samples [m/s], > 0, judged by the runtime's own clock
+    /// (never less than the sensor's fastest period, 1 / `max_rate_hz`). Default 6 (**assumed**:
+    /// 2π × 7.5 m amplitude / 8 s period).
+    pub max_speed_mps: f64,
+}
+
+impl Default for MotionLimits {
+    fn default() -> Self {
+        Self {
+            max_heave_m: 15.0,
+            max_speed_mps: 6.0,
+        }
+    }
+}
+
+/// A pinned sender: an address, with or without its port.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Peer {
+    /// Any port of this address.
+    Ip(std::net::IpAddr),
+    /// This address and port only.
+    Socket(SocketAddr),
+}
+
+impl Peer {
+    /// Parses `IP` or `IP:port` (field `field` in an error).
+    pub fn parse(field: &'static str, value: &str) -> Result<Self, RtConfigError> {
+        if let Ok(a) = value.parse::<SocketAddr>() {
+            return Ok(Peer::Socket(a));
+        }
+        value
+            .parse()
+            .map(Peer::Ip)
+            .map_err(|_| RtConfigError::Address {
+                field,
+                value: value.into(),
+            })
+    }
+
+    /// Whether a datagram from `from` is this peer's.
+    pub fn accepts(&self, from: SocketAddr) -> bool {
+        match self {
+            Peer::Ip(ip) => from.ip() == *ip,
+            Peer::Socket(a) => from == *a,
+        }
+    }
+}
+
+/// The peer of a socket bound at `bind` (`peer` given, or the bound loopback IP).
+fn peer_of(
+    field: &'static str,
+    peer: Option<&str>,
+    bind: SocketAddr,
+    default: impl FnOnce() -> Option<Peer>,
+) -> Result<Peer, RtConfigError> {
+    match peer {
+        Some(p) => Peer::parse(field, p),
+        None => default().ok_or(RtConfigError::Value(ConfigError::Inconsistent {
+            field,
+            reason: format!(
+                "binding {bind}, which is not a loopback address, needs the sender's address: \
+                 give {field} = \"IP\" or \"IP:port\""
+            ),
+        })),
+    }
 }
 
 /// The plant I/O (see [`crate::protocol`]).
@@ -61,6 +164,10 @@ pub struct PlantIoConfig {
     /// Where commands go. Default 127.0.0.1:5602.
     #[serde(default = "default_command_to")]
     pub command_to: String,
+    /// The only sender whose feedback is read (`IP` or `IP:port`); any other is counted as
+    /// `feedback.foreign`. Default `command_to`: the plant answers from where it takes commands.
+    #[serde(default)]
+    pub peer: Option<String>,
 }
 
 impl Default for PlantIoConfig {
@@ -68,6 +175,7 @@ impl Default for PlantIoConfig {
         Self {
             bind: default_feedback_bind(),
             command_to: default_command_to(),
+            peer: None,
         }
     }
 }
@@ -175,7 +283,27 @@ pub fn address(field: &'static str, value: &str) -> Result<SocketAddr, RtConfigE
     })
 }
 
+/// The fastest motion sensor the runtime reads [Hz] (a limit the per-period count can honour).
+pub const MAX_MOTION_RATE_HZ: f64 = 10_000.0;
+
 impl RtConfig {
+    /// The motion sensor's pinned sender ([`MotionConfig::peer`]).
+    pub fn motion_peer(&self) -> Result<Peer, RtConfigError> {
+        let bind = address("motion.bind", &self.motion.bind)?;
+        peer_of("motion.peer", self.motion.peer.as_deref(), bind, || {
+            bind.ip().is_loopback().then_some(Peer::Ip(bind.ip()))
+        })
+    }
+
+    /// The plant's pinned sender ([`PlantIoConfig::peer`]).
+    pub fn plant_peer(&self) -> Result<Peer, RtConfigError> {
+        let bind = address("plant.bind", &self.plant.bind)?;
+        let to = address("plant.command_to", &self.plant.command_to)?;
+        peer_of("plant.peer", self.plant.peer.as_deref(), bind, || {
+            Some(Peer::Socket(to))
+        })
+    }
+
     /// Reads and checks a TOML file.
     pub fn load(path: &Path) -> Result<Self, RtConfigError> {
         let text = std::fs::read_to_string(path).map_err(|source| RtConfigError::Read {
@@ -240,8 +368,20 @@ impl RtConfig {
         range(
             "motion.max_rate_hz",
             m.max_rate_hz,
-            m.max_rate_hz >= self.rate_hz,
-            ">= rate_hz",
+            m.max_rate_hz >= self.rate_hz && m.max_rate_hz <= MAX_MOTION_RATE_HZ,
+            ">= rate_hz and <= 10000 Hz",
+        )?;
+        range(
+            "motion.limits.max_heave_m",
+            m.limits.max_heave_m,
+            m.limits.max_heave_m > 0.0 && m.limits.max_heave_m <= 100.0,
+            "in (0, 100] m",
+        )?;
+        range(
+            "motion.limits.max_speed_mps",
+            m.limits.max_speed_mps,
+            m.limits.max_speed_mps > 0.0 && m.limits.max_speed_mps <= 50.0,
+            "in (0, 50] m/s",
         )?;
         let f = &self.failsafe;
         range(
@@ -288,9 +428,8 @@ impl RtConfig {
                 "> 0 V/s",
             )?;
         }
-        address("motion.bind", &m.bind)?;
-        address("plant.bind", &self.plant.bind)?;
-        address("plant.command_to", &self.plant.command_to)?;
+        self.motion_peer()?;
+        self.plant_peer()?;
         if let Some(u) = &self.telemetry.udp {
             address("telemetry.udp", u)?;
         }
@@ -326,5 +465,46 @@ impl RtConfig {
     /// The control period [s].
     pub fn period_s(&self) -> f64 {
         1.0 / self.rate_hz
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn with(motion: &str) -> Result<RtConfig, RtConfigError> {
+        RtConfig::from_toml(&format!("[motion]\nformat = \"tss1\"\n{motion}\n"))
+    }
+
+    #[test]
+    fn each_socket_is_pinned_to_its_sender() {
+        let cfg = with("").unwrap();
+        let local = |a: &str| a.parse::<SocketAddr>().unwrap();
+        // the sensor: the bound loopback address, any port; another loopback address: no
+        let m = cfg.motion_peer().unwrap();
+        assert!(m.accepts(local("127.0.0.1:40000")) && !m.accepts(local("127.0.0.2:40000")));
+        // the plant: where the commands go, that port only
+        let p = cfg.plant_peer().unwrap();
+        assert!(p.accepts(local("127.0.0.1:5602")) && !p.accepts(local("127.0.0.1:5603")));
+        let pinned = with("peer = \"10.0.0.7:9000\"")
+            .unwrap()
+            .motion_peer()
+            .unwrap();
+        assert_eq!(pinned, Peer::Socket(local("10.0.0.7:9000")));
+    }
+
+    #[test]
+    fn a_public_bind_needs_a_peer_and_rates_are_bounded() {
+        let e = with("bind = \"0.0.0.0:5600\"").unwrap_err().to_string();
+        assert!(e.starts_with("motion.peer: binding 0.0.0.0:5600"), "{e}");
+        assert!(with("bind = \"0.0.0.0:5600\"\npeer = \"192.0.2.1\"").is_ok());
+        let e = with("peer = \"sensor\"").unwrap_err().to_string();
+        assert!(e.starts_with("motion.peer"), "{e}");
+        let e = with("max_rate_hz = 1e300").unwrap_err().to_string();
+        assert!(e.starts_with("motion.max_rate_hz = 1e300"), "{e}");
+        let e = with("limits = { max_heave_m = -1.0 }")
+            .unwrap_err()
+            .to_string();
+        assert!(e.starts_with("motion.limits.max_heave_m"), "{e}");
     }
 }

@@ -10,11 +10,14 @@
 //! Faults, checked every period, in this order (the first one found is the reason):
 //! `plant_restart` (the plant's restart flag or its sequence going back), `feedback_silent`
 //! (no feedback for `feedback_timeout_s`), `encoder_jump` (a step larger than `max_speed_rps`
-//! allows), `encoder_frozen` (no count for `frozen_after_s` while the valve is driven past its
-//! deadband), `motion_invalid` (the sensor's own status flag), `motion_silent` (no valid motion for
-//! `motion_timeout_s`: dropout, garbage, NaN), `deadline_overrun` (the previous period's work did not
-//! finish within the period). Before the first valid sample of both inputs the state is
-//! `Hold(start_up)`.
+//! allows over the time between the two positions — the plant's clock, but never more than the
+//! runtime's own clock plus `feedback_timeout_s`, so a sender's clock cannot excuse a jump),
+//! `encoder_frozen` (no count for `frozen_after_s` while the valve is driven past its deadband;
+//! it stays until the encoder counts again or the plant restarts, so control never resumes on a
+//! frozen encoder), `motion_invalid` (the sensor's own status flag), `motion_silent` (no valid
+//! motion for `motion_timeout_s`: dropout, garbage, NaN, implausible values), `deadline_overrun`
+//! (the previous period's work did not finish within the period). Before the first valid sample of
+//! both inputs the state is `Hold(start_up)`.
 //!
 //! The machine is pure: it takes the period's observations and returns the mode and whether it
 //! changed, so every transition is tested without sockets or clocks.
@@ -135,7 +138,7 @@ pub struct Observed {
     /// The newest feedback position [rev].
     pub position_rev: Option<f64>,
     /// Its plant time stamp [s] (the encoder-jump check uses the plant's clock, so a burst of
-    /// feedback after a stall is not a jump).
+    /// feedback after a stall is not a jump, bounded by the runtime's: see the module docs).
     pub feedback_time_s: f64,
     /// A feedback this period.
     pub new_feedback: bool,
@@ -153,9 +156,18 @@ pub struct Failsafe {
     cfg: FailsafeConfig,
     mode: Mode,
     clear_since: Option<f64>,
-    /// The last position and its plant time.
-    last_pos: Option<(f64, f64)>,
+    /// The last position with its plant time and the runtime time it arrived.
+    last_pos: Option<LastPosition>,
     still_since: Option<f64>,
+    /// The position at which the encoder was found frozen: holding until it counts again.
+    frozen_at: Option<f64>,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct LastPosition {
+    plant_s: f64,
+    runtime_s: f64,
+    rev: f64,
 }
 
 /// A change of mode.
@@ -176,6 +188,7 @@ impl Failsafe {
             clear_since: None,
             last_pos: None,
             still_since: None,
+            frozen_at: None,
         }
     }
 
@@ -190,6 +203,7 @@ impl Failsafe {
         let now = o.now_s;
         if o.restarted {
             self.last_pos = None;
+            self.frozen_at = None;
             return Some(Reason::PlantRestart);
         }
         let Some(fb_at) = o.feedback_at_s else {
@@ -199,22 +213,39 @@ impl Failsafe {
             return Some(Reason::FeedbackSilent);
         }
         if let (true, Some(p)) = (o.new_feedback, o.position_rev) {
-            let tp = o.feedback_time_s;
-            if let Some((t0, p0)) = self.last_pos {
-                let allowed = c.max_speed_rps * (tp - t0).abs().max(1e-3) + 1e-3;
-                if (p - p0).abs() > allowed {
-                    self.last_pos = Some((tp, p));
+            let here = LastPosition {
+                plant_s: o.feedback_time_s,
+                runtime_s: now,
+                rev: p,
+            };
+            if let Some(last) = self.last_pos {
+                // the plant's elapsed time, but no more than the runtime's plus the longest a
+                // feedback may be late: a forged or broken plant clock cannot excuse a jump
+                let runtime_dt = now - last.runtime_s + c.feedback_timeout_s;
+                let dt = (here.plant_s - last.plant_s)
+                    .clamp(0.0, runtime_dt)
+                    .max(1e-3);
+                if (p - last.rev).abs() > c.max_speed_rps * dt + 1e-3 {
+                    self.last_pos = Some(here);
                     return Some(Reason::EncoderJump);
                 }
-                if p != p0 {
+                if p != last.rev {
                     self.still_since = None;
                 }
             }
-            self.last_pos = Some((tp, p));
+            self.last_pos = Some(here);
+        }
+        if let Some(at) = self.frozen_at {
+            match o.position_rev {
+                Some(p) if p != at => self.frozen_at = None,
+                _ => return Some(Reason::EncoderFrozen),
+            }
         }
         if o.driving {
             let since = *self.still_since.get_or_insert(now);
             if now - since > c.frozen_after_s {
+                self.frozen_at = o.position_rev;
+                self.still_since = None;
                 return Some(Reason::EncoderFrozen);
             }
         } else {
@@ -421,6 +452,52 @@ mod tests {
             feedback_time_s: 0.62,
             ..ok(0.601, 0.1)
         });
+        assert_eq!(f.mode(), Mode::Run);
+    }
+
+    #[test]
+    fn a_forged_plant_clock_does_not_excuse_a_jump() {
+        // the feedback claims 1e6 s of plant time passed; 50 ms of runtime did: 782 rev is a jump
+        let mut f = running();
+        f.update(&ok(0.6, 0.0));
+        f.update(&Observed {
+            feedback_time_s: 1e6,
+            ..ok(0.65, 782.0)
+        });
+        assert_eq!(f.mode(), Mode::Hold(Reason::EncoderJump));
+        // and a clock going back is no excuse either
+        let mut f = running();
+        f.update(&Observed {
+            feedback_time_s: -5.0,
+            ..ok(0.65, 1.0)
+        });
+        assert_eq!(f.mode(), Mode::Hold(Reason::EncoderJump));
+    }
+
+    #[test]
+    fn a_frozen_encoder_holds_until_it_counts_again() {
+        let mut f = running();
+        let driven = |now: f64| Observed {
+            driving: true,
+            ..ok(now, 0.0)
+        };
+        let mut now = 0.6;
+        while f.mode() == Mode::Run {
+            f.update(&driven(now));
+            now += 0.05;
+        }
+        assert_eq!(f.mode(), Mode::Hold(Reason::EncoderFrozen));
+        // neutral (not driven) for 2 s, the encoder still frozen: no resume
+        for _ in 0..40 {
+            f.update(&ok(now, 0.0));
+            now += 0.05;
+        }
+        assert_eq!(f.mode(), Mode::Hold(Reason::EncoderFrozen));
+        // it counts again: the usual resume wait, then Run
+        for _ in 0..12 {
+            f.update(&ok(now, 0.001));
+            now += 0.05;
+        }
         assert_eq!(f.mode(), Mode::Run);
     }
 

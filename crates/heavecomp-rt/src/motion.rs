@@ -1,7 +1,7 @@
 //! Motion-sensor datagrams → heave at the winch, with the core's MRU parsers (the same ones the
 //! offline log reader uses, so both reject the same messages for the same reasons).
 
-use crate::config::{MotionConfig, MotionFormat};
+use crate::config::{MotionConfig, MotionFormat, MotionLimits};
 use heavecomp_core::mru::{nmea, tss1, MotionSample, Reject};
 
 /// What one datagram gave.
@@ -64,6 +64,44 @@ impl MotionInput {
     }
 }
 
+/// The physics check every heave passes before it can move the valve ([`MotionLimits`]): |heave|
+/// bounded, and the speed from the last plausible sample, over the runtime's own clock (never
+/// less than the sensor's fastest period), bounded. A rejected sample leaves the last plausible
+/// one as the reference, so a spike is dropped and the stream goes on; a real step is accepted once
+/// enough time has passed for it to be reachable.
+#[derive(Debug, Clone)]
+pub struct Plausibility {
+    limits: MotionLimits,
+    min_dt_s: f64,
+    last: Option<(f64, f64)>,
+}
+
+impl Plausibility {
+    /// For a sensor sending at most `max_rate_hz`.
+    pub fn new(limits: MotionLimits, max_rate_hz: f64) -> Self {
+        Self {
+            limits,
+            min_dt_s: 1.0 / max_rate_hz,
+            last: None,
+        }
+    }
+
+    /// `heave_m` received at `now_s` (the runtime's clock), or why it is not believable.
+    pub fn check(&mut self, heave_m: f64, now_s: f64) -> Result<f64, &'static str> {
+        if !heave_m.is_finite() || heave_m.abs() > self.limits.max_heave_m {
+            return Err("implausible_heave");
+        }
+        if let Some((t0, h0)) = self.last {
+            let dt = (now_s - t0).max(self.min_dt_s);
+            if (heave_m - h0).abs() > self.limits.max_speed_mps * dt {
+                return Err("implausible_speed");
+            }
+        }
+        self.last = Some((now_s, heave_m));
+        Ok(heave_m)
+    }
+}
+
 fn trim(b: &[u8]) -> &[u8] {
     let mut end = b.len();
     while end > 0 && (b[end - 1] == b'\n' || b[end - 1] == b'\r') {
@@ -77,15 +115,7 @@ mod tests {
     use super::*;
 
     fn cfg(format: MotionFormat) -> MotionConfig {
-        MotionConfig {
-            bind: "127.0.0.1:0".into(),
-            format,
-            heave_sign: None,
-            lever_arm_m: [0.0, 0.0],
-            latency_s: 0.0,
-            max_rate_hz: 200.0,
-            smoothing_samples: 1,
-        }
+        MotionConfig::of_format(format)
     }
 
     #[test]
@@ -107,6 +137,24 @@ mod tests {
             p.decode(b"$PSXN,23,0.35,-1.74,218.26,0.58*14"),
             Motion::Rejected("checksum")
         );
+    }
+
+    #[test]
+    fn implausible_heave_and_speed_are_refused_and_a_real_step_comes_through() {
+        let mut p = Plausibility::new(MotionLimits::default(), 200.0);
+        assert_eq!(p.check(998.99, 0.0), Err("implausible_heave"));
+        assert_eq!(p.check(f64::NAN, 0.0), Err("implausible_heave"));
+        assert_eq!(p.check(1.0, 0.0), Ok(1.0));
+        // 2 m in one 50 ms period is 40 m/s
+        assert_eq!(p.check(3.0, 0.05), Err("implausible_speed"));
+        // the spike did not move the reference: 5 cm in the next 5 ms is fine
+        assert_eq!(p.check(1.01, 0.055), Ok(1.01));
+        // two samples read in the same period are 1/max_rate apart at least: 3 cm is 6 m/s
+        assert_eq!(p.check(1.035, 0.055), Ok(1.035));
+        assert_eq!(p.check(1.2, 0.055), Err("implausible_speed"));
+        // a real 1 m step is believed once 1/6 s has passed
+        assert_eq!(p.check(2.035, 0.2), Err("implausible_speed"));
+        assert_eq!(p.check(2.035, 0.23), Ok(2.035));
     }
 
     #[test]

@@ -203,9 +203,117 @@ impl Command {
     }
 }
 
+/// The largest step ahead a feedback sequence number may take [datagrams]: about a minute at
+/// 1 kHz. A datagram further ahead is refused (`feedback.far_ahead`) without moving the
+/// reference, so a forged one cannot lock the real plant out.
+pub const MAX_SEQ_AHEAD: u32 = 1 << 16;
+
+/// How a feedback datagram's sequence number stands against the last accepted one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Order {
+    /// Newer: read it.
+    Next,
+    /// The plant restarted (its flag, with its sequence going back or the flag newly set): read it
+    /// and start over.
+    Restart,
+    /// Nothing accepted for longer than the feedback timeout: read it and take its sequence as the
+    /// new reference (the runtime is holding meanwhile).
+    Resync,
+    /// Not newer (a replay, a duplicate, out of order): refuse.
+    Old,
+    /// Too far ahead to be the plant's next: refuse.
+    FarAhead,
+}
+
+/// Feedback sequence numbers compared with serial-number arithmetic (RFC 1982, 32-bit), so the
+/// wrap after 2³² datagrams (49.7 days at 1 kHz) is an ordinary step.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Sequence {
+    last: Option<(u32, bool)>,
+    accepted_at_s: f64,
+}
+
+impl Sequence {
+    /// Judges `fb` arriving at `now_s` (the runtime's clock); a feedback silence longer than
+    /// `timeout_s` allows a resynchronisation. Accepting ones move the reference.
+    pub fn judge(&mut self, fb: &Feedback, now_s: f64, timeout_s: f64) -> Order {
+        let order = match self.last {
+            None => Order::Next,
+            Some((last, flagged)) => {
+                let ahead = fb.seq.wrapping_sub(last);
+                let newer = ahead != 0 && ahead < 1 << 31;
+                if fb.restarted && (!newer || !flagged) {
+                    Order::Restart
+                } else if now_s - self.accepted_at_s > timeout_s {
+                    Order::Resync
+                } else if !newer {
+                    Order::Old
+                } else if ahead > MAX_SEQ_AHEAD {
+                    Order::FarAhead
+                } else {
+                    Order::Next
+                }
+            }
+        };
+        if !matches!(order, Order::Old | Order::FarAhead) {
+            self.last = Some((fb.seq, fb.restarted));
+            self.accepted_at_s = now_s;
+        }
+        order
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn fb(seq: u32, restarted: bool) -> Feedback {
+        Feedback {
+            restarted,
+            seq,
+            time_s: 0.0,
+            position_rev: 0.0,
+            tension_n: None,
+        }
+    }
+
+    #[test]
+    fn sequence_wraps_refuses_replays_and_forgeries_and_resynchronises() {
+        let mut s = Sequence::default();
+        let mut t = 0.0;
+        let mut seq = u32::MAX - 2500;
+        assert_eq!(s.judge(&fb(seq, false), t, 0.1), Order::Next);
+        // 5000 datagrams across the wrap: every one in order
+        for _ in 0..5000 {
+            seq = seq.wrapping_add(1);
+            t += 0.001;
+            assert_eq!(s.judge(&fb(seq, false), t, 0.1), Order::Next, "{seq}");
+        }
+        // a replay and a forged far-ahead one are refused, and the real plant goes on
+        assert_eq!(
+            s.judge(&fb(seq.wrapping_sub(10), false), t, 0.1),
+            Order::Old
+        );
+        assert_eq!(s.judge(&fb(seq, false), t, 0.1), Order::Old);
+        assert_eq!(
+            s.judge(&fb(seq.wrapping_add(1 << 20), false), t, 0.1),
+            Order::FarAhead
+        );
+        assert!(matches!(
+            s.judge(&fb(0xF000_0000, false), t, 0.1),
+            Order::Old | Order::FarAhead
+        ));
+        assert_eq!(
+            s.judge(&fb(seq.wrapping_add(1), false), t + 0.001, 0.1),
+            Order::Next
+        );
+        seq = seq.wrapping_add(1);
+        // a restarted plant (flag, its sequence from 0) and, after a silence, any sequence
+        assert_eq!(s.judge(&fb(0, true), t + 0.002, 0.1), Order::Restart);
+        assert_eq!(s.judge(&fb(1, true), t + 0.003, 0.1), Order::Next);
+        assert_eq!(s.judge(&fb(2, false), t + 0.004, 0.1), Order::Next);
+        assert_eq!(s.judge(&fb(seq, false), t + 1.0, 0.1), Order::Resync);
+    }
     use proptest::prelude::*;
 
     fn feedback(position_rev: f64, tension_n: Option<f64>) -> [u8; FEEDBACK_LEN] {

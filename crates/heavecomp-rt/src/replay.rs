@@ -296,15 +296,7 @@ mod tests {
         let mut buf = Vec::new();
         for format in [MotionFormat::Tss1, MotionFormat::Psxn23] {
             encode(&s, format, &mut buf);
-            let input = MotionInput::new(&MotionConfig {
-                bind: "127.0.0.1:0".into(),
-                format,
-                heave_sign: None,
-                lever_arm_m: [0.0; 2],
-                latency_s: 0.0,
-                max_rate_hz: 200.0,
-                smoothing_samples: 1,
-            });
+            let input = MotionInput::new(&MotionConfig::of_format(format));
             assert_eq!(input.decode(&buf), Motion::Heave(1.23), "{format:?}");
         }
     }

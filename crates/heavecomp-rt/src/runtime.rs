@@ -23,16 +23,22 @@
 //! cell) it tracks the drum's set-point undamped, as the thesis's controller does; each switch is a
 //! `damping` telemetry line with its reason, and the periods without are counted.
 //!
-//! Sockets are non-blocking and bound only to the configured addresses; every datagram is read
-//! into a fixed buffer (no allocation driven by input size) and validated; at most
-//! `max_rate_hz / rate_hz + 1` motion datagrams count per period, the rest are dropped and counted.
-//! Nothing here panics on input: a bad datagram is a counted rejection, a bad state is a hold.
+//! Sockets are non-blocking and bound only to the configured addresses, and each reads only its
+//! pinned sender (`motion.peer`, `plant.peer`): any other datagram is counted as `foreign` and
+//! never touches state. Every datagram is read into a fixed buffer (no allocation driven by input
+//! size) and validated — a heave also against physics ([`Plausibility`]), a feedback's sequence by
+//! serial-number arithmetic ([`Sequence`]: the 32-bit wrap is an ordinary step, a replay or a
+//! far-ahead forgery is refused without locking the real plant out). Of the valid motion
+//! datagrams at most `max_rate_hz / rate_hz + 1` count per period, the rest are dropped and
+//! counted. Jitter and work times go into fixed-size histograms, so memory does not grow with
+//! the run. Nothing here panics on input: a bad datagram is a counted rejection, a bad state is a
+//! hold.
 
 use crate::config::{address, RtConfig, RtConfigError};
 use crate::failsafe::{Failsafe, Mode, Observed, Transition};
-use crate::motion::{Motion, MotionInput};
-use crate::protocol::{Command, Feedback, COMMAND_LEN};
-use crate::stats::RunningStd;
+use crate::motion::{Motion, MotionInput, Plausibility};
+use crate::protocol::{Command, Feedback, Order, Sequence, COMMAND_LEN};
+use crate::stats::{Percentiles, RunningStd};
 use heavecomp_core::mru::smoothing::LineFit;
 use heavecomp_core::pipeline::ControlLoop;
 use heavecomp_core::preview::Previewer;
@@ -158,15 +164,6 @@ fn named(m: &Counts) -> BTreeMap<String, u64> {
             )
         })
         .collect()
-}
-
-fn percentiles(v: &mut [f64]) -> [f64; 3] {
-    if v.is_empty() {
-        return [f64::NAN; 3];
-    }
-    v.sort_by(|a, b| a.total_cmp(b));
-    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
-    [at(0.5), at(0.99), v[v.len() - 1]]
 }
 
 /// One telemetry record.
@@ -326,6 +323,9 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let command_to = address("plant.command_to", &cfg.plant.command_to)?;
     let mut telemetry = Telemetry::open(cfg)?;
     let input = MotionInput::new(&cfg.motion);
+    let mut plausible = Plausibility::new(cfg.motion.limits, cfg.motion.max_rate_hz);
+    let motion_peer = cfg.motion_peer()?;
+    let plant_peer = cfg.plant_peer()?;
     let mut failsafe = Failsafe::new(&cfg.failsafe);
     let edges = {
         // a best controller's are its model's (LoopConfig::expanded)
@@ -342,7 +342,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     // keys are static names: counting allocates only the first time a reason is seen
     let mut rejected: Counts = BTreeMap::new();
     let mut transitions: Counts = BTreeMap::new();
-    let (mut jitter, mut work) = (Vec::new(), Vec::new());
+    let (mut jitter, mut work) = (Percentiles::default(), Percentiles::default());
     let mut buf = [0u8; 512];
     let mut heave: Option<f64> = None;
     let mut motion_at: Option<f64> = None;
@@ -355,8 +355,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let damping = cfg.control.payload.is_some();
     let (mut damped, mut undamped) = (None::<bool>, 0u64);
     let mut plant_time = 0.0f64;
-    let mut last_seq: Option<u32> = None;
-    let mut last_flag = false;
+    let mut sequence = Sequence::default();
     let mut last_cmd = VALVE_NEUTRAL_V;
     let mut overrun = false;
     let (mut missed, mut holds, mut k) = (0u64, 0u64, 0u64);
@@ -371,15 +370,29 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         let now = (wake - t0).as_secs_f64();
         let late_us = (wake - deadline).as_secs_f64() * 1e6;
 
-        // motion: every datagram read, at most max_motion used
+        // motion: every datagram read; only the pinned sensor's, and of its valid ones at most
+        // max_motion a period (a flood of junk cannot starve it)
         let mut used = 0usize;
-        while let Ok(n) = motion_sock.recv(&mut buf) {
-            if used >= max_motion {
-                count(&mut rejected, ("motion", "over_rate"));
+        while let Ok((n, from)) = motion_sock.recv_from(&mut buf) {
+            if !motion_peer.accepts(from) {
+                count(&mut rejected, ("motion", "foreign"));
                 continue;
             }
-            used += 1;
-            match input.decode(&buf[..n]) {
+            let decoded = match input.decode(&buf[..n]) {
+                Motion::Heave(h) => match plausible.check(h, now) {
+                    Ok(h) => Motion::Heave(h),
+                    Err(why) => Motion::Rejected(why),
+                },
+                other => other,
+            };
+            if matches!(decoded, Motion::Heave(_) | Motion::Flagged) {
+                if used >= max_motion {
+                    count(&mut rejected, ("motion", "over_rate"));
+                    continue;
+                }
+                used += 1;
+            }
+            match decoded {
                 Motion::Heave(h) => {
                     // a break in the stream (silent or flagged) starts the smoothing again
                     if flagged || motion_at.is_none_or(|t| now - t > cfg.failsafe.motion_timeout_s)
@@ -397,20 +410,29 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
                 Motion::Rejected(r) => count(&mut rejected, ("motion", r)),
             }
         }
-        // plant feedback: the newest in sequence
+        // plant feedback: the pinned plant's, the newest in sequence
         let (mut new_feedback, mut restarted) = (false, false);
-        while let Ok(n) = plant_sock.recv(&mut buf) {
+        while let Ok((n, from)) = plant_sock.recv_from(&mut buf) {
+            if !plant_peer.accepts(from) {
+                count(&mut rejected, ("feedback", "foreign"));
+                continue;
+            }
             match Feedback::decode(&buf[..n]) {
                 Err(b) => count(&mut rejected, ("feedback", b.name())),
                 Ok(f) => {
-                    let restart = f.restarted && (last_seq.is_none_or(|s| f.seq < s) || !last_flag);
-                    if !restart && last_seq.is_some_and(|s| f.seq <= s) {
-                        count(&mut rejected, ("feedback", "out_of_order"));
-                        continue;
+                    match sequence.judge(&f, now, cfg.failsafe.feedback_timeout_s) {
+                        Order::Old => {
+                            count(&mut rejected, ("feedback", "out_of_order"));
+                            continue;
+                        }
+                        Order::FarAhead => {
+                            count(&mut rejected, ("feedback", "far_ahead"));
+                            continue;
+                        }
+                        Order::Restart => restarted = true,
+                        Order::Resync => count(&mut rejected, ("feedback", "resync")),
+                        Order::Next => {}
                     }
-                    restarted |= restart;
-                    last_flag = f.restarted;
-                    last_seq = Some(f.seq);
                     position = Some(f.position_rev);
                     tension = f.tension_n;
                     plant_time = f.time_s;
@@ -545,8 +567,8 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let summary = Summary {
         periods: k,
         missed_deadlines: missed,
-        jitter_us: percentiles(&mut jitter),
-        work_us: percentiles(&mut work),
+        jitter_us: jitter.p50_p99_max(),
+        work_us: work.p50_p99_max(),
         telemetry_dropped: telemetry.dropped,
         rejected: named(&rejected),
         transitions: named(&transitions),

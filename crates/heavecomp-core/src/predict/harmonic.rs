@@ -381,7 +381,7 @@ impl HarmonicPredictor {
                     let mode = i / 2;
                     let (c, s) = self.rot[mode];
                     let w = self.omega[mode];
-                    if i % 2 == 0 {
+                    if i.is_multiple_of(2) {
                         ([c, s / w], 2 * mode)
                     } else {
                         ([-w * s, c], 2 * mode)
