@@ -11,6 +11,12 @@
 #include "heavecomp.h"
 
 int main(void) {
+    /* the library and this header must agree before any call */
+    if (hc_abi_version() != HC_ABI_VERSION || hc_output_size() != sizeof(HcOutput)) {
+        fprintf(stderr, "heavecomp ABI %u (HcOutput %zu bytes), header %d (%zu bytes)\n", hc_abi_version(),
+                (size_t)hc_output_size(), HC_ABI_VERSION, sizeof(HcOutput));
+        return 5;
+    }
     char err[256];
     HcLoop *lp = hc_loop_new("{\"controller\": {\"kind\": \"mpc\"}}", err, sizeof err);
     if (!lp) {
@@ -38,6 +44,8 @@ int main(void) {
     HcOutput out;
     if (hc_loop_step(NULL, 0.0, preview, n, &out) != HC_STATUS_NULL) return 3;
     if (hc_loop_step(lp, NAN, preview, n, &out) != 2 || out.valve_v != 6.0) return 4;
+    /* an implausible position is refused before it moves the valve */
+    if (hc_loop_step(lp, 1e300, preview, n, &out) != HC_STATUS_INVALID_INPUT || out.valve_v != 6.0) return 6;
     hc_loop_free(lp);
     return 0;
 }

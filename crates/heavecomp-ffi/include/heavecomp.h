@@ -9,9 +9,30 @@
 #include <stdlib.h>
 
 /**
+ * This library's ABI version (`hc_abi_version()`); compare with the header's.
+ */
+#define HC_ABI_VERSION 2
+
+/**
  * Returned by `hc_loop_step` for a null loop or output pointer.
  */
 #define HC_STATUS_NULL -1
+
+/**
+ * A position or preview value not finite or beyond ±`HC_MAX_REV`: valve neutral, state unchanged.
+ */
+#define HC_STATUS_INVALID_INPUT 5
+
+/**
+ * A panic was caught in this loop (now or in an earlier call): valve neutral until it is freed.
+ */
+#define HC_STATUS_PANIC 6
+
+/**
+ * The largest |position| or |set-point| a step accepts [motor rev]: 10⁵ rev is 128 km of line on
+ * the testbed's drum, beyond any winch.
+ */
+#define HC_MAX_REV 1e5
 
 /**
  * A control loop (opaque).
@@ -32,10 +53,22 @@ typedef struct HcOutput {
   double valve_v;
   /**
    * Status code (also the return value of `hc_loop_step`): 0 ok, 1 constrained, 2 invalid
-   * measurement, 3 invalid reference, 4 solver fallback, −1 null pointer.
+   * measurement, 3 invalid reference, 4 solver fallback, 5 invalid input
+   * ([`HC_STATUS_INVALID_INPUT`]), 6 panic ([`HC_STATUS_PANIC`]), −1 null pointer.
    */
   int status;
 } HcOutput;
+
+/**
+ * The ABI version this library was built with ([`HC_ABI_VERSION`]).
+ */
+uint32_t hc_abi_version(void);
+
+/**
+ * `sizeof(HcOutput)` as this library was built (a caller compiled against another header sees a
+ * different size).
+ */
+uintptr_t hc_output_size(void);
 
 /**
  * Creates a control loop from a JSON configuration (NUL-terminated; NULL or "" for the defaults:
