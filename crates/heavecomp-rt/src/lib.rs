@@ -3,6 +3,7 @@
 //!
 //! * [`runtime`] — the fixed-rate loop: motion datagrams in, `ControlLoop`, valve command out;
 //! * [`failsafe`] — the hold/resume state machine;
+//! * [`io`] — the clock and the datagram streams: sockets, or a simulated world;
 //! * [`protocol`] — the plant I/O datagrams a user bridges to their DAQ or PLC;
 //! * [`motion`] — motion datagrams through the core's MRU parsers;
 //! * [`replay`] — a heave record or a motion log sent as MRU datagrams at real time;
@@ -11,6 +12,7 @@
 
 pub mod config;
 pub mod failsafe;
+pub mod io;
 pub mod motion;
 pub mod protocol;
 pub mod replay;

@@ -36,6 +36,7 @@
 
 use crate::config::{address, RtConfig, RtConfigError};
 use crate::failsafe::{Failsafe, Mode, Observed, Transition};
+use crate::io::{Io, Sockets};
 use crate::motion::{Motion, MotionInput, Plausibility};
 use crate::protocol::{Command, Feedback, Order, Sequence, COMMAND_LEN};
 use crate::stats::{Percentiles, RunningStd};
@@ -49,7 +50,6 @@ use std::collections::BTreeMap;
 use std::io::{BufWriter, Write};
 use std::net::UdpSocket;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::{Duration, Instant};
 
 /// Why the runtime cannot start (configuration or sockets); once running it never fails.
 #[derive(Debug, thiserror::Error)]
@@ -114,19 +114,6 @@ pub struct Summary {
     pub error_std_rev: f64,
     /// With `control.payload`: periods in `Run` without a valid tension, so undamped.
     pub undamped_periods: u64,
-}
-
-fn bind(field: &'static str, addr: &str) -> Result<UdpSocket, RtError> {
-    let a = address(field, addr)?;
-    let s = UdpSocket::bind(a).map_err(|source| RtError::Io {
-        what: format!("{field} {addr}"),
-        source,
-    })?;
-    s.set_nonblocking(true).map_err(|source| RtError::Io {
-        what: format!("{field} {addr}"),
-        source,
-    })?;
-    Ok(s)
 }
 
 /// A socket that sends to `to` from an ephemeral loopback port of its address family (`what`
@@ -197,6 +184,8 @@ struct Telemetry {
     tx: Option<std::sync::mpsc::SyncSender<Record>>,
     writer: Option<std::thread::JoinHandle<()>>,
     dropped: u64,
+    /// Wait for room rather than drop (simulated time: nothing is lost, runs repeat).
+    blocking: bool,
 }
 
 /// Where the writer thread puts the records.
@@ -206,7 +195,7 @@ enum Sink {
 }
 
 impl Telemetry {
-    fn open(cfg: &RtConfig) -> Result<Self, RtError> {
+    fn open(cfg: &RtConfig, blocking: bool) -> Result<Self, RtError> {
         let sink = if let Some(p) = &cfg.telemetry.path {
             let f = std::fs::File::create(p).map_err(|source| RtError::Io {
                 what: format!("telemetry.path {}", p.display()),
@@ -229,6 +218,7 @@ impl Telemetry {
                 tx: None,
                 writer: None,
                 dropped: 0,
+                blocking,
             });
         };
         // two seconds of periods at 1 kHz
@@ -260,15 +250,19 @@ impl Telemetry {
             tx: Some(tx),
             writer: Some(writer),
             dropped: 0,
+            blocking,
         })
     }
 
-    /// Queues a record without blocking.
+    /// Queues a record, without waiting in real time.
     fn write(&mut self, rec: Record) {
         if let Some(tx) = &self.tx {
-            if tx.try_send(rec).is_err() {
-                self.dropped += 1;
-            }
+            let sent = if self.blocking {
+                tx.send(rec).is_ok()
+            } else {
+                tx.try_send(rec).is_ok()
+            };
+            self.dropped += u64::from(!sent);
         }
     }
 
@@ -280,17 +274,6 @@ impl Telemetry {
         if let Some(w) = self.writer.take() {
             let _ = w.join();
         }
-    }
-}
-
-/// Sleeps until `deadline`: the OS sleep to within 200 µs, then a short spin.
-fn sleep_until(deadline: Instant) {
-    let now = Instant::now();
-    if deadline > now + Duration::from_micros(200) {
-        std::thread::sleep(deadline - now - Duration::from_micros(200));
-    }
-    while Instant::now() < deadline {
-        std::hint::spin_loop();
     }
 }
 
@@ -314,14 +297,30 @@ fn prepare(cfg: &RtConfig) -> Result<(ControlLoop, Previewer, LineFit), RtError>
     Ok((lp, preview, smooth))
 }
 
-/// Runs until `duration_s` or until `stop` is set. Errors only at start-up.
+/// Runs on the configured sockets and the OS clock until `duration_s` or until `stop` is set.
+/// Errors only at start-up.
 pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
-    let (mut lp, mut preview, mut smooth) = prepare(cfg)?;
+    let (lp, preview, smooth) = prepare(cfg)?;
+    let mut io = Sockets::open(cfg)?;
+    run_loop(cfg, &mut io, stop, (lp, preview, smooth))
+}
+
+/// Runs against any [`Io`] — the real sockets and clock, or a simulated world in which the loop
+/// and the plant step in lockstep — until `duration_s` or until `stop` is set. Errors only at
+/// start-up.
+pub fn run_with(cfg: &RtConfig, io: &mut impl Io, stop: &AtomicBool) -> Result<Summary, RtError> {
+    let parts = prepare(cfg)?;
+    run_loop(cfg, io, stop, parts)
+}
+
+fn run_loop(
+    cfg: &RtConfig,
+    io: &mut impl Io,
+    stop: &AtomicBool,
+    (mut lp, mut preview, mut smooth): (ControlLoop, Previewer, LineFit),
+) -> Result<Summary, RtError> {
     let period = cfg.period_s();
-    let motion_sock = bind("motion.bind", &cfg.motion.bind)?;
-    let plant_sock = bind("plant.bind", &cfg.plant.bind)?;
-    let command_to = address("plant.command_to", &cfg.plant.command_to)?;
-    let mut telemetry = Telemetry::open(cfg)?;
+    let mut telemetry = Telemetry::open(cfg, !io.real_time())?;
     let input = MotionInput::new(&cfg.motion);
     let mut plausible = Plausibility::new(cfg.motion.limits, cfg.motion.max_rate_hz);
     let motion_peer = cfg.motion_peer()?;
@@ -361,19 +360,16 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
     let (mut missed, mut holds, mut k) = (0u64, 0u64, 0u64);
     let mut error = RunningStd::default();
     let mut cmd_seq = 0u32;
-    let t0 = Instant::now() + Duration::from_millis(10);
 
     while !stop.load(Ordering::Relaxed) && n_max.is_none_or(|n| k < n) {
-        let deadline = t0 + Duration::from_secs_f64(k as f64 * period);
-        sleep_until(deadline);
-        let wake = Instant::now();
-        let now = (wake - t0).as_secs_f64();
-        let late_us = (wake - deadline).as_secs_f64() * 1e6;
+        let deadline = k as f64 * period;
+        let now = io.wait_until(deadline);
+        let late_us = (now - deadline).max(0.0) * 1e6;
 
         // motion: every datagram read; only the pinned sensor's, and of its valid ones at most
         // max_motion a period (a flood of junk cannot starve it)
         let mut used = 0usize;
-        while let Ok((n, from)) = motion_sock.recv_from(&mut buf) {
+        while let Some((n, from)) = io.recv_motion(&mut buf) {
             if !motion_peer.accepts(from) {
                 count(&mut rejected, ("motion", "foreign"));
                 continue;
@@ -412,7 +408,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         }
         // plant feedback: the pinned plant's, the newest in sequence
         let (mut new_feedback, mut restarted) = (false, false);
-        while let Ok((n, from)) = plant_sock.recv_from(&mut buf) {
+        while let Some((n, from)) = io.recv_feedback(&mut buf) {
             if !plant_peer.accepts(from) {
                 count(&mut rejected, ("feedback", "foreign"));
                 continue;
@@ -541,12 +537,12 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         }
         .encode(&mut dg);
         cmd_seq = cmd_seq.wrapping_add(1);
-        let _ = plant_sock.send_to(&dg, command_to);
+        io.send_command(&dg);
         last_cmd = cmd;
         tick.valve_v = cmd;
-        let done = Instant::now();
-        tick.work_us = (done - wake).as_secs_f64() * 1e6;
-        overrun = done > deadline + Duration::from_secs_f64(period);
+        let done = io.now();
+        tick.work_us = (done - now).max(0.0) * 1e6;
+        overrun = done > deadline + period;
         if overrun {
             missed += 1;
         }
@@ -563,7 +559,7 @@ pub fn run(cfg: &RtConfig, stop: &AtomicBool) -> Result<Summary, RtError> {
         valve_v: VALVE_NEUTRAL_V,
     }
     .encode(&mut dg);
-    let _ = plant_sock.send_to(&dg, command_to);
+    io.send_command(&dg);
     let summary = Summary {
         periods: k,
         missed_deadlines: missed,
