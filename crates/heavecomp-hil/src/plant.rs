@@ -21,7 +21,9 @@ use heavecomp_core::units::VALVE_NEUTRAL_V;
 use heavecomp_core::valve::{ValveCorrection, ValveCorrectionConfig};
 use heavecomp_rt::config::address;
 use heavecomp_rt::protocol::{Command, Feedback, FEEDBACK_LEN};
-use heavecomp_rt::runtime::RtError;
+use heavecomp_rt::runtime::{sender, RtError};
+use heavecomp_sim::plant::hydraulic::HydraulicPlant;
+use heavecomp_sim::plant::identified::IdentifiedPlant;
 use heavecomp_sim::plant::{AnyPlant, Plant, PlantConfig};
 use serde::{Deserialize, Serialize};
 use std::net::UdpSocket;
@@ -101,26 +103,42 @@ pub struct HilSummary {
     pub heave: Option<HeaveSummary>,
 }
 
-/// Runs the HIL plant until `duration_s` or `stop`.
+/// Runs the HIL plant at real time (1 ms steps on the wall clock) on its sockets until
+/// `duration_s` or `stop`.
 pub fn run(cfg: &HilConfig, stop: &AtomicBool) -> Result<HilSummary, RtError> {
-    let (plant, valve, cfg, mut ship) = prepare(cfg)?;
-    let sock = UdpSocket::bind(address("bind", &cfg.bind)?).map_err(|source| RtError::Io {
-        what: format!("bind {}", cfg.bind),
-        source,
-    })?;
-    sock.set_nonblocking(true).map_err(|source| RtError::Io {
-        what: "bind".into(),
-        source,
-    })?;
-    let io = Io {
-        sock: &sock,
-        to: address("feedback_to", &cfg.feedback_to)?,
-        ship: ship.as_mut(),
+    let mut world = AnyWorld::new(cfg)?;
+    let cfg = world.config().clone();
+    let io = |what: String| move |source| RtError::Io { what, source };
+    let sock =
+        UdpSocket::bind(address("bind", &cfg.bind)?).map_err(io(format!("bind {}", cfg.bind)))?;
+    sock.set_nonblocking(true).map_err(io("bind".into()))?;
+    let feedback_to = address("feedback_to", &cfg.feedback_to)?;
+    let mru = match &cfg.heave {
+        Some(h) => {
+            let to = address("heave.send_to", &h.send_to)?;
+            Some((sender(to, "heave socket")?, to))
+        }
+        None => None,
     };
-    match plant {
-        AnyPlant::Identified(p) => Ok(hil_loop(&p, &valve, &cfg, io, stop)),
-        AnyPlant::Hydraulic(p) => Ok(hil_loop(p.as_ref(), &valve, &cfg, io, stop)),
+    let t0 = Instant::now();
+    while !stop.load(Ordering::Relaxed) && !world.finished() {
+        let deadline = t0 + Duration::from_secs_f64(world.time_s());
+        let now = Instant::now();
+        if deadline > now {
+            std::thread::sleep(deadline - now);
+        } else if now - deadline > Duration::from_millis(1) {
+            world.count_late();
+        }
+        world.step(&mut |buf| sock.recv(buf).ok(), &mut |wire, dg| match wire {
+            Wire::Feedback => drop(sock.send_to(dg, feedback_to)),
+            Wire::Motion => {
+                if let Some((s, to)) = &mru {
+                    drop(s.send_to(dg, to));
+                }
+            }
+        });
     }
+    Ok(world.summary())
 }
 
 /// Checks a configuration as [`run`] does at start-up, without binding its command socket.
@@ -164,111 +182,246 @@ fn prepare(
     Ok((plant, valve, cfg, ship))
 }
 
-/// The HIL plant's sockets, and the ship if it is one.
-struct Io<'a> {
-    sock: &'a UdpSocket,
-    to: std::net::SocketAddr,
-    ship: Option<&'a mut ShipMotion>,
+/// Which way a datagram the HIL plant makes goes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Wire {
+    /// Plant feedback, to the runtime's `plant.bind`.
+    Feedback,
+    /// An MRU datagram of the ship, to the runtime's `motion.bind`.
+    Motion,
 }
 
 fn within(window: Option<[f64; 2]>, t: f64) -> bool {
     window.is_some_and(|[a, b]| t >= a && t <= b)
 }
 
-fn hil_loop<P: Plant>(
-    plant: &P,
-    valve: &ValveCorrection,
-    cfg: &HilConfig,
-    io: Io<'_>,
-    stop: &AtomicBool,
-) -> HilSummary {
-    let Io { sock, to, mut ship } = io;
-    let dt = 1e-3;
-    let mut x = plant.initial_state();
-    let mut s = HilSummary::default();
-    let mut buf = [0u8; 256];
-    let (mut cmd_v, mut cmd_at, mut last_seq) = (VALVE_NEUTRAL_V, f64::NEG_INFINITY, None::<u32>);
-    let (mut seq, mut started_at) = (0u32, 0.0f64);
-    let mut restarted = false;
-    let mut frozen: Option<f64> = None;
-    let n_max = cfg.duration_s.map(|d| (d / dt).round() as u64);
-    let t0 = Instant::now();
-    let mut i = 0u64;
-    while !stop.load(Ordering::Relaxed) && n_max.is_none_or(|n| i < n) {
-        let deadline = t0 + Duration::from_secs_f64(i as f64 * dt);
-        let now = Instant::now();
-        if deadline > now {
-            std::thread::sleep(deadline - now);
-        } else if now - deadline > Duration::from_millis(1) {
-            s.late_steps += 1;
+/// The HIL plant between its 1 ms steps — plant state, valve driver, faults, ship — whatever
+/// carries its datagrams: sockets at real time ([`run`]) or a simulated world in lockstep with
+/// the runtime ([`crate::sim::SimRig`]).
+pub struct HilWorld<P: Plant> {
+    plant: P,
+    x: P::State,
+    valve: ValveCorrection,
+    cfg: HilConfig,
+    ship: Option<ShipMotion>,
+    summary: HilSummary,
+    cmd_v: f64,
+    cmd_at: f64,
+    last_seq: Option<u32>,
+    seq: u32,
+    started_at: f64,
+    restarted: bool,
+    frozen: Option<f64>,
+    i: u64,
+    n_max: Option<u64>,
+    feedback: [u8; FEEDBACK_LEN],
+}
+
+impl<P: Plant> HilWorld<P> {
+    /// The plant step [s].
+    pub const DT_S: f64 = 1e-3;
+
+    fn new(plant: P, valve: ValveCorrection, cfg: HilConfig, ship: Option<ShipMotion>) -> Self {
+        let x = plant.initial_state();
+        let n_max = cfg.duration_s.map(|d| (d / Self::DT_S).round() as u64);
+        Self {
+            plant,
+            x,
+            valve,
+            cfg,
+            ship,
+            summary: HilSummary::default(),
+            cmd_v: VALVE_NEUTRAL_V,
+            cmd_at: f64::NEG_INFINITY,
+            last_seq: None,
+            seq: 0,
+            started_at: 0.0,
+            restarted: false,
+            frozen: None,
+            i: 0,
+            n_max,
+            feedback: [0u8; FEEDBACK_LEN],
         }
-        let t = i as f64 * dt;
-        if cfg
-            .faults
-            .restart_at_s
-            .is_some_and(|r| !restarted && t >= r)
-        {
-            restarted = true;
-            x = plant.initial_state();
-            seq = 0;
-            started_at = t;
-            last_seq = None;
-        }
-        while let Ok(n) = sock.recv(&mut buf) {
-            match Command::decode(&buf[..n]) {
-                Ok(c) if last_seq.is_none_or(|l| c.seq > l || c.seq < l.saturating_sub(1000)) => {
-                    cmd_v = c.valve_v;
-                    cmd_at = t;
-                    last_seq = Some(c.seq);
-                    s.commands += 1;
-                }
-                _ => s.rejected += 1,
+    }
+
+    /// The start of the next step [s].
+    pub fn time_s(&self) -> f64 {
+        self.i as f64 * Self::DT_S
+    }
+
+    /// Sends the ship's MRU datagram due at the next step's start, if any, now (the simulated
+    /// world does so before the runtime reads at that instant, as a sensor's message is there
+    /// when the controller samples).
+    pub fn emit_motion(&mut self, send: &mut dyn FnMut(Wire, &[u8])) {
+        let t = self.time_s();
+        if let Some(ship) = self.ship.as_mut() {
+            if let Some(j) = ship.due(t, Self::DT_S) {
+                send(Wire::Motion, ship.datagram(j));
+                let p = self.plant.measured_position_rev(&self.x);
+                ship.score(
+                    j,
+                    p,
+                    self.plant.payload_m(&self.x),
+                    self.plant.tension_n(&self.x),
+                );
             }
         }
-        let v = if t - cmd_at > cfg.command_timeout_s {
-            s.timed_out_steps += 1;
+    }
+
+    /// One 1 ms step: the newest valid command (`recv` gives the waiting ones), the ship's
+    /// datagram, the plant, and every `feedback_every_ms` a feedback datagram (`send`).
+    pub fn step(
+        &mut self,
+        recv: &mut dyn FnMut(&mut [u8]) -> Option<usize>,
+        send: &mut dyn FnMut(Wire, &[u8]),
+    ) {
+        let t = self.time_s();
+        let faults = self.cfg.faults.clone();
+        if faults
+            .restart_at_s
+            .is_some_and(|r| !self.restarted && t >= r)
+        {
+            self.restarted = true;
+            self.x = self.plant.initial_state();
+            self.seq = 0;
+            self.started_at = t;
+            self.last_seq = None;
+        }
+        let mut buf = [0u8; 256];
+        while let Some(n) = recv(&mut buf) {
+            match Command::decode(&buf[..n.min(buf.len())]) {
+                Ok(c)
+                    if self
+                        .last_seq
+                        .is_none_or(|l| c.seq > l || c.seq < l.saturating_sub(1000)) =>
+                {
+                    self.cmd_v = c.valve_v;
+                    self.cmd_at = t;
+                    self.last_seq = Some(c.seq);
+                    self.summary.commands += 1;
+                }
+                _ => self.summary.rejected += 1,
+            }
+        }
+        let v = if t - self.cmd_at > self.cfg.command_timeout_s {
+            self.summary.timed_out_steps += 1;
             VALVE_NEUTRAL_V
         } else {
-            cmd_v
+            self.cmd_v
         };
-        if let Some(ship) = ship.as_deref_mut() {
-            if let Some(j) = ship.due(t, dt) {
-                ship.send(j);
-                let p = plant.measured_position_rev(&x);
-                ship.score(j, p, plant.payload_m(&x), plant.tension_n(&x));
-            }
-            plant.set_support_acceleration(&mut x, ship.acceleration_mps2(t));
+        self.emit_motion(send);
+        if let Some(ship) = self.ship.as_ref() {
+            let a = ship.acceleration_mps2(t);
+            self.plant.set_support_acceleration(&mut self.x, a);
         }
-        plant.step(&mut x, valve.with_dither(v, t), dt);
-        if i.is_multiple_of(cfg.feedback_every_ms as u64) {
-            let measured = plant.measured_position_rev(&x);
-            let in_freeze = within(cfg.faults.freeze_encoder_s, t);
-            let tension = plant.tension_n(&x);
-            let pos = match (in_freeze, frozen) {
+        self.plant
+            .step(&mut self.x, self.valve.with_dither(v, t), Self::DT_S);
+        if self.i.is_multiple_of(self.cfg.feedback_every_ms as u64) {
+            let measured = self.plant.measured_position_rev(&self.x);
+            let tension = self.plant.tension_n(&self.x);
+            let pos = match (within(faults.freeze_encoder_s, t), self.frozen) {
                 (true, Some(p)) => p,
-                (true, None) => *frozen.insert(measured),
+                (true, None) => *self.frozen.insert(measured),
                 (false, _) => {
-                    frozen = None;
+                    self.frozen = None;
                     measured
                 }
             };
-            let mut dg = [0u8; FEEDBACK_LEN];
             Feedback {
-                restarted: t - started_at < 0.5,
-                seq,
+                restarted: t - self.started_at < 0.5,
+                seq: self.seq,
                 time_s: t,
                 position_rev: pos,
-                tension_n: (tension.is_finite() && !within(cfg.faults.tension_lost_s, t))
+                tension_n: (tension.is_finite() && !within(faults.tension_lost_s, t))
                     .then_some(tension),
             }
-            .encode(&mut dg);
-            let _ = sock.send_to(&dg, to);
-            seq = seq.wrapping_add(1);
+            .encode(&mut self.feedback);
+            send(Wire::Feedback, &self.feedback);
+            self.seq = self.seq.wrapping_add(1);
         }
-        i += 1;
+        self.i += 1;
     }
-    s.steps = i;
-    s.position_rev = plant.position_rev(&x);
-    s.heave = ship.map(|sh| sh.summary());
-    s
+
+    /// Whether `duration_s` is over.
+    pub fn finished(&self) -> bool {
+        self.n_max.is_some_and(|n| self.i >= n)
+    }
+
+    /// What the plant saw so far.
+    pub fn summary(&self) -> HilSummary {
+        HilSummary {
+            steps: self.i,
+            position_rev: self.plant.position_rev(&self.x),
+            heave: self.ship.as_ref().map(|sh| sh.summary()),
+            ..self.summary.clone()
+        }
+    }
+}
+
+/// A [`HilWorld`] of either plant.
+#[allow(clippy::large_enum_variant)] // one per rig
+pub enum AnyWorld {
+    /// The identified plant (thesis ch. 3).
+    Identified(HilWorld<IdentifiedPlant>),
+    /// The hydraulic plant (thesis ch. 5).
+    Hydraulic(HilWorld<HydraulicPlant>),
+}
+
+macro_rules! each {
+    ($self:ident, $w:ident => $e:expr) => {
+        match $self {
+            AnyWorld::Identified($w) => $e,
+            AnyWorld::Hydraulic($w) => $e,
+        }
+    };
+}
+
+impl AnyWorld {
+    /// The world of a checked configuration (the heave's duration filled in).
+    pub fn new(cfg: &HilConfig) -> Result<Self, RtError> {
+        let (plant, valve, cfg, ship) = prepare(cfg)?;
+        Ok(match plant {
+            AnyPlant::Identified(p) => AnyWorld::Identified(HilWorld::new(p, valve, cfg, ship)),
+            AnyPlant::Hydraulic(p) => AnyWorld::Hydraulic(HilWorld::new(*p, valve, cfg, ship)),
+        })
+    }
+
+    /// The configuration, its heave's duration filled in.
+    pub fn config(&self) -> &HilConfig {
+        each!(self, w => &w.cfg)
+    }
+
+    /// [`HilWorld::time_s`].
+    pub fn time_s(&self) -> f64 {
+        each!(self, w => w.time_s())
+    }
+
+    /// [`HilWorld::step`].
+    pub fn step(
+        &mut self,
+        recv: &mut dyn FnMut(&mut [u8]) -> Option<usize>,
+        send: &mut dyn FnMut(Wire, &[u8]),
+    ) {
+        each!(self, w => w.step(recv, send))
+    }
+
+    /// [`HilWorld::emit_motion`].
+    pub fn emit_motion(&mut self, send: &mut dyn FnMut(Wire, &[u8])) {
+        each!(self, w => w.emit_motion(send))
+    }
+
+    /// [`HilWorld::finished`].
+    pub fn finished(&self) -> bool {
+        each!(self, w => w.finished())
+    }
+
+    /// [`HilWorld::summary`].
+    pub fn summary(&self) -> HilSummary {
+        each!(self, w => w.summary())
+    }
+
+    /// Counts a step that woke more than 1 ms late (real time only).
+    pub fn count_late(&mut self) {
+        each!(self, w => w.summary.late_steps += 1)
+    }
 }

@@ -15,12 +15,11 @@
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_rt::config::{address, MotionFormat};
 use heavecomp_rt::replay::{encode, Sample};
-use heavecomp_rt::runtime::{sender, RtError};
+use heavecomp_rt::runtime::RtError;
 use heavecomp_rt::stats::RunningStd;
 use heavecomp_sim::reference::{Drive, ReferenceConfig};
 use heavecomp_sim::winch;
 use serde::{Deserialize, Serialize};
-use std::net::{SocketAddr, UdpSocket};
 
 /// The ship's heave (a HIL configuration's `[heave]` table).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -82,8 +81,6 @@ pub struct ShipMotion {
     score_from_s: f64,
     score_to_s: f64,
     format: MotionFormat,
-    sock: UdpSocket,
-    to: SocketAddr,
     datagram: Vec<u8>,
     next: usize,
     /// Datagrams sent.
@@ -105,7 +102,7 @@ fn closed_loop(r: &ReferenceConfig, ts: f64, n: usize) -> Result<Vec<f64>, RtErr
 }
 
 impl ShipMotion {
-    /// Samples the heave over `duration_s` and opens the MRU socket.
+    /// Samples the heave over `duration_s`.
     pub fn new(cfg: &HeaveConfig, duration_s: f64) -> Result<Self, RtError> {
         if !(1.0..=1000.0).contains(&cfg.rate_hz) {
             return Err(RtError::Control(format!(
@@ -130,8 +127,7 @@ impl ShipMotion {
         let sensor_rev = closed_loop(&cfg.reference, ts, n)?;
         let truth = cfg.reference.noise_free();
         let true_rev = closed_loop(truth.as_ref().unwrap_or(&cfg.reference), ts, n + 2)?;
-        let to = address("heave.send_to", &cfg.send_to)?;
-        let sock = sender(to, "heave socket")?;
+        address("heave.send_to", &cfg.send_to)?;
         Ok(Self {
             sensor_rev,
             true_rev,
@@ -139,8 +135,6 @@ impl ShipMotion {
             score_from_s,
             score_to_s,
             format: cfg.format,
-            sock,
-            to,
             datagram: Vec::with_capacity(64),
             next: 0,
             sent: 0,
@@ -160,8 +154,8 @@ impl ShipMotion {
         })
     }
 
-    /// Sends sample j as an MRU datagram.
-    pub fn send(&mut self, j: usize) {
+    /// Sample j as an MRU datagram (counted as sent).
+    pub fn datagram(&mut self, j: usize) -> &[u8] {
         let s = Sample {
             t_s: j as f64 * self.ts,
             heave_m: self.sensor_rev[j] * M_PER_REV,
@@ -169,9 +163,8 @@ impl ShipMotion {
             pitch_deg: 0.0,
         };
         encode(&s, self.format, &mut self.datagram);
-        if self.sock.send_to(&self.datagram, self.to).is_ok() {
-            self.sent += 1;
-        }
+        self.sent += 1;
+        &self.datagram
     }
 
     /// The winch's acceleration at plant time `t_s` [m/s², up] (module docs).

@@ -1,0 +1,114 @@
+//! The runtime and the HIL plant in one process, in simulated time: [`SimRig`] is the runtime's
+//! [`Io`], and the plant steps (1 ms) between the runtime's periods in lockstep with it. A run is
+//! a pure function of the two configurations — bit-for-bit repeatable, however loaded the machine
+//! — and runs as fast as the machine can.
+//!
+//! Timing follows the real rig at its best: at period k (t_k) the runtime reads every datagram the
+//! plant sent during the steps before t_k and the ship's MRU datagram due at t_k, and its command
+//! reaches the valve at the step that starts at t_k (no I/O latency, the offline runner's
+//! `command_delay_s = 0`). Datagrams arrive from the addresses the runtime is pinned to.
+
+use crate::plant::{AnyWorld, HilConfig, HilSummary, Wire};
+use heavecomp_rt::config::RtConfig;
+use heavecomp_rt::io::Io;
+use heavecomp_rt::runtime::{self, RtError, Summary};
+use std::collections::VecDeque;
+use std::net::SocketAddr;
+use std::sync::atomic::AtomicBool;
+
+/// The simulated world of a runtime and its HIL plant.
+pub struct SimRig {
+    world: AnyWorld,
+    now_s: f64,
+    motion: VecDeque<Vec<u8>>,
+    feedback: VecDeque<Vec<u8>>,
+    commands: VecDeque<Vec<u8>>,
+    /// Where the MRU datagrams come from (an ephemeral port of the runtime's pinned sensor IP).
+    motion_from: SocketAddr,
+    /// Where the feedback comes from (the plant's command address).
+    feedback_from: SocketAddr,
+}
+
+impl SimRig {
+    /// A rig for the runtime configured by `rt` and the plant by `hil` (no sockets are opened).
+    pub fn new(rt: &RtConfig, hil: &HilConfig) -> Result<Self, RtError> {
+        let command_to = heavecomp_rt::config::address("plant.command_to", &rt.plant.command_to)?;
+        let sensor = heavecomp_rt::config::address("motion.bind", &rt.motion.bind)?;
+        Ok(Self {
+            world: AnyWorld::new(hil)?,
+            now_s: 0.0,
+            motion: VecDeque::new(),
+            feedback: VecDeque::new(),
+            commands: VecDeque::new(),
+            motion_from: SocketAddr::new(sensor.ip(), 40_000),
+            feedback_from: command_to,
+        })
+    }
+
+    /// The HIL plant's summary (with a ship: the runtime's scores against the true heave).
+    pub fn plant_summary(&self) -> HilSummary {
+        self.world.summary()
+    }
+
+    fn post(
+        motion: &mut VecDeque<Vec<u8>>,
+        feedback: &mut VecDeque<Vec<u8>>,
+        wire: Wire,
+        dg: &[u8],
+    ) {
+        match wire {
+            Wire::Motion => motion.push_back(dg.to_vec()),
+            Wire::Feedback => feedback.push_back(dg.to_vec()),
+        }
+    }
+}
+
+fn pop(q: &mut VecDeque<Vec<u8>>, buf: &mut [u8]) -> Option<usize> {
+    let dg = q.pop_front()?;
+    let n = dg.len().min(buf.len());
+    buf[..n].copy_from_slice(&dg[..n]);
+    Some(n)
+}
+
+impl Io for SimRig {
+    fn wait_until(&mut self, deadline_s: f64) -> f64 {
+        let Self {
+            world,
+            motion,
+            feedback,
+            commands,
+            ..
+        } = self;
+        while world.time_s() < deadline_s - 1e-9 && !world.finished() {
+            world.step(&mut |buf| pop(commands, buf), &mut |w, dg| {
+                Self::post(motion, feedback, w, dg)
+            });
+        }
+        world.emit_motion(&mut |w, dg| Self::post(motion, feedback, w, dg));
+        self.now_s = deadline_s;
+        deadline_s
+    }
+    fn now(&self) -> f64 {
+        self.now_s
+    }
+    fn recv_motion(&mut self, buf: &mut [u8]) -> Option<(usize, SocketAddr)> {
+        pop(&mut self.motion, buf).map(|n| (n, self.motion_from))
+    }
+    fn recv_feedback(&mut self, buf: &mut [u8]) -> Option<(usize, SocketAddr)> {
+        pop(&mut self.feedback, buf).map(|n| (n, self.feedback_from))
+    }
+    fn send_command(&mut self, datagram: &[u8]) {
+        self.commands.push_back(datagram.to_vec());
+    }
+    fn real_time(&self) -> bool {
+        false
+    }
+}
+
+/// Runs the runtime against the HIL plant in simulated time until the runtime's `duration_s`:
+/// the runtime's summary and the plant's.
+pub fn run(rt: &RtConfig, hil: &HilConfig) -> Result<(Summary, HilSummary), RtError> {
+    let mut rig = SimRig::new(rt, hil)?;
+    let summary = runtime::run_with(rt, &mut rig, &AtomicBool::new(false))?;
+    Ok((summary, rig.plant_summary()))
+}
