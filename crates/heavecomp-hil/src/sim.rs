@@ -27,6 +27,8 @@ pub struct SimRig {
     motion_from: SocketAddr,
     /// Where the feedback comes from (the plant's command address).
     feedback_from: SocketAddr,
+    /// Called once when the simulated time reaches the instant ([`SimRig::at`]).
+    hooks: Vec<(f64, Box<dyn FnMut()>)>,
 }
 
 impl SimRig {
@@ -42,7 +44,14 @@ impl SimRig {
             commands: VecDeque::new(),
             motion_from: SocketAddr::new(sensor.ip(), 40_000),
             feedback_from: command_to,
+            hooks: Vec::new(),
         })
+    }
+
+    /// Calls `f` once, at the first period at or after `t_s` (a measurement, or a fault to
+    /// inject through shared state).
+    pub fn at(&mut self, t_s: f64, f: impl FnMut() + 'static) {
+        self.hooks.push((t_s, Box::new(f)));
     }
 
     /// The HIL plant's summary (with a ship: the runtime's scores against the true heave).
@@ -86,6 +95,10 @@ impl Io for SimRig {
         }
         world.emit_motion(&mut |w, dg| Self::post(motion, feedback, w, dg));
         self.now_s = deadline_s;
+        for (_, f) in self.hooks.iter_mut().filter(|(t, _)| *t <= deadline_s) {
+            f();
+        }
+        self.hooks.retain(|(t, _)| *t > deadline_s);
         deadline_s
     }
     fn now(&self) -> f64 {

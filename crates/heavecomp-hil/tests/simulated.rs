@@ -56,7 +56,9 @@ fn best_on_the_runtime_agrees_with_the_offline_run() {
     let offline = heavecomp_sim::run(&s).unwrap();
     let offline_true = offline.true_metrics.unwrap().error_std_rev;
     let ratio = on_the_machine / offline_true;
-    eprintln!("best: runtime {on_the_machine:.6} rev, offline {offline_true:.6} rev, ratio {ratio:.4}");
+    eprintln!(
+        "best: runtime {on_the_machine:.6} rev, offline {offline_true:.6} rev, ratio {ratio:.4}"
+    );
     assert!(
         (0.99..=1.01).contains(&ratio),
         "runtime {on_the_machine} rev vs offline {offline_true} rev: {ratio}"
