@@ -143,7 +143,7 @@ CLI: list[tuple[list[str], str, int]] = [
     (["identify", "--experiment", "guess"], "--experiment", 2),
     (["identify", "--data", "FILE:record.csv", "--experiment", "step"], "record.csv", 1),
     (["scenario", "export", "--reference", "voltage-ramp", "--out", "x.csv"], "open-loop", 1),
-    (["rt-config", "--controller", "mpc", "--out", "rt.toml"], "preview exact", 1),
+    (["rt-config", "--controller", "mpc", "--out", "rt.toml"], "preview: exact", 1),
 ]
 
 

@@ -47,7 +47,8 @@ def test_best_on_a_cable_runs_its_own_values_on_the_machine():
     assert hil["heave"]["rate_hz"] == 100.0
     # the sensor's heave smoothed over its last 0.1 s: none for a sensor at the loop's rate
     assert rt["motion"]["smoothing_samples"] == 20
-    assert [rtconfig.smoothing_samples(f) for f in (1, 20, 100, 1000)] == [1, 2, 10, 64]
+    at = lambda rate: rtconfig.runtime_config(s, mru_rate_hz=rate)["motion"]["smoothing_samples"]  # noqa: E731
+    assert [at(f) for f in (1, 20, 100, 1000)] == [1, 2, 10, 64]
     # unless the scenario's motion sensor says how it is smoothed (as `run` simulated it)
     s["motion"] = {"rate_hz": 200.0, "smoothing_samples": 30}
     assert rtconfig.runtime_config(s)["motion"]["smoothing_samples"] == 30
@@ -61,11 +62,11 @@ def test_the_hydraulic_plants_deadband_is_written_out():
 
 
 def test_what_a_runtime_cannot_do_is_refused():
-    with pytest.raises(ConfigError, match="preview exact"):
+    with pytest.raises(ConfigError, match="preview: exact"):
         rtconfig.runtime_config(api.scenario(controller="mpc"))
-    with pytest.raises(ConfigError, match="motion format 'nmea'"):
+    with pytest.raises(ConfigError, match='motion format "nmea" unknown'):
         rtconfig.runtime_config(api.scenario(preview="hold"), motion_format="nmea")
-    with pytest.raises(ConfigError, match="mru_rate_hz = 5000"):
+    with pytest.raises(ConfigError, match="mru_rate_hz = 5000 is out of range"):
         rtconfig.hil_config(api.scenario(preview="hold"), mru_rate_hz=5000)
 
 

@@ -16,29 +16,57 @@ use heavecomp_sim::Scenario;
 pub struct Sensor {
     /// Message format.
     pub format: MotionFormat,
-    /// Message rate [Hz] (the HIL ship sends at it).
+    /// Message rate [Hz], in [1, 1000] (the HIL ship sends at it).
     pub rate_hz: f64,
+    /// Smooth the heave over this many samples; `None`: [`SMOOTHING_S`] of them.
+    pub smoothing_samples: Option<usize>,
+}
+
+/// How long a fast sensor's heave is smoothed over when not said [s]: on the HIL rig 20 samples
+/// of a 200 Hz TSS1 sensor did better than none or 40 (docs/runtime.md); at 20 Hz this is 2, i.e.
+/// none to speak of.
+pub const SMOOTHING_S: f64 = 0.1;
+
+/// The samples of a sensor at `rate_hz` in [`SMOOTHING_S`], within the runtime's [1, 64].
+pub fn smoothing_samples(rate_hz: f64) -> usize {
+    ((SMOOTHING_S * rate_hz).round() as usize).clamp(1, heavecomp_core::mru::smoothing::MAX_SAMPLES)
+}
+
+fn check_rate(sensor: &Sensor) -> Result<(), RtError> {
+    heavecomp_core::error::check_range(
+        "mru_rate_hz",
+        sensor.rate_hz,
+        (1.0..=1000.0).contains(&sensor.rate_hz),
+        "in [1, 1000] Hz",
+    )
+    .map_err(|e| RtError::Control(e.to_string()))
 }
 
 /// The runtime configuration that runs `scenario`'s controller (default addresses and
-/// fail-safe; no telemetry). The preview must be one a runtime can have (`hold` or a predictor).
+/// fail-safe; no telemetry), for the scenario's `duration_s` if it sets one (else until stopped).
+/// The preview must be one a runtime can have (`hold` or a predictor).
 pub fn rt_config(scenario: &Scenario, sensor: Sensor) -> Result<RtConfig, RtError> {
     let s = scenario
         .resolve()
         .map_err(|e| RtError::Control(e.to_string()))?;
     if s.preview == PreviewMode::Exact {
         return Err(RtError::Control(
-            "preview: exact needs the future, which a runtime does not have: use hold or a predictor".into(),
+            "preview: exact needs the future, which a runtime does not have: use hold or a predictor \
+             (ar-adaptive is the project's best)"
+                .into(),
         ));
     }
+    check_rate(&sensor)?;
     let ts = s.controller.ts_s();
     let mut motion = MotionConfig::of_format(sensor.format);
-    motion.max_rate_hz = sensor.rate_hz.max(1.0 / ts);
-    motion.smoothing_samples = s.motion.smoothing_samples;
+    motion.max_rate_hz = sensor.rate_hz.max(motion.max_rate_hz);
+    motion.smoothing_samples = sensor
+        .smoothing_samples
+        .unwrap_or_else(|| smoothing_samples(sensor.rate_hz));
     motion.latency_s = s.motion.latency_s;
     let cfg = RtConfig {
         rate_hz: 1.0 / ts,
-        duration_s: s.duration_s,
+        duration_s: scenario.duration_s,
         motion,
         plant: Default::default(),
         control: LoopConfig {

@@ -20,6 +20,7 @@ fn scenario() -> Scenario {
 const TSS1_20HZ: Sensor = Sensor {
     format: MotionFormat::Tss1,
     rate_hz: 20.0,
+    smoothing_samples: None,
 };
 
 #[test]

@@ -404,6 +404,50 @@ fn resolve_scenario<'py>(
     Ok(pythonize::pythonize(py, &sc.resolve().map_err(to_py_err)?)?)
 }
 
+/// The real-time runtime's configuration (`heavecomp-rt run --config`) and the HIL plant's
+/// (`heavecomp-hil plant --config`) that run `scenario` on the machine, as dicts
+/// (`heavecomp_hil::from_scenario`): `motion_format` is "tss1" or "psxn23", `mru_rate_hz` the
+/// sensor's rate, `smoothing_samples` its smoothing (None: 0.1 s of samples).
+#[pyfunction]
+#[pyo3(signature = (scenario, motion_format, mru_rate_hz, smoothing_samples=None))]
+fn runtime_configs<'py>(
+    py: Python<'py>,
+    scenario: &Bound<'py, PyAny>,
+    motion_format: &str,
+    mru_rate_hz: f64,
+    smoothing_samples: Option<usize>,
+) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
+    use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
+    use heavecomp_rt::config::MotionFormat;
+    let sc: Scenario = parse("scenario", scenario)?;
+    let format = match motion_format {
+        "tss1" => MotionFormat::Tss1,
+        "psxn23" => MotionFormat::Psxn23,
+        other => {
+            return Err(ConfigError::new_err(format!(
+                "motion format {other:?} unknown; known: tss1, psxn23"
+            )))
+        }
+    };
+    let sensor = Sensor {
+        format,
+        rate_hz: mru_rate_hz,
+        smoothing_samples,
+    };
+    let rt_err = |e: heavecomp_rt::runtime::RtError| match e {
+        heavecomp_rt::runtime::RtError::Config(heavecomp_rt::config::RtConfigError::Value(c)) => {
+            config_err(c)
+        }
+        e => ConfigError::new_err(e.to_string()),
+    };
+    let rt = rt_config(&sc, sensor).map_err(rt_err)?;
+    let hil = hil_config(&sc, sensor).map_err(rt_err)?;
+    Ok((
+        pythonize::pythonize(py, &rt)?,
+        pythonize::pythonize(py, &hil)?,
+    ))
+}
+
 /// The recorded identified model of a simulated plant (a dict in the layout of `PlantConfig`), or
 /// None if its parameters differ from the defaults whose models are recorded (`--controller best`
 /// then needs its model identified).
@@ -627,6 +671,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(run_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(recorded_model, m)?)?;
+    m.add_function(wrap_pyfunction!(runtime_configs, m)?)?;
     m.add_function(wrap_pyfunction!(best_profile, m)?)?;
     m.add_function(wrap_pyfunction!(check_tuned, m)?)?;
     m.add("MAX_DEPTH", MAX_DEPTH)?;
