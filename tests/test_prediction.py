@@ -222,3 +222,20 @@ def test_tss1_logs_honour_the_status_flag(tmp_path):
     assert rec.rejected == {"invalid_status": 1, "truncated": 1}
     assert len(rec.t_s) == 38
     assert rec.heave_m[1] == pytest.approx(round(50 * np.sin(1)) / 100)  # TSS1 heave is up-positive
+
+
+def test_a_diverging_predictor_is_reported_and_horizons_are_whole_samples(tmp_path):
+    """At 2 Hz the thesis observer (its 20 Hz gains) diverges: reported as rejected with the count,
+    never scored as inf; a 0.25 s horizon at 2 Hz is not half a sample rounded up but an error."""
+    from heavecomp.errors import ConfigError
+    from heavecomp.prediction import predict_record
+
+    f = tmp_path / "sea.csv"
+    t = np.arange(0, 600, 0.5)
+    h = np.sin(2 * np.pi * t / 9) + 0.4 * np.sin(2 * np.pi * t / 6.3 + 1)
+    f.write_text("time_s,heave_m\n" + "".join(f"{a!r},{b!r}\n" for a, b in zip(t.tolist(), h.tolist())))
+    (thesis,) = predict_record(f, ["thesis"], [0.5, 1.0], rate_hz=2.0)
+    assert thesis.rejected.get("diverged", 0) > 0
+    assert thesis.to_dict()["nrmse"] == {"0.5": None, "1": None}
+    with pytest.raises(ConfigError, match=r"0.25 s is not a whole number of samples at 2 Hz"):
+        predict_record(f, ["ar"], [0.25], rate_hz=2.0)

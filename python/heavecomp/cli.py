@@ -255,6 +255,13 @@ def predict(
             input_file, methods, horizons, rate_hz, warmup_s, duration_s, noise_peak_m, seed, snapshot_at, heave_sign,
             progress=lambda: bar.advance(task),
         )  # fmt: skip
+    for r in results:
+        if r.rejected.get("diverged"):
+            print(
+                f"heavecomp: warning: {r.method} diverged at {rate_hz:g} Hz: {r.rejected['diverged']} predictions "
+                "were not finite and are not scored",
+                file=sys.stderr,
+            )
     if plot:
         from heavecomp.plots import prediction_figure
 

@@ -84,7 +84,9 @@ def predict_record(
             noise_peak_m, seed, snapshot_at_s,
         )  # fmt: skip
         label = m if isinstance(m, str) else json.dumps(m, sort_keys=True)
-        out.append(PredictionResult(label, s["horizons_s"], s["nrmse"], s["n_scored"], rejected, s["snapshot"]))
+        # a predictor whose output went non-finite is reported, not scored as inf
+        why = rejected | ({"diverged": s["diverged"]} if s["diverged"] else {})
+        out.append(PredictionResult(label, s["horizons_s"], s["nrmse"], s["n_scored"], why, s["snapshot"]))
         if progress is not None:
             progress()
     return out

@@ -580,6 +580,7 @@ fn score_prediction<'py>(
     out.set_item("nrmse", s.nrmse)?;
     out.set_item("n_scored", s.n_scored)?;
     out.set_item("skipped_gap", s.skipped_gap)?;
+    out.set_item("diverged", s.diverged)?;
     out.set_item("snapshot", s.snapshot.map(|v| v.into_pyarray(py)))?;
     Ok(out)
 }

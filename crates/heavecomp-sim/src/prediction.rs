@@ -19,12 +19,15 @@ use rand::{RngExt, SeedableRng};
 pub struct PredictionScore {
     /// Horizons [s].
     pub horizons_s: Vec<f64>,
-    /// NRMSE per horizon (NaN when nothing could be scored).
+    /// NRMSE per horizon (NaN when nothing could be scored, or the predictor diverged).
     pub nrmse: Vec<f64>,
     /// Scored samples per horizon.
     pub n_scored: Vec<usize>,
     /// Samples skipped because the history window or the target held a gap.
     pub skipped_gap: usize,
+    /// Predictions not scored because the predictor's output was not finite or beyond
+    /// [`DIVERGED_M`] (it diverged: e.g. the thesis observer's 20 Hz gains at 2 Hz).
+    pub diverged: usize,
     /// The prediction made at `snapshot_at_s` (h(t + i·dt), i = 1…), if asked for and possible.
     pub snapshot: Option<Vec<f64>>,
 }
@@ -59,6 +62,10 @@ impl Default for ScoreOptions {
     }
 }
 
+/// A predicted heave beyond this [m] is a diverged predictor, not a forecast (20 × the largest
+/// heave a record may hold, [`crate::reference::MAX_HEAVE_M`]).
+pub const DIVERGED_M: f64 = 20.0 * crate::reference::MAX_HEAVE_M;
+
 /// Scores `predictor` on `measured` (uniform at the predictor's rate, NaN = missing).
 pub fn score(
     predictor: &PredictorConfig,
@@ -77,8 +84,17 @@ pub fn score(
                     value: h,
                     bound: "in (0, 10] s",
                 }))
+            } else if ((h / dt).round() * dt - h).abs() > 1e-9 * h.max(dt) || h < dt {
+                Err(SimError::from(ConfigError::Inconsistent {
+                    field: "horizons_s",
+                    reason: format!(
+                        "{h} s is not a whole number of samples at {} Hz (one every {dt} s): give a \
+                         multiple of {dt} s",
+                        1.0 / dt
+                    ),
+                }))
             } else {
-                Ok(((h / dt).round() as usize).max(1))
+                Ok((h / dt).round() as usize)
             }
         })
         .collect::<Result<_, _>>()?;
@@ -122,6 +138,7 @@ pub fn score(
     let mut snapshot = None;
     let mut last_gap: Option<usize> = None;
     let mut skipped_gap = 0;
+    let mut diverged = 0;
     for (k, &y) in seen.iter().enumerate() {
         p.update(y);
         if !y.is_finite() {
@@ -132,6 +149,10 @@ pub fn score(
         }
         let clean_history = last_gap.is_none_or(|g| k >= g + window);
         if !p.predict(&mut out) {
+            continue;
+        }
+        if out.iter().any(|v| !v.is_finite() || v.abs() > DIVERGED_M) {
+            diverged += 1;
             continue;
         }
         if snap_k == Some(k) {
@@ -165,7 +186,9 @@ pub fn score(
         .iter()
         .zip(&n_scored)
         .map(|(s, &n)| {
-            if n > 0 && sd > 0.0 {
+            // a predictor that diverged is not scored at all: its score before it blew up would
+            // say nothing of it
+            if n > 0 && sd > 0.0 && diverged == 0 {
                 (s / n as f64).sqrt() / sd
             } else {
                 f64::NAN
@@ -177,6 +200,7 @@ pub fn score(
         nrmse,
         n_scored,
         skipped_gap,
+        diverged,
         snapshot,
     })
 }
@@ -248,6 +272,18 @@ mod tests {
             },
         );
         assert!(e.unwrap_err().to_string().starts_with("horizons_s = 0"));
+        let e = score(
+            &PredictorConfig::named("ar").unwrap(),
+            &rec,
+            &ScoreOptions {
+                horizons_s: vec![0.125],
+                ..Default::default()
+            },
+        );
+        assert!(e
+            .unwrap_err()
+            .to_string()
+            .contains("not a whole number of samples"));
     }
 
     #[test]
