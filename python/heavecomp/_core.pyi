@@ -18,6 +18,8 @@ __all__ = [
     "best_profile",
     "check_tuned",
     "MAX_DEPTH",
+    "TRACE_COLUMNS",
+    "STATUS_NAMES",
     "M_PER_REV",
     "DRUM_DIAMETER_M",
     "BEST_SPACE",
@@ -37,6 +39,8 @@ __version__: str
 PREDICT_METHODS: list[str]
 BEST_SPACE: tuple[dict[str, Any], ...]
 MAX_DEPTH: int
+TRACE_COLUMNS: list[tuple[str, str, str]]
+STATUS_NAMES: list[tuple[int, str]]
 M_PER_REV: float
 DRUM_DIAMETER_M: float
 

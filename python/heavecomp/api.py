@@ -20,7 +20,7 @@ import numpy as np
 from heavecomp import _core
 from heavecomp.errors import ConfigError, DataError
 from heavecomp.identify import identify_plant_model
-from heavecomp.io import read_heave, read_rao
+from heavecomp.io import longest_gap, read_heave, read_rao
 from heavecomp.ioutil import check_nesting
 from heavecomp.motion import LOG_SUFFIXES, read_record
 from heavecomp.results import RunResult
@@ -325,10 +325,10 @@ def _heave_record(path, fill_gaps: bool, until_s: float | None = None):
     if not fill_gaps:
         if rec.rejected:
             raise DataError(f"{path}: rejected lines {rec.rejected}; use fill_gaps (--fill-gaps) to interpolate")
-        dt = np.diff(rec.t_s)
-        k = int(np.argmax(dt))
-        if dt[k] > 3.0 * float(np.median(dt)):
-            raise DataError(f"{path}: gap of {dt[k]:g} s at t = {rec.t_s[k]:g} s; use fill_gaps (--fill-gaps)")
+        gap = longest_gap(rec.t_s)
+        if gap is not None:
+            k, step = gap
+            raise DataError(f"{path}: gap of {step:g} s at t = {rec.t_s[k]:g} s; use fill_gaps (--fill-gaps)")
     return rec.t_s, rec.heave_m
 
 

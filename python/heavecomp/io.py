@@ -150,6 +150,20 @@ def _check_columns(p: Path, header: list[str], required: tuple[str, ...]) -> Non
         )
 
 
+def gap_limit_s(t_s: np.ndarray) -> float:
+    """The longest time step that is not a gap: :data:`GAP_FACTOR` × the median step [s]."""
+    return GAP_FACTOR * float(np.median(np.diff(t_s)))
+
+
+def longest_gap(t_s: np.ndarray) -> tuple[int, float] | None:
+    """The index before the longest step and the step [s], if it is a gap (:func:`gap_limit_s`)."""
+    if len(t_s) < 3:
+        return None
+    dt = np.diff(t_s)
+    k = int(np.argmax(dt))
+    return (k, float(dt[k])) if dt[k] > gap_limit_s(t_s) else None
+
+
 def read_heave(path: str | Path, gaps: str = "error", until_s: float | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Reads ``time_s, heave_m`` from a CSV or Parquet file.
 
@@ -206,15 +220,13 @@ def read_heave_counted(
         t, h = t[keep], h[keep]
     if len(t) < 2:
         raise DataError(f"{tab.path}: needs at least 2 samples, has {len(t)}")
-    if len(t) >= 3 and gaps == "error":
-        dt = np.diff(t)
-        k = int(np.argmax(dt))
-        med = float(np.median(dt))
-        if dt[k] > GAP_FACTOR * med:
-            raise DataError(
-                f"{tab.path} {tab.where(k + 1)}: gap of {dt[k]:g} s in time_s (median step {med:g} s); "
-                "use gaps='interpolate' (--fill-gaps)"
-            )
+    gap = longest_gap(t) if gaps == "error" else None
+    if gap is not None:
+        k, step = gap
+        raise DataError(
+            f"{tab.path} {tab.where(k + 1)}: gap of {step:g} s in time_s (median step "
+            f"{gap_limit_s(t) / GAP_FACTOR:g} s); use gaps='interpolate' (--fill-gaps)"
+        )
     return t, h, counts
 
 

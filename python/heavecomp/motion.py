@@ -24,7 +24,7 @@ import numpy as np
 
 from heavecomp import _core
 from heavecomp.errors import DataError
-from heavecomp.io import read_heave_counted
+from heavecomp.io import gap_limit_s, read_heave_counted
 
 # file names read as motion-sensor logs (the rest as heave tables)
 LOG_SUFFIXES = (".nmea", ".nmea.gz", ".log", ".log.gz", ".txt", ".tss1", ".tss1.gz")
@@ -109,9 +109,9 @@ def read_record(path: str | Path, heave_sign: float | None = None) -> MotionReco
 
 
 def to_uniform(rec: MotionRecord, rate_hz: float, max_gap_s: float | None = None) -> tuple[np.ndarray, int]:
-    """Resamples to ``rate_hz``; gaps longer than ``max_gap_s`` (default 3× the median step, at least
-    one sample interval) become NaN. Returns (samples, number of samples inside gaps)."""
-    dt = np.diff(rec.t_s)
-    gap = max_gap_s if max_gap_s is not None else max(3.0 * float(np.median(dt)), 1.0 / rate_hz)
+    """Resamples to ``rate_hz`` (linear interpolation, in Rust); gaps longer than ``max_gap_s``
+    (default :func:`heavecomp.io.gap_limit_s`, at least one sample interval) become NaN. Returns
+    (samples, number of samples inside gaps)."""
+    gap = max_gap_s if max_gap_s is not None else max(gap_limit_s(rec.t_s), 1.0 / rate_hz)
     u = _core.resample_uniform(rec.t_s, rec.heave_m, rate_hz, gap)
     return u, int(np.isnan(u).sum())

@@ -3,36 +3,20 @@
 from __future__ import annotations
 
 import csv
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields, make_dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from heavecomp import _core
 from heavecomp.units import rev_to_m
 
-# status codes of heavecomp_core::signals::StepStatus
-STATUS_NAMES = {0: "ok", 1: "constrained", 2: "invalid_measurement", 3: "invalid_reference", 4: "solver_fallback"}
+# status codes of heavecomp_core::signals::StepStatus, by code
+STATUS_NAMES: dict[int, str] = dict(_core.STATUS_NAMES)
 
 
-@dataclass(frozen=True)
-class Trace:
-    """One row per controller sample. Positions in motor revolutions, voltages in volts."""
-
-    time_s: np.ndarray
-    reference_rev: np.ndarray
-    position_rev: np.ndarray
-    error_rev: np.ndarray
-    velocity_rps: np.ndarray
-    model_v: np.ndarray
-    valve_v: np.ndarray
-    status: np.ndarray
-    solve_ns: np.ndarray
-    pressure_a_bar: np.ndarray
-    pressure_b_bar: np.ndarray
-    payload_m: np.ndarray  # the payload's height from its start, earth frame (elastic cable; else NaN)
-    tension_n: np.ndarray  # cable tension (elastic cable; else NaN)
-
+class _TraceMethods:
     @property
     def error_m(self) -> np.ndarray:
         """Tracking error in metres of heave."""
@@ -43,13 +27,30 @@ class Trace:
 
     def to_csv(self, path: str | Path) -> None:
         """Writes the trace as CSV with a header row (column names as the fields)."""
-        names = list(self.__dataclass_fields__)
+        names = [f.name for f in fields(self)]
         cols = [getattr(self, n) for n in names]
         with Path(path).open("w", newline="") as fh:
             w = csv.writer(fh)
             w.writerow(names)
             for row in zip(*cols):
                 w.writerow([repr(float(v)) if isinstance(v, np.floating) else int(v) for v in row])
+
+
+def _trace_doc() -> str:
+    rows = "\n".join(
+        f"    {name}: {what} [{unit}]" if unit else f"    {name}: {what}" for name, unit, what in _core.TRACE_COLUMNS
+    )
+    return f"One row per controller sample, a NumPy array per column (heavecomp_sim::trace::COLUMNS):\n\n{rows}\n"
+
+
+# the columns are Rust's (heavecomp_sim::trace::COLUMNS), listed here from there
+Trace = make_dataclass(
+    "Trace",
+    [(name, np.ndarray) for name, _, _ in _core.TRACE_COLUMNS],
+    bases=(_TraceMethods,),
+    frozen=True,
+    namespace={"__doc__": _trace_doc(), "__module__": __name__},
+)
 
 
 @dataclass(frozen=True)

@@ -45,6 +45,26 @@ pub enum StepStatus {
 }
 
 impl StepStatus {
+    /// Every status, by code.
+    pub const ALL: [StepStatus; 5] = [
+        StepStatus::Ok,
+        StepStatus::Constrained,
+        StepStatus::InvalidMeasurement,
+        StepStatus::InvalidReference,
+        StepStatus::SolverFallback,
+    ];
+
+    /// A stable name (`ok`, `constrained`, `invalid_measurement`, ...).
+    pub fn name(self) -> &'static str {
+        match self {
+            StepStatus::Ok => "ok",
+            StepStatus::Constrained => "constrained",
+            StepStatus::InvalidMeasurement => "invalid_measurement",
+            StepStatus::InvalidReference => "invalid_reference",
+            StepStatus::SolverFallback => "solver_fallback",
+        }
+    }
+
     /// Stable integer code, for traces and telemetry.
     pub fn code(self) -> u8 {
         self as u8

@@ -11,6 +11,7 @@ use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::plant::hydraulic::{HydraulicParams, HydraulicPlant};
 use heavecomp_sim::prediction::{self, ScoreOptions};
 use heavecomp_sim::reference::{set_point_series, ReferenceConfig};
+use heavecomp_sim::trace::{Column, COLUMNS};
 use heavecomp_sim::{RunResult, Scenario, SimError};
 use numpy::PyReadonlyArray1;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
@@ -235,21 +236,13 @@ fn check_nesting(what: &str, obj: &Bound<'_, PyAny>) -> PyResult<()> {
 
 fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDict>> {
     let out = PyDict::new(py);
-    let t = r.trace;
     let trace = PyDict::new(py);
-    trace.set_item("time_s", t.time_s.into_pyarray(py))?;
-    trace.set_item("reference_rev", t.reference_rev.into_pyarray(py))?;
-    trace.set_item("position_rev", t.position_rev.into_pyarray(py))?;
-    trace.set_item("error_rev", t.error_rev.into_pyarray(py))?;
-    trace.set_item("velocity_rps", t.velocity_rps.into_pyarray(py))?;
-    trace.set_item("model_v", t.model_v.into_pyarray(py))?;
-    trace.set_item("valve_v", t.valve_v.into_pyarray(py))?;
-    trace.set_item("status", t.status.into_pyarray(py))?;
-    trace.set_item("solve_ns", t.solve_ns.into_pyarray(py))?;
-    trace.set_item("pressure_a_bar", t.pressure_a_bar.into_pyarray(py))?;
-    trace.set_item("pressure_b_bar", t.pressure_b_bar.into_pyarray(py))?;
-    trace.set_item("payload_m", t.payload_m.into_pyarray(py))?;
-    trace.set_item("tension_n", t.tension_n.into_pyarray(py))?;
+    for (name, column) in r.trace.into_columns() {
+        match column {
+            Column::F64(v) => trace.set_item(name, v.into_pyarray(py))?,
+            Column::U8(v) => trace.set_item(name, v.into_pyarray(py))?,
+        }
+    }
     out.set_item("trace", trace)?;
     out.set_item("metrics", pythonize::pythonize(py, &r.metrics)?)?;
     out.set_item("true_metrics", pythonize::pythonize(py, &r.true_metrics)?)?;
@@ -676,6 +669,12 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(best_profile, m)?)?;
     m.add_function(wrap_pyfunction!(check_tuned, m)?)?;
     m.add("MAX_DEPTH", MAX_DEPTH)?;
+    m.add("TRACE_COLUMNS", COLUMNS.to_vec())?;
+    let statuses: Vec<(u8, &str)> = heavecomp_core::signals::StepStatus::ALL
+        .iter()
+        .map(|s| (s.code(), s.name()))
+        .collect();
+    m.add("STATUS_NAMES", statuses)?;
     m.add("M_PER_REV", M_PER_REV)?;
     m.add("DRUM_DIAMETER_M", heavecomp_core::units::DRUM_DIAMETER_M)?;
     m.add(
