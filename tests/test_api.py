@@ -117,3 +117,15 @@ def test_deep_or_self_containing_nesting_is_one_error_not_a_crash(depth):
     loop["self"] = loop
     with pytest.raises(ConfigError, match="contains itself"):
         heavecomp.run_scenario({"reference": loop})
+
+
+def test_dotted_overrides_reach_any_field_and_rust_checks_them():
+    s = heavecomp.scenario(
+        controller="mpc", plant="identified", overrides={"controller.np": 9, "plant.encoder_counts_per_rev": 0}
+    )
+    r = heavecomp.api.resolved_scenario(s)
+    assert r["controller"]["np"] == 9 and r["plant"]["encoder_counts_per_rev"] == 0
+    with pytest.raises(ConfigError, match=r"scenario.controller.npp: unknown field .*did you mean `np`"):
+        heavecomp.run_scenario(heavecomp.scenario(controller="mpc", overrides={"controller.npp": 9}))
+    with pytest.raises(ConfigError, match="is a value, not a table"):
+        heavecomp.scenario(overrides={"duration_s": 5, "duration_s.x": 1})

@@ -74,9 +74,14 @@ def scenario(
     cbv: bool | None = None,
     cable_length_m: float | None = None,
     tuned: dict[str, Any] | str | Path | None = None,
+    overrides: dict[str, Any] | None = None,
     **options: Any,
 ) -> dict[str, Any]:
     """Builds a scenario dict (the layout of the Rust ``Scenario``) from options.
+
+    ``overrides`` sets any field by its dotted path, last: ``{"controller.np": 9,
+    "plant.valve.deadband_low_v": 5.3}``; Rust validates them as it does a scenario file (an
+    unknown or misspelt path is a :class:`ConfigError` naming it).
 
     ``base`` (e.g. a dict loaded from a TOML scenario file) is copied and the given options override
     it. MPC weights and horizons (``np``, ``nc``, ``q``, ``r``, ``p``) apply to the MPC only. The
@@ -172,7 +177,23 @@ def scenario(
     if preview is not None:
         _choice("preview", preview, PREVIEWS)
         s["preview"] = preview if preview in ("exact", "hold") else {"predicted": preview}
+    for path, value in (overrides or {}).items():
+        _set_path(s, path, value)
     return s
+
+
+def _set_path(s: dict[str, Any], path: str, value: Any) -> None:
+    """Sets ``s[a][b][c] = value`` for ``path`` "a.b.c", making the tables on the way."""
+    if not isinstance(path, str) or not all(path.split(".")):
+        raise ConfigError(f"override {path!r} is not a dotted path like 'controller.np'")
+    *tables, last = path.split(".")
+    node = s
+    for i, key in enumerate(tables):
+        child = node.setdefault(key, {})
+        if not isinstance(child, dict):
+            raise ConfigError(f"override {path}: {'.'.join(tables[: i + 1])} is a value, not a table")
+        node = child
+    node[last] = value
 
 
 def _tuned_fields(tuned: dict[str, Any] | str | Path) -> dict[str, Any]:
