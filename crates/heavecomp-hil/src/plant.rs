@@ -40,6 +40,9 @@ pub struct HilFaults {
     pub restart_at_s: Option<f64>,
     /// Send no valid tension over [from, to] s (a failed load cell).
     pub tension_lost_s: Option<[f64; 2]>,
+    /// The first feedback sequence number (to test the 32-bit wrap: `4294967295 - 2500` wraps
+    /// 2.5 s in). Default 0.
+    pub first_seq: u32,
 }
 
 /// HIL plant configuration (a TOML file, or the CLI's options).
@@ -224,6 +227,7 @@ impl<P: Plant> HilWorld<P> {
     fn new(plant: P, valve: ValveCorrection, cfg: HilConfig, ship: Option<ShipMotion>) -> Self {
         let x = plant.initial_state();
         let n_max = cfg.duration_s.map(|d| (d / Self::DT_S).round() as u64);
+        let first_seq = cfg.faults.first_seq;
         Self {
             plant,
             x,
@@ -234,7 +238,7 @@ impl<P: Plant> HilWorld<P> {
             cmd_v: VALVE_NEUTRAL_V,
             cmd_at: f64::NEG_INFINITY,
             last_seq: None,
-            seq: 0,
+            seq: first_seq,
             started_at: 0.0,
             restarted: false,
             frozen: None,

@@ -20,8 +20,8 @@ use std::sync::atomic::AtomicBool;
 pub struct SimRig {
     world: AnyWorld,
     now_s: f64,
-    motion: VecDeque<Vec<u8>>,
-    feedback: VecDeque<Vec<u8>>,
+    motion: VecDeque<(SocketAddr, Vec<u8>)>,
+    feedback: VecDeque<(SocketAddr, Vec<u8>)>,
     commands: VecDeque<Vec<u8>>,
     /// Where the MRU datagrams come from (an ephemeral port of the runtime's pinned sensor IP).
     motion_from: SocketAddr,
@@ -29,6 +29,29 @@ pub struct SimRig {
     feedback_from: SocketAddr,
     /// Called once when the simulated time reaches the instant ([`SimRig::at`]).
     hooks: Vec<(f64, Box<dyn FnMut()>)>,
+    /// Datagrams from elsewhere, delivered at the first period at or after their time
+    /// ([`SimRig::inject`]).
+    injected: Vec<Injected>,
+    /// Every command the runtime sent: (time [s], valve signal [V], hold).
+    sent: Vec<(f64, f64, bool)>,
+    /// The ship's datagrams in these windows [s] are lost ([`SimRig::lose_motion`]).
+    lost_motion: Vec<[f64; 2]>,
+}
+
+/// Which of the runtime's sockets an injected datagram reaches.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Port {
+    /// `motion.bind`.
+    Motion,
+    /// `plant.bind`.
+    Feedback,
+}
+
+struct Injected {
+    t_s: f64,
+    port: Port,
+    from: SocketAddr,
+    datagram: Vec<u8>,
 }
 
 impl SimRig {
@@ -45,7 +68,31 @@ impl SimRig {
             motion_from: SocketAddr::new(sensor.ip(), 40_000),
             feedback_from: command_to,
             hooks: Vec::new(),
+            injected: Vec::new(),
+            sent: Vec::new(),
+            lost_motion: Vec::new(),
         })
+    }
+
+    /// Loses the ship's MRU datagrams sent within [from, to] s (a sensor dropout).
+    pub fn lose_motion(&mut self, window: [f64; 2]) {
+        self.lost_motion.push(window);
+    }
+
+    /// Delivers `datagram` to `port` as if sent by `from`, at the first period at or after `t_s`,
+    /// ahead of the world's own datagrams of that period (an attacker or a faulty network).
+    pub fn inject(&mut self, t_s: f64, port: Port, from: SocketAddr, datagram: &[u8]) {
+        self.injected.push(Injected {
+            t_s,
+            port,
+            from,
+            datagram: datagram.to_vec(),
+        });
+    }
+
+    /// Every command the runtime sent: (time [s], valve signal [V], hold flag).
+    pub fn commands(&self) -> &[(f64, f64, bool)] {
+        &self.sent
     }
 
     /// Calls `f` once, at the first period at or after `t_s` (a measurement, or a fault to
@@ -59,15 +106,17 @@ impl SimRig {
         self.world.summary()
     }
 
+    #[allow(clippy::type_complexity)]
     fn post(
-        motion: &mut VecDeque<Vec<u8>>,
-        feedback: &mut VecDeque<Vec<u8>>,
+        motion: &mut VecDeque<(SocketAddr, Vec<u8>)>,
+        feedback: &mut VecDeque<(SocketAddr, Vec<u8>)>,
+        (motion_from, feedback_from): (SocketAddr, SocketAddr),
         wire: Wire,
         dg: &[u8],
     ) {
         match wire {
-            Wire::Motion => motion.push_back(dg.to_vec()),
-            Wire::Feedback => feedback.push_back(dg.to_vec()),
+            Wire::Motion => motion.push_back((motion_from, dg.to_vec())),
+            Wire::Feedback => feedback.push_back((feedback_from, dg.to_vec())),
         }
     }
 }
@@ -79,6 +128,17 @@ fn pop(q: &mut VecDeque<Vec<u8>>, buf: &mut [u8]) -> Option<usize> {
     Some(n)
 }
 
+/// A datagram from a queue into `buf`, truncated to it as a socket would.
+fn pop_from(
+    q: &mut VecDeque<(SocketAddr, Vec<u8>)>,
+    buf: &mut [u8],
+) -> Option<(usize, SocketAddr)> {
+    let (from, dg) = q.pop_front()?;
+    let n = dg.len().min(buf.len());
+    buf[..n].copy_from_slice(&dg[..n]);
+    Some((n, from))
+}
+
 impl Io for SimRig {
     fn wait_until(&mut self, deadline_s: f64) -> f64 {
         let Self {
@@ -86,14 +146,34 @@ impl Io for SimRig {
             motion,
             feedback,
             commands,
+            motion_from,
+            feedback_from,
+            injected,
+            lost_motion,
             ..
         } = self;
+        let lost = lost_motion
+            .iter()
+            .any(|[a, b]| (*a..=*b).contains(&deadline_s));
+        let from = (*motion_from, *feedback_from);
+        // the injected datagrams due now go first: an attacker is not polite
+        for d in injected.iter().filter(|d| d.t_s <= deadline_s) {
+            let q = match d.port {
+                Port::Motion => &mut *motion,
+                Port::Feedback => &mut *feedback,
+            };
+            q.push_back((d.from, d.datagram.clone()));
+        }
+        injected.retain(|d| d.t_s > deadline_s);
         while world.time_s() < deadline_s - 1e-9 && !world.finished() {
             world.step(&mut |buf| pop(commands, buf), &mut |w, dg| {
-                Self::post(motion, feedback, w, dg)
+                Self::post(motion, feedback, from, w, dg)
             });
         }
-        world.emit_motion(&mut |w, dg| Self::post(motion, feedback, w, dg));
+        world.emit_motion(&mut |w, dg| Self::post(motion, feedback, from, w, dg));
+        if lost {
+            motion.retain(|(f, _)| *f != from.0);
+        }
         self.now_s = deadline_s;
         for (_, f) in self.hooks.iter_mut().filter(|(t, _)| *t <= deadline_s) {
             f();
@@ -105,12 +185,15 @@ impl Io for SimRig {
         self.now_s
     }
     fn recv_motion(&mut self, buf: &mut [u8]) -> Option<(usize, SocketAddr)> {
-        pop(&mut self.motion, buf).map(|n| (n, self.motion_from))
+        pop_from(&mut self.motion, buf)
     }
     fn recv_feedback(&mut self, buf: &mut [u8]) -> Option<(usize, SocketAddr)> {
-        pop(&mut self.feedback, buf).map(|n| (n, self.feedback_from))
+        pop_from(&mut self.feedback, buf)
     }
     fn send_command(&mut self, datagram: &[u8]) {
+        if let Ok(c) = heavecomp_rt::protocol::Command::decode(datagram) {
+            self.sent.push((self.now_s, c.valve_v, c.hold));
+        }
         self.commands.push_back(datagram.to_vec());
     }
     fn real_time(&self) -> bool {
