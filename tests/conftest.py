@@ -4,9 +4,9 @@ cleanly on a fresh clone."""
 from __future__ import annotations
 
 import os
-import shutil
 import socket
 import subprocess
+import sys
 import time
 from pathlib import Path
 
@@ -39,19 +39,20 @@ def heave_csv(tmp_path):
 def dask_cluster():
     """A Dask scheduler and two one-thread workers on 127.0.0.1; yields the scheduler address."""
     pytest.importorskip("dask.distributed")
-    dask = shutil.which("dask") or pytest.skip("no dask command")
+    # the interpreter's own dask (python -m dask), found whether or not its bin folder is on PATH
+    dask = [sys.executable, "-m", "dask"]
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
     addr = f"tcp://127.0.0.1:{port}"
     quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
     procs = [
-        subprocess.Popen([dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **quiet)
+        subprocess.Popen([*dask, "scheduler", "--host", "127.0.0.1", "--port", str(port), "--no-dashboard"], **quiet)
     ]
     try:
         time.sleep(2)
         for _ in range(2):
-            worker = [dask, "worker", addr, "--host", "127.0.0.1", "--nthreads", "1", "--no-dashboard"]
+            worker = [*dask, "worker", addr, "--host", "127.0.0.1", "--nthreads", "1", "--no-dashboard"]
             procs.append(subprocess.Popen(worker, **quiet))
         yield addr
     finally:

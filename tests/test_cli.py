@@ -156,3 +156,20 @@ def test_scenario_file_with_overrides(tmp_path):
     bad.write_text("duration_s = \n")
     p = cli("run", "--scenario", str(bad))
     assert p.returncode == 1 and "bad.toml" in p.stderr
+
+
+def test_a_voltage_ramp_reports_the_static_curve_it_measures():
+    p = cli("run", "--reference", "voltage-ramp", "--json")
+    assert p.returncode == 0, p.stderr
+    ramp = json.loads(p.stdout)["ramp"]
+    # the identified plant's deadband (thesis §3.4: 5.37–7.125 V), found from its own ramp
+    assert 5.3 < ramp["deadband_low_v"] < 5.4 and 7.1 < ramp["deadband_high_v"] < 7.2
+    p = cli("run", "--reference", "voltage-ramp")
+    text = " ".join(p.stdout.split())
+    assert "the static curve" in text and "deadband" in text and "nan" not in text
+
+
+def test_long_jobs_show_progress_when_not_on_a_terminal(tmp_path):
+    p = cli("reproduce", "--only", "table-4.4", "--out", str(tmp_path))
+    assert p.returncode == 0, p.stderr
+    assert "reproduce: 8 runs: 8/8 (100 %" in p.stderr

@@ -135,8 +135,14 @@ def run(
 
         tracking_figure(res, title=_title(res)).savefig(plot, dpi=120)
     summary = res.summary()
+    ramp = _ramp_measurement(res) if res.controller == "open-loop" else None
+    if ramp is not None:
+        # an open-loop ramp tracks nothing: what it measures is the static curve (thesis §3.4)
+        summary["ramp"] = ramp
     if json_out:
         typer.echo(json.dumps(_nan_to_none(summary)))
+    elif ramp is not None:
+        _print_ramp(res, ramp)
     else:
         _print_summary(res, summary)
     if res.fault is not None:
@@ -235,9 +241,8 @@ def predict(
     ] = None,
 ) -> None:
     """Score heave predictors on a record: NRMSE per horizon, one rule for every method."""
-    from rich.progress import Progress
-
     from heavecomp.prediction import METHODS, predict_record
+    from heavecomp.progress import progress
 
     try:
         horizons = [float(h) for h in horizons_s.split(",") if h.strip()]
@@ -249,11 +254,10 @@ def predict(
 
         check_figure_path(plot)
     snapshot_at = warmup_s + 60.0 if plot else None
-    with Progress(transient=True, disable=json_out) as bar:
-        task = bar.add_task("scoring", total=len(methods))
+    with progress("scoring", len(methods), enabled=not json_out) as advance:
         results = predict_record(
             input_file, methods, horizons, rate_hz, warmup_s, duration_s, noise_peak_m, seed, snapshot_at, heave_sign,
-            progress=lambda: bar.advance(task),
+            progress=advance,
         )  # fmt: skip
     for r in results:
         if r.rejected.get("diverged"):
@@ -419,9 +423,9 @@ def tune(
     """Tune --controller best with Optuna on a tuning ensemble (hydraulic plant); write the values."""
     from rich.console import Console
     from rich.markup import escape
-    from rich.progress import Progress
     from rich.table import Table
 
+    from heavecomp.progress import progress
     from heavecomp.reproduce.registry import TUNING_ENSEMBLES
     from heavecomp.tune import tune as run_tune
     from heavecomp.tuned import RECORDED_PROFILES, write_tuned
@@ -432,8 +436,7 @@ def tune(
         raise typer.BadParameter(f"--profile {profile}: must be one of {', '.join(TUNING_ENSEMBLES)}")
     cases = TUNING_ENSEMBLES[profile]
     runs = len(cases) * (trials + 1)  # the thesis MPC's baseline, then the trials
-    with Progress(transient=True) as bar:
-        task = bar.add_task(f"{trials} trials × {len(cases)} cases", total=runs)
+    with progress(f"tune: {trials} trials × {len(cases)} cases", runs) as advance:
         res = run_tune(
             cases,
             trials,
@@ -441,7 +444,7 @@ def tune(
             parallel,
             workers,
             dask_scheduler,
-            lambda: bar.advance(task),
+            advance,
             start=[RECORDED_PROFILES[profile], *(v for k, v in RECORDED_PROFILES.items() if k != profile)],
         )
     command = "heavecomp tune " + " ".join(sys.argv[2:]) if len(sys.argv) > 1 else "heavecomp tune"
@@ -475,6 +478,36 @@ def _nan_to_none(o):
     if isinstance(o, dict):
         return {k: _nan_to_none(v) for k, v in o.items()}
     return o
+
+
+def _ramp_measurement(res) -> dict[str, Any] | None:
+    """The deadband and speeds a voltage ramp measures (heavecomp.identify.identify_ramp), from the
+    run's trace; None for another open-loop profile or a ramp cut short of its turn."""
+    from heavecomp.errors import DataError
+    from heavecomp.identify import OpenLoopRecord, identify_ramp
+
+    ref = res.scenario.get("reference", {})
+    if ref.get("kind") != "voltage_ramp":
+        return None
+    t = res.trace
+    try:
+        out = identify_ramp(OpenLoopRecord(t.time_s, t.valve_v, t.velocity_rps))
+    except DataError:
+        return None
+    out.pop("crossings_v", None)
+    return out
+
+
+def _print_ramp(res, r: dict[str, Any]) -> None:
+    from rich.console import Console
+    from rich.table import Table
+
+    t = Table(title=f"{_title(res)}: the static curve", show_header=False, box=None)
+    t.add_row("deadband", f"{r['deadband_low_v']:.3f} – {r['deadband_high_v']:.3f} V", "speed leaves ±0.01 rps")
+    t.add_row("hysteresis", f"{r['hysteresis_v']:.3f} V", "half the up/down spread")
+    t.add_row("speed range", f"{r['min_speed_rps']:.3f} … {r['max_speed_rps']:.3f} rps", "")
+    Console().print(t)
+    typer.echo("heavecomp identify --experiment ramp also fits the speed curve; --trace writes the record")
 
 
 def _print_summary(res, s: dict[str, Any]) -> None:

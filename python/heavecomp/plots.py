@@ -19,7 +19,7 @@ def check_figure_path(path) -> None:
     try:
         from matplotlib.backend_bases import FigureCanvasBase
     except ImportError:
-        raise ConfigError("--plot needs matplotlib (pip install 'heavecomp[plot]')") from None
+        raise ConfigError("--plot needs matplotlib, a dependency of heavecomp: pip install matplotlib") from None
     kinds = FigureCanvasBase.get_supported_filetypes()
     suffix = Path(path).suffix.lstrip(".").lower()
     if suffix not in kinds:

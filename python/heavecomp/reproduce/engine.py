@@ -13,6 +13,7 @@ from typing import Any
 from heavecomp import __version__
 from heavecomp.errors import ConfigError
 from heavecomp.ioutil import atomic_write_text
+from heavecomp.progress import progress as show_progress
 from heavecomp.reproduce.registry import EXPERIMENTS, Experiment
 from heavecomp.reproduce.report import render
 from heavecomp.sweep import execute
@@ -56,11 +57,8 @@ def reproduce(
             jobs.append((r.scenario, r.keep_trace))
             where.append((e.name, r.key))
     t0 = time.perf_counter()
-    from rich.progress import Progress
-
-    with Progress(transient=True, disable=not progress) as bar:
-        task = bar.add_task(f"{len(jobs)} runs", total=len(jobs))
-        outputs = execute(jobs, workers, dask_scheduler, lambda: bar.advance(task))
+    with show_progress(f"reproduce: {len(jobs)} runs", len(jobs), enabled=progress) as advance:
+        outputs = execute(jobs, workers, dask_scheduler, advance)
     per_exp: dict[str, dict[str, dict]] = {e.name: {} for e in exps}
     for (name, key), o in zip(where, outputs):
         per_exp[name][key] = o
