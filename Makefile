@@ -3,11 +3,13 @@
 #                heavecomp can run, with results.json and report.html in reproduce-out/
 #   make test    set up and run every test (Rust and Python)
 #   make bench   the benchmarks (criterion, plus the per-solve QP statistics)
+#   make wheel   the wheel a user installs with pip (abi3: every CPython >= 3.11), in dist/
+#   make wheel-check  that wheel in a fresh virtualenv with no Rust on PATH: reproduce --quick, a smoke run
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: setup run test bench lint clean
+.PHONY: setup run test bench lint wheel wheel-check clean
 
 setup:
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -37,5 +39,23 @@ lint: setup
 	$(BIN)/python -m pip install -q mypy
 	$(BIN)/python -m mypy.stubtest heavecomp._core   # the extension's type stubs match it
 
+wheel: setup
+	$(BIN)/python -m pip install -q "maturin>=1.5,<2"
+	rm -rf dist
+	$(BIN)/maturin build --release --out dist
+
+# no cargo, no rustc on PATH: what a user without a Rust toolchain has
+NO_RUST_PATH := /usr/local/bin:/usr/bin:/bin
+wheel-check: wheel
+	rm -rf .venv-wheel wheel-out
+	$(PY) -m venv .venv-wheel
+	PATH=$(NO_RUST_PATH) sh -c '! command -v cargo && ! command -v rustc'   # really no Rust
+	PATH=$(NO_RUST_PATH) .venv-wheel/bin/python -m pip install -q dist/heavecomp-*.whl
+	cd /tmp && PATH=$(NO_RUST_PATH) $(CURDIR)/.venv-wheel/bin/heavecomp reproduce --quick --out $(CURDIR)/wheel-out
+	grep -q "data:image/png" wheel-out/report.html   # the report has its figures
+	cd /tmp && PATH=$(NO_RUST_PATH) $(CURDIR)/.venv-wheel/bin/python -c "import heavecomp; \
+	    r = heavecomp.run(plant='hydraulic', controller='best', reference='case', case='a', duration_s=20, score_from_s=5); \
+	    assert 0 < r.metrics.error_std_rev < 0.05, r.metrics; print('wheel smoke run:', r.metrics.error_std_rev, 'rev')"
+
 clean:
-	rm -rf $(VENV) target
+	rm -rf $(VENV) .venv-wheel target dist wheel-out
