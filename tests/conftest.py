@@ -1,5 +1,6 @@
-"""Shared fixtures. The real records in ../shared/data are optional: tests that need them skip
-cleanly on a fresh clone."""
+"""Shared fixtures. The real-record tests read the full records when ../shared/data (or
+$HEAVECOMP_SHARED_DATA) is there, else the samples shipped in tests/data (each test uses only what the
+sample holds)."""
 
 from __future__ import annotations
 
@@ -14,13 +15,13 @@ import pytest
 
 REPO = Path(__file__).resolve().parents[1]
 SHARED_DATA = Path(os.environ.get("HEAVECOMP_SHARED_DATA", REPO.parent / "shared" / "data"))
+SAMPLES = Path(__file__).resolve().parent / "data"
 
 
-@pytest.fixture
-def shared_data() -> Path:
-    if not SHARED_DATA.is_dir():
-        pytest.skip(f"real records not available ({SHARED_DATA})")
-    return SHARED_DATA
+@pytest.fixture(params=["full", "sample"] if SHARED_DATA.is_dir() else ["sample"])
+def shared_data(request) -> Path:
+    """The real records: the full ones if present, and always the shipped samples."""
+    return SHARED_DATA if request.param == "full" else SAMPLES
 
 
 @pytest.fixture
