@@ -1,12 +1,12 @@
 #!/bin/bash
-# the HIL acceptance run: 10 minutes of the Seapath log at real time, 20 Hz and 200 Hz
+# the HIL acceptance run: 10 minutes of the Seapath log at real time, 20 Hz and 200 Hz
 # usage: [RATES="20 200"] examples/rt/hil-acceptance.sh OUT_DIR   (from the repository root, after
-#        cargo build --release -p heavecomp-rt -p heavecomp-hil; needs ../shared/data)
+#        cargo build --release -p heavecomp-rt -p heavecomp-hil)
 set -e
 ROOT=$(pwd)
 RT=$ROOT/target/release/heavecomp-rt
 HIL=$ROOT/target/release/heavecomp-hil
-LOG=$ROOT/../shared/data/seapath-nbp1406-s330-2014-08-01.nmea.gz
+LOG=$ROOT/tests/data/seapath-nbp1406-s330-2014-08-01.nmea.gz
 mkdir -p "$1" && cd "$1"
 # real-time priority for the controller and the plant (needs root or CAP_SYS_NICE; else plain)
 FIFO="chrt -f"
