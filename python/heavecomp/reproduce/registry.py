@@ -2,7 +2,7 @@
 scenarios (plain dicts, so any executor can ship them) and how to turn their metrics into rows of
 (ours, thesis, ratio).
 
-Thesis values are from the thesis text (`shared/reference/numbers.md` collects them); "testbed" is
+Thesis values are from the thesis text (its tables and sections are named beside each); "testbed" is
 the thesis's experimental value (ch. 4), "simulator" its Simulink value (ch. 5).
 """
 
@@ -573,7 +573,7 @@ EXPERIMENTS: dict[str, Experiment] = {
         Experiment(
             "best",
             "Beyond the thesis: best vs thesis MPC vs thesis PID on the hydraulic plant",
-            "issue: error std of best ≤ 0.5 × the thesis MPC's and ≤ 0.33 × the thesis PID's on every case",
+            "target: error std of best ≤ 0.5 × the thesis MPC's and ≤ 0.33 × the thesis PID's on every case",
             _best_runs,
             _best_rows,
             figure="best",
@@ -583,9 +583,10 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "thesis MPC with the plant's own identified model (deadband, per-side gain table, first-order TF; "
                 "identify --model-out), the parallel integral term (§5.5.1), a Kalman velocity estimate, and the "
                 "values `heavecomp tune` found "
-                "on TUNING_CASES (8 of these cases; recorded with their provenance in heavecomp/best_tuned.toml): "
+                "on a tuning ensemble of 8 of these cases (recorded with their provenance in heavecomp-core's "
+                "recorded/tuned_default.toml): "
                 f"{_recorded_summary()}. Held out of the tuning: the 0.1 and 0.2 Hz sines, "
-                "the noisy cases, the seas of seeds 11 and 13, and every loaded case but A. It meets the issue's "
+                "the noisy cases, the seas of seeds 11 and 13, and every loaded case but A. It meets the "
                 "targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on every case but the noisy ones (0.85–1.05 × MPC). There no "
                 "controller can: the error is scored against the noisy set-point, so its variance is at least the "
                 "noise's, (0.05 m)²/3 = (0.0226 rev)², which is 0.77 × (A) and 0.66 × (B) the thesis MPC's error. "
@@ -674,9 +675,9 @@ EXPERIMENTS: dict[str, Experiment] = {
             notes=[
                 "heavecomp reports the RMS error, scored against the clean record; the thesis its 'average "
                 "error' (§4.3.4) and, with noise, its increase (§4.4.3). The thesis predictor is run with one "
-                "mode (numbers.md: more modes diverge on broadband records). The AR is far better on the clean "
+                "mode (more modes diverge on broadband records). The AR is far better on the clean "
                 "record but follows the noise (its anchors are raw samples): with noise its error is about the "
-                "noise's own RMS (0.0226 rev) — the weakness the prediction issue still has open."
+                "noise's own RMS (0.0226 rev): a weakness still open."
             ],
         ),
         Experiment(
