@@ -18,3 +18,5 @@ for rate in ${RATES:-20 200}; do
   ${FIFO:+$FIFO 80} $RT run --config $ROOT/examples/rt/rt-${rate}hz.toml --duration-s 600 > summary-$rate.json
   wait
 done
+# and the real-time loopback test that two rigs at once make sensitive to the machine's load
+(cd "$ROOT" && cargo test --release -p heavecomp-hil --test loopback -- --ignored)

@@ -398,6 +398,8 @@ fn hil_tracks_like_the_offline_simulation() {
 /// runtime held at start-up rings on through the scored 10–30 s, so that payload moves more; the
 /// runtime reports that it fell back to drum tracking.
 #[test]
+#[ignore = "real time against sockets, two rigs at once: the acceptance script runs it \
+            (examples/rt/hil-acceptance.sh); tests/simulated.rs checks the same in simulated time"]
 fn hil_damps_the_payload_from_the_cable_tension() {
     use heavecomp_sim::plant::hydraulic::load::CableParams;
     use heavecomp_sim::plant::PlantConfig;

@@ -65,3 +65,62 @@ fn best_on_the_runtime_agrees_with_the_offline_run() {
         "runtime {on_the_machine} rev vs offline {offline_true} rev: {ratio}"
     );
 }
+
+/// The payload on a 300 m cable (hydraulic plant with the CBV, Test Case A from a 200 Hz TSS1 ship,
+/// smoothed over 20 samples): the runtime's thesis MPC with the ar-adaptive preview damps it from
+/// the cable tension as the offline simulation of the same scenario does; with the load cell lost
+/// from 1 s it falls back to drum tracking, says so, and the payload moves more.
+#[test]
+fn the_runtime_damps_the_payload_as_offline_and_falls_back_without_a_load_cell() {
+    use heavecomp_hil::plant::HilFaults;
+    const RUN: f64 = 30.0;
+    let s: Scenario = serde_json::from_str(
+        r#"{"plant": {"kind": "hydraulic", "load": {"kind": "cable", "length_m": 300.0}, "cbv": {"enabled": true}},
+            "controller": {"kind": "mpc"}, "preview": {"predicted": "ar-adaptive"},
+            "reference": {"kind": "case", "case": "a"}, "duration_s": 30.0, "score_from_s": 10.0,
+            "motion": {"resolution_m": 0.01, "rate_hz": 200.0, "smoothing_samples": 20}}"#,
+    )
+    .unwrap();
+    let mut s = s;
+    let cable = heavecomp_sim::plant::hydraulic::load::CableParams {
+        length_m: 300.0,
+        ..Default::default()
+    };
+    s.payload = Some(cable.payload_compensation());
+    let sensor = Sensor {
+        format: MotionFormat::Tss1,
+        rate_hz: 200.0,
+        smoothing_samples: Some(20),
+    };
+    let rt = rt_config(&s, sensor).unwrap();
+    let payload = |lost: Option<[f64; 2]>| {
+        let mut hil = hil_config(&s, sensor).unwrap();
+        hil.faults = HilFaults {
+            tension_lost_s: lost,
+            ..Default::default()
+        };
+        let (summary, plant) = sim::run(&rt, &hil).unwrap();
+        (summary, plant.heave.unwrap().payload_std_rev.unwrap())
+    };
+    let (rt_damped, damped) = payload(None);
+    let (rt_lost, lost) = payload(Some([1.0, RUN + 1.0]));
+    let offline = heavecomp_sim::run(&s)
+        .unwrap()
+        .payload_metrics
+        .unwrap()
+        .error_std_rev;
+    eprintln!("payload std: runtime damped {damped}, load cell lost {lost}, offline {offline} rev");
+    assert!(
+        (damped / offline - 1.0).abs() < 0.05,
+        "runtime {damped} vs offline {offline} rev"
+    );
+    assert!(
+        damped < 0.7 * lost,
+        "damped {damped} vs undamped {lost} rev"
+    );
+    assert_eq!(rt_damped.undamped_periods, 0, "{rt_damped:?}");
+    assert!(
+        rt_lost.undamped_periods as f64 > (RUN - 2.0) * 20.0,
+        "{rt_lost:?}"
+    );
+}
