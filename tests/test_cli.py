@@ -173,3 +173,14 @@ def test_long_jobs_show_progress_when_not_on_a_terminal(tmp_path):
     p = cli("reproduce", "--only", "table-4.4", "--out", str(tmp_path))
     assert p.returncode == 0, p.stderr
     assert "reproduce: 8 runs: 8/8 (100 %" in p.stderr
+
+
+def test_an_exported_case_is_scored_over_the_cases_window(tmp_path):
+    f = tmp_path / "a.csv"
+    p = cli("scenario", "export", "--reference", "case", "--case", "a", "--out", str(f))
+    assert p.returncode == 0, p.stderr
+    assert f.read_text().splitlines()[-1] == "# heavecomp scenario export: score_from_s = 120.0, score_to_s = 240.0"
+    by_file = json.loads(cli("run", "--reference", "heave-file", "--heave-file", str(f), "--json").stdout)
+    by_case = json.loads(cli("run", "--reference", "case", "--case", "a", "--json").stdout)
+    assert (by_file["score_from_s"], by_file["score_to_s"]) == (120.0, 240.0)
+    assert by_file["error_std_rev"] == pytest.approx(by_case["error_std_rev"], rel=1e-5)  # 9 digits in the file

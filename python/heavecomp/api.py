@@ -20,7 +20,7 @@ import numpy as np
 from heavecomp import _core
 from heavecomp.errors import ConfigError, DataError
 from heavecomp.identify import identify_plant_model
-from heavecomp.io import longest_gap, read_heave, read_rao
+from heavecomp.io import heave_file_window, longest_gap, read_heave, read_rao
 from heavecomp.ioutil import check_nesting
 from heavecomp.motion import LOG_SUFFIXES, read_record
 from heavecomp.results import RunResult
@@ -160,6 +160,12 @@ def scenario(
         if extra:
             raise ConfigError(f"option(s) {', '.join(sorted(extra))} do not apply to reference {reference}")
         s["reference"] = _reference(reference, ref_opts, duration_s if duration_s is not None else s.get("duration_s"))
+        if reference == "heave-file" and score_from_s is None and score_to_s is None:
+            # a file `heavecomp scenario export` wrote carries its reference's scoring window
+            declared = heave_file_window(_path("heave_file", ref_opts["heave_file"]))
+            if declared is not None:
+                s.setdefault("score_from_s", declared[0])
+                s.setdefault("score_to_s", declared[1])
     elif ref_opts:
         raise ConfigError(f"option(s) {', '.join(sorted(ref_opts))} need a reference kind")
     for key, val in (
@@ -389,4 +395,8 @@ def reference_series(
     s = scenario(base, **options)
     if "reference" not in s:
         raise ConfigError("reference_series needs a reference")
-    return _core.reference_series(s["reference"], ts_s, duration_s if duration_s is not None else s.get("duration_s"))
+    duration = duration_s if duration_s is not None else s.get("duration_s")
+    out = _core.reference_series(s["reference"], ts_s, duration)
+    resolved = _core.resolve_scenario({"reference": s["reference"], "duration_s": duration})
+    out["score_window_s"] = (resolved["score_from_s"], resolved["score_to_s"])
+    return out

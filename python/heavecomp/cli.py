@@ -206,7 +206,12 @@ def scenario_export(
         ts_s = resolved_default("default", "controller.ts_s")
     series = reference_series(base, ts_s=ts_s, duration_s=options.get("duration_s"), reference=ref, **opts)
     rows = zip(series["time_s"], series["heave_m"], series["reference_rev"])
+    # the reference's own scoring window (a thesis case's 120–240 s), which a heave-file run of
+    # this file takes as its default
+    # (a trailing comment: CSV readers take a first line as the header, comment or not)
+    window = series["score_window_s"]
     text = "time_s,heave_m,reference_rev\n" + "".join(f"{t:.6f},{h:.9g},{r:.9g}\n" for t, h, r in rows)
+    text += f"# heavecomp scenario export: score_from_s = {window[0]!r}, score_to_s = {window[1]!r}\n"
     atomic_write_text(out, text)
     typer.echo(f"wrote {len(series['time_s'])} samples to {out}", err=True)
 

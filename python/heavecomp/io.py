@@ -150,6 +150,25 @@ def _check_columns(p: Path, header: list[str], required: tuple[str, ...]) -> Non
         )
 
 
+def heave_file_window(path: str | Path) -> tuple[float, float] | None:
+    """The scoring window a heave CSV declares in its last line, a comment as ``heavecomp scenario
+    export`` writes it (``# heavecomp scenario export: score_from_s = 120.0, score_to_s = 240.0``)."""
+    p = Path(path)
+    if p.suffix.lower() != ".csv" or not p.is_file():
+        return None
+    with p.open("rb") as fh:
+        fh.seek(max(0, p.stat().st_size - 256))
+        tail = fh.read().decode("utf-8", errors="replace").strip().splitlines()
+    if not tail or not tail[-1].startswith("# heavecomp scenario export:"):
+        return None
+    pairs = (part.split("=", 1) for part in tail[-1].split(":", 1)[1].split(",") if "=" in part)
+    fields = {k.strip(): v for k, v in pairs}
+    try:
+        return float(fields["score_from_s"]), float(fields["score_to_s"])
+    except (KeyError, ValueError):
+        return None  # not ours after all: the file's own reader decides about the rest
+
+
 def gap_limit_s(t_s: np.ndarray) -> float:
     """The longest time step that is not a gap: :data:`GAP_FACTOR` × the median step [s]."""
     return GAP_FACTOR * float(np.median(np.diff(t_s)))
