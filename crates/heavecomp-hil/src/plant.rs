@@ -19,6 +19,7 @@
 use crate::ship::{HeaveConfig, HeaveSummary, ShipMotion};
 use heavecomp_core::units::VALVE_NEUTRAL_V;
 use heavecomp_core::valve::{ValveCorrection, ValveCorrectionConfig};
+use heavecomp_rt::auth::{self, Key, FEEDBACK_V3_LEN};
 use heavecomp_rt::config::address;
 use heavecomp_rt::protocol::{Command, Feedback, FEEDBACK_LEN};
 use heavecomp_rt::runtime::{sender, RtError};
@@ -65,6 +66,13 @@ pub struct HilConfig {
     pub duration_s: Option<f64>,
     /// Fault injection.
     pub faults: HilFaults,
+    /// The pre-shared key file of the authenticated plant protocol (the runtime's
+    /// `plant.key_file`): feedback version 3, and only authenticated commands of the current
+    /// epoch are taken. Default none: the CRC-checked versions.
+    pub key_file: Option<std::path::PathBuf>,
+    /// The plant's first epoch (raised by one at each restart), the authenticated protocol's; a
+    /// real plant takes its boot count or start time. Default 1.
+    pub epoch: u32,
     /// The ship's heave: MRU datagrams to the runtime and the winch's motion, until `duration_s`,
     /// else the end of the reference's scored span (a thesis case's 240 s) or its own length.
     /// Default none: the winch stands still and the motion comes from elsewhere (`replay`).
@@ -82,6 +90,8 @@ impl Default for HilConfig {
             command_timeout_s: 0.2,
             duration_s: None,
             faults: HilFaults::default(),
+            key_file: None,
+            epoch: 1,
             heave: None,
         }
     }
@@ -217,17 +227,26 @@ pub struct HilWorld<P: Plant> {
     frozen: Option<f64>,
     i: u64,
     n_max: Option<u64>,
-    feedback: [u8; FEEDBACK_LEN],
+    feedback: [u8; FEEDBACK_V3_LEN],
+    key: Option<Key>,
+    epoch: u32,
 }
 
 impl<P: Plant> HilWorld<P> {
     /// The plant step [s].
     pub const DT_S: f64 = 1e-3;
 
-    fn new(plant: P, valve: ValveCorrection, cfg: HilConfig, ship: Option<ShipMotion>) -> Self {
+    fn new(
+        plant: P,
+        valve: ValveCorrection,
+        cfg: HilConfig,
+        ship: Option<ShipMotion>,
+        key: Option<Key>,
+    ) -> Self {
         let x = plant.initial_state();
         let n_max = cfg.duration_s.map(|d| (d / Self::DT_S).round() as u64);
         let first_seq = cfg.faults.first_seq;
+        let first_epoch = cfg.epoch;
         Self {
             plant,
             x,
@@ -244,7 +263,9 @@ impl<P: Plant> HilWorld<P> {
             frozen: None,
             i: 0,
             n_max,
-            feedback: [0u8; FEEDBACK_LEN],
+            feedback: [0u8; FEEDBACK_V3_LEN],
+            key,
+            epoch: first_epoch,
         }
     }
 
@@ -288,12 +309,22 @@ impl<P: Plant> HilWorld<P> {
             self.restarted = true;
             self.x = self.plant.initial_state();
             self.seq = 0;
+            self.epoch = self.epoch.wrapping_add(1);
             self.started_at = t;
             self.last_seq = None;
         }
         let mut buf = [0u8; 256];
         while let Some(n) = recv(&mut buf) {
-            match Command::decode(&buf[..n.min(buf.len())]) {
+            let decoded = match &self.key {
+                // an authenticated command counts only for this epoch of the plant
+                Some(k) => auth::decode_command(&buf[..n.min(buf.len())], k)
+                    .ok()
+                    .filter(|&(_, e)| e == self.epoch)
+                    .map(|(c, _)| c)
+                    .ok_or(()),
+                None => Command::decode(&buf[..n.min(buf.len())]).map_err(|_| ()),
+            };
+            match decoded {
                 Ok(c)
                     if self
                         .last_seq
@@ -331,16 +362,27 @@ impl<P: Plant> HilWorld<P> {
                     measured
                 }
             };
-            Feedback {
+            let fb = Feedback {
                 restarted: t - self.started_at < 0.5,
                 seq: self.seq,
                 time_s: t,
                 position_rev: pos,
                 tension_n: (tension.is_finite() && !within(faults.tension_lost_s, t))
                     .then_some(tension),
+            };
+            match &self.key {
+                Some(k) => {
+                    auth::encode_feedback(&fb, self.epoch, k, &mut self.feedback);
+                    send(Wire::Feedback, &self.feedback);
+                }
+                None => {
+                    let v2: &mut [u8; FEEDBACK_LEN] = (&mut self.feedback[..FEEDBACK_LEN])
+                        .try_into()
+                        .unwrap_or_else(|_| unreachable!("the buffer holds a version 2 datagram"));
+                    fb.encode(v2);
+                    send(Wire::Feedback, &self.feedback[..FEEDBACK_LEN]);
+                }
             }
-            .encode(&mut self.feedback);
-            send(Wire::Feedback, &self.feedback);
             self.seq = self.seq.wrapping_add(1);
         }
         self.i += 1;
@@ -384,9 +426,16 @@ impl AnyWorld {
     /// The world of a checked configuration (the heave's duration filled in).
     pub fn new(cfg: &HilConfig) -> Result<Self, RtError> {
         let (plant, valve, cfg, ship) = prepare(cfg)?;
+        let key = cfg
+            .key_file
+            .as_deref()
+            .map(|p| Key::load(p).map_err(|e| RtError::Control(format!("key_file: {e}"))))
+            .transpose()?;
         Ok(match plant {
-            AnyPlant::Identified(p) => AnyWorld::Identified(HilWorld::new(p, valve, cfg, ship)),
-            AnyPlant::Hydraulic(p) => AnyWorld::Hydraulic(HilWorld::new(*p, valve, cfg, ship)),
+            AnyPlant::Identified(p) => {
+                AnyWorld::Identified(HilWorld::new(p, valve, cfg, ship, key))
+            }
+            AnyPlant::Hydraulic(p) => AnyWorld::Hydraulic(HilWorld::new(*p, valve, cfg, ship, key)),
         })
     }
 

@@ -191,8 +191,22 @@ impl Io for SimRig {
         pop_from(&mut self.feedback, buf)
     }
     fn send_command(&mut self, datagram: &[u8]) {
-        if let Ok(c) = heavecomp_rt::protocol::Command::decode(datagram) {
-            self.sent.push((self.now_s, c.valve_v, c.hold));
+        // what the runtime sent, in either protocol (the authenticated one's fields read, not
+        // verified: the plant verifies)
+        let sent = match datagram.len() {
+            heavecomp_rt::protocol::COMMAND_LEN => {
+                heavecomp_rt::protocol::Command::decode(datagram)
+                    .ok()
+                    .map(|c| (c.valve_v, c.hold))
+            }
+            heavecomp_rt::auth::COMMAND_V2_LEN => {
+                let v = f64::from_le_bytes(datagram[16..24].try_into().unwrap_or_default());
+                Some((v, datagram[5] == 1))
+            }
+            _ => None,
+        };
+        if let Some((v, hold)) = sent {
+            self.sent.push((self.now_s, v, hold));
         }
         self.commands.push_back(datagram.to_vec());
     }

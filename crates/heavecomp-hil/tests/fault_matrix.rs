@@ -292,3 +292,92 @@ fn faults_hold_neutral_in_the_period_they_are_seen_and_control_resumes() {
         );
     }
 }
+
+/// A key file readable by its owner only.
+fn key_file(name: &str, hex: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("heavecomp-auth-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let f = dir.join(name);
+    std::fs::write(&f, hex).unwrap();
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::PermissionsExt;
+        std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o600)).unwrap();
+    }
+    f
+}
+
+fn run_keyed(
+    rt_key: Option<&std::path::Path>,
+    hil_key: Option<&std::path::Path>,
+    faults: HilFaults,
+    probe: impl FnOnce(&mut SimRig),
+) -> (Summary, Commands, heavecomp_hil::plant::HilSummary) {
+    let (mut rt, mut hil) = configs(faults);
+    rt.plant.key_file = rt_key.map(Into::into);
+    hil.key_file = hil_key.map(Into::into);
+    let mut rig = SimRig::new(&rt, &hil).unwrap();
+    probe(&mut rig);
+    let s = runtime::run_with(&rt, &mut rig, &AtomicBool::new(false)).unwrap();
+    (s, rig.commands().to_vec(), rig.plant_summary())
+}
+
+#[test]
+fn the_authenticated_protocol_runs_as_the_plain_one_and_refuses_forgeries() {
+    use heavecomp_rt::auth::{encode_feedback, Key, FEEDBACK_V3_LEN};
+    let hex = "0f".repeat(32);
+    let key = key_file("plant.key", &hex);
+    let k = Some(key.as_path());
+    let (plain, plain_cmds) = run(HilFaults::default(), |_| {});
+    let (auth, auth_cmds, plant) = run_keyed(k, k, HilFaults::default(), |_| {});
+    // the same control: every command's value and mode (the plant takes them: authenticated)
+    let values = |c: &Commands| c.iter().map(|x| (x.1, x.2)).collect::<Vec<_>>();
+    assert_eq!(values(&auth_cmds), values(&plain_cmds));
+    assert_eq!(auth.transitions, plain.transitions);
+    assert!(plant.commands > 300 && plant.rejected <= 1, "{plant:?}"); // (the first, before any epoch)
+                                                                       // forgeries from the plant's own address: another key, the unauthenticated version, an old epoch
+    let fb = Feedback {
+        restarted: true,
+        seq: 0,
+        time_s: AT,
+        position_rev: 99.0,
+        tension_n: None,
+    };
+    let mut other = [0u8; FEEDBACK_V3_LEN];
+    encode_feedback(
+        &fb,
+        2,
+        &Key::from_hex(&"ab".repeat(32)).unwrap(),
+        &mut other,
+    );
+    let mut stale = [0u8; FEEDBACK_V3_LEN];
+    encode_feedback(&fb, 0, &Key::from_hex(&hex).unwrap(), &mut stale);
+    let plain_v2 = feedback(9_000, AT, 99.0);
+    let (s, cmds, _) = run_keyed(k, k, HilFaults::default(), |r| {
+        r.inject(AT, Port::Feedback, addr(PLANT), &other);
+        r.inject(AT + 0.05, Port::Feedback, addr(PLANT), &plain_v2);
+        r.inject(AT + 0.1, Port::Feedback, addr(PLANT), &stale);
+    });
+    for reason in ["feedback.auth", "feedback.length", "feedback.stale_epoch"] {
+        assert_eq!(
+            s.rejected.get(reason),
+            Some(&1),
+            "{reason}: {:?}",
+            s.rejected
+        );
+    }
+    assert!(cmds == auth_cmds, "a refused forgery changed the commands");
+    // a plant restart raises its epoch: the runtime follows it as a restart, as unauthenticated
+    let restart = HilFaults {
+        restart_at_s: Some(AT),
+        ..Default::default()
+    };
+    let (plain_restart, _) = run(restart.clone(), |_| {});
+    let (auth_restart, _, _) = run_keyed(k, k, restart, |_| {});
+    assert_eq!(auth_restart.transitions, plain_restart.transitions);
+    // and a plant with a key takes no command that is not signed with it
+    let (_, _, deaf) = run_keyed(None, k, HilFaults::default(), |_| {});
+    assert_eq!(deaf.commands, 0, "{deaf:?}");
+    assert!(deaf.rejected > 300, "{deaf:?}");
+    std::fs::remove_dir_all(key.parent().unwrap()).ok();
+}

@@ -168,6 +168,12 @@ pub struct PlantIoConfig {
     /// `feedback.foreign`. Default `command_to`: the plant answers from where it takes commands.
     #[serde(default)]
     pub peer: Option<String>,
+    /// A file with the pre-shared key (64 hexadecimal digits, readable by its owner only): the
+    /// plant protocol is then the authenticated one ([`crate::auth`]: feedback version 3, command
+    /// version 2), and unauthenticated feedback is refused. Default none: the CRC-checked
+    /// versions 1–2, for a plant on a trusted link.
+    #[serde(default)]
+    pub key_file: Option<PathBuf>,
 }
 
 impl Default for PlantIoConfig {
@@ -176,6 +182,7 @@ impl Default for PlantIoConfig {
             bind: default_feedback_bind(),
             command_to: default_command_to(),
             peer: None,
+            key_file: None,
         }
     }
 }
@@ -293,6 +300,22 @@ impl RtConfig {
         peer_of("motion.peer", self.motion.peer.as_deref(), bind, || {
             bind.ip().is_loopback().then_some(Peer::Ip(bind.ip()))
         })
+    }
+
+    /// The plant protocol's key ([`PlantIoConfig::key_file`]), if it is authenticated.
+    pub fn plant_key(&self) -> Result<Option<crate::auth::Key>, RtConfigError> {
+        self.plant
+            .key_file
+            .as_deref()
+            .map(|p| {
+                crate::auth::Key::load(p).map_err(|reason| {
+                    RtConfigError::Value(ConfigError::Inconsistent {
+                        field: "plant.key_file",
+                        reason,
+                    })
+                })
+            })
+            .transpose()
     }
 
     /// The plant's pinned sender ([`PlantIoConfig::peer`]).
@@ -430,6 +453,7 @@ impl RtConfig {
         }
         self.motion_peer()?;
         self.plant_peer()?;
+        self.plant_key()?;
         if let Some(u) = &self.telemetry.udp {
             address("telemetry.udp", u)?;
         }

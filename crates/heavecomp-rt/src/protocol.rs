@@ -77,6 +77,8 @@ pub enum Bad {
     Crc,
     /// A value is NaN, infinite or out of range, or a reserved field is set.
     Field,
+    /// The authentication tag does not match (a forged, corrupted or other-key datagram).
+    Auth,
 }
 
 impl Bad {
@@ -88,17 +90,18 @@ impl Bad {
             Bad::Version => "version",
             Bad::Crc => "crc",
             Bad::Field => "field",
+            Bad::Auth => "auth",
         }
     }
 }
 
-fn f64_at(b: &[u8], at: usize) -> f64 {
+pub(crate) fn f64_at(b: &[u8], at: usize) -> f64 {
     let mut a = [0u8; 8];
     a.copy_from_slice(&b[at..at + 8]);
     f64::from_le_bytes(a)
 }
 
-fn u32_at(b: &[u8], at: usize) -> u32 {
+pub(crate) fn u32_at(b: &[u8], at: usize) -> u32 {
     let mut a = [0u8; 4];
     a.copy_from_slice(&b[at..at + 4]);
     u32::from_le_bytes(a)
@@ -223,6 +226,9 @@ pub enum Order {
     Old,
     /// Too far ahead to be the plant's next: refuse.
     FarAhead,
+    /// From an earlier epoch of the plant (authenticated protocol), or a new epoch without the
+    /// restart flag: refuse.
+    StaleEpoch,
 }
 
 /// Feedback sequence numbers compared with serial-number arithmetic (RFC 1982, 32-bit), so the
@@ -231,12 +237,34 @@ pub enum Order {
 pub struct Sequence {
     last: Option<(u32, bool)>,
     accepted_at_s: f64,
+    epoch: Option<u32>,
 }
 
 impl Sequence {
-    /// Judges `fb` arriving at `now_s` (the runtime's clock); a feedback silence longer than
-    /// `timeout_s` allows a resynchronisation. Accepting ones move the reference.
-    pub fn judge(&mut self, fb: &Feedback, now_s: f64, timeout_s: f64) -> Order {
+    /// The plant's epoch of the last accepted feedback (0 before any, or unauthenticated).
+    pub fn epoch(&self) -> u32 {
+        self.epoch.unwrap_or(0)
+    }
+
+    /// Judges `fb` of plant epoch `epoch` (0 for the unauthenticated protocol) arriving at `now_s`
+    /// (the runtime's clock); a feedback silence longer than `timeout_s` allows a
+    /// resynchronisation. A new epoch must be newer (serial arithmetic) and come with the restart
+    /// flag, or after a silence: an old epoch's datagram, replayed, is refused. Accepting ones move
+    /// the reference.
+    pub fn judge(&mut self, fb: &Feedback, epoch: u32, now_s: f64, timeout_s: f64) -> Order {
+        if let Some(e) = self.epoch.filter(|&e| e != epoch) {
+            let newer = epoch.wrapping_sub(e) < 1 << 31;
+            let silent = now_s - self.accepted_at_s > timeout_s;
+            if !newer || !(fb.restarted || silent) {
+                return Order::StaleEpoch;
+            }
+            // a new epoch: the plant restarted, its sequence starts over
+            self.epoch = Some(epoch);
+            self.last = Some((fb.seq, fb.restarted));
+            self.accepted_at_s = now_s;
+            return Order::Restart;
+        }
+        self.epoch = Some(epoch);
         let order = match self.last {
             None => Order::Next,
             Some((last, flagged)) => {
@@ -267,6 +295,33 @@ impl Sequence {
 mod tests {
     use super::*;
 
+    impl Sequence {
+        /// [`Sequence::judge`] of the unauthenticated protocol (epoch 0).
+        fn judge0(&mut self, fb: &Feedback, now_s: f64, timeout_s: f64) -> Order {
+            self.judge(fb, 0, now_s, timeout_s)
+        }
+    }
+
+    #[test]
+    fn an_old_epoch_is_refused_and_a_new_one_needs_the_restart_flag() {
+        let mut s = Sequence::default();
+        let at = |seq, restarted| Feedback {
+            restarted,
+            seq,
+            time_s: 0.0,
+            position_rev: 0.0,
+            tension_n: None,
+        };
+        assert_eq!(s.judge(&at(500, false), 7, 0.0, 0.1), Order::Next);
+        // a new epoch without the flag: refused; with it: a restart, its sequence from 0
+        assert_eq!(s.judge(&at(0, false), 8, 0.001, 0.1), Order::StaleEpoch);
+        assert_eq!(s.judge(&at(0, true), 8, 0.002, 0.1), Order::Restart);
+        assert_eq!(s.epoch(), 8);
+        // the old epoch's datagrams, replayed (even with the flag), are refused
+        assert_eq!(s.judge(&at(501, true), 7, 0.003, 0.1), Order::StaleEpoch);
+        assert_eq!(s.judge(&at(1, false), 8, 0.004, 0.1), Order::Next);
+    }
+
     fn fb(seq: u32, restarted: bool) -> Feedback {
         Feedback {
             restarted,
@@ -282,37 +337,37 @@ mod tests {
         let mut s = Sequence::default();
         let mut t = 0.0;
         let mut seq = u32::MAX - 2500;
-        assert_eq!(s.judge(&fb(seq, false), t, 0.1), Order::Next);
+        assert_eq!(s.judge0(&fb(seq, false), t, 0.1), Order::Next);
         // 5000 datagrams across the wrap: every one in order
         for _ in 0..5000 {
             seq = seq.wrapping_add(1);
             t += 0.001;
-            assert_eq!(s.judge(&fb(seq, false), t, 0.1), Order::Next, "{seq}");
+            assert_eq!(s.judge0(&fb(seq, false), t, 0.1), Order::Next, "{seq}");
         }
         // a replay and a forged far-ahead one are refused, and the real plant goes on
         assert_eq!(
-            s.judge(&fb(seq.wrapping_sub(10), false), t, 0.1),
+            s.judge0(&fb(seq.wrapping_sub(10), false), t, 0.1),
             Order::Old
         );
-        assert_eq!(s.judge(&fb(seq, false), t, 0.1), Order::Old);
+        assert_eq!(s.judge0(&fb(seq, false), t, 0.1), Order::Old);
         assert_eq!(
-            s.judge(&fb(seq.wrapping_add(1 << 20), false), t, 0.1),
+            s.judge0(&fb(seq.wrapping_add(1 << 20), false), t, 0.1),
             Order::FarAhead
         );
         assert!(matches!(
-            s.judge(&fb(0xF000_0000, false), t, 0.1),
+            s.judge0(&fb(0xF000_0000, false), t, 0.1),
             Order::Old | Order::FarAhead
         ));
         assert_eq!(
-            s.judge(&fb(seq.wrapping_add(1), false), t + 0.001, 0.1),
+            s.judge0(&fb(seq.wrapping_add(1), false), t + 0.001, 0.1),
             Order::Next
         );
         seq = seq.wrapping_add(1);
         // a restarted plant (flag, its sequence from 0) and, after a silence, any sequence
-        assert_eq!(s.judge(&fb(0, true), t + 0.002, 0.1), Order::Restart);
-        assert_eq!(s.judge(&fb(1, true), t + 0.003, 0.1), Order::Next);
-        assert_eq!(s.judge(&fb(2, false), t + 0.004, 0.1), Order::Next);
-        assert_eq!(s.judge(&fb(seq, false), t + 1.0, 0.1), Order::Resync);
+        assert_eq!(s.judge0(&fb(0, true), t + 0.002, 0.1), Order::Restart);
+        assert_eq!(s.judge0(&fb(1, true), t + 0.003, 0.1), Order::Next);
+        assert_eq!(s.judge0(&fb(2, false), t + 0.004, 0.1), Order::Next);
+        assert_eq!(s.judge0(&fb(seq, false), t + 1.0, 0.1), Order::Resync);
     }
     use proptest::prelude::*;
 

@@ -34,6 +34,7 @@
 //! the run. Nothing here panics on input: a bad datagram is a counted rejection, a bad state is a
 //! hold.
 
+use crate::auth;
 use crate::config::{address, RtConfig, RtConfigError};
 use crate::failsafe::{Failsafe, Mode, Observed, Transition};
 use crate::io::{Io, Sockets};
@@ -128,6 +129,23 @@ pub fn sender(to: std::net::SocketAddr, what: &str) -> Result<UdpSocket, RtError
         what: what.into(),
         source,
     })
+}
+
+/// Sends a command: authenticated for the plant's `epoch` with a key, else the CRC-checked
+/// version 1.
+fn send(io: &mut impl Io, c: &Command, epoch: u32, key: Option<&auth::Key>) {
+    match key {
+        Some(k) => {
+            let mut dg = [0u8; auth::COMMAND_V2_LEN];
+            auth::encode_command(c, epoch, k, &mut dg);
+            io.send_command(&dg);
+        }
+        None => {
+            let mut dg = [0u8; COMMAND_LEN];
+            c.encode(&mut dg);
+            io.send_command(&dg);
+        }
+    }
 }
 
 /// Counts by (group, name).
@@ -324,6 +342,7 @@ fn run_loop(
     let input = MotionInput::new(&cfg.motion);
     let mut plausible = Plausibility::new(cfg.motion.limits, cfg.motion.max_rate_hz);
     let motion_peer = cfg.motion_peer()?;
+    let key = cfg.plant_key()?;
     let plant_peer = cfg.plant_peer()?;
     let mut failsafe = Failsafe::new(&cfg.failsafe);
     let edges = {
@@ -413,16 +432,24 @@ fn run_loop(
                 count(&mut rejected, ("feedback", "foreign"));
                 continue;
             }
-            match Feedback::decode(&buf[..n]) {
+            let decoded = match &key {
+                Some(k) => auth::decode_feedback(&buf[..n], k),
+                None => Feedback::decode(&buf[..n]).map(|f| (f, 0)),
+            };
+            match decoded {
                 Err(b) => count(&mut rejected, ("feedback", b.name())),
-                Ok(f) => {
-                    match sequence.judge(&f, now, cfg.failsafe.feedback_timeout_s) {
+                Ok((f, epoch)) => {
+                    match sequence.judge(&f, epoch, now, cfg.failsafe.feedback_timeout_s) {
                         Order::Old => {
                             count(&mut rejected, ("feedback", "out_of_order"));
                             continue;
                         }
                         Order::FarAhead => {
                             count(&mut rejected, ("feedback", "far_ahead"));
+                            continue;
+                        }
+                        Order::StaleEpoch => {
+                            count(&mut rejected, ("feedback", "stale_epoch"));
                             continue;
                         }
                         Order::Restart => restarted = true,
@@ -529,15 +556,13 @@ fn run_loop(
             }
         };
         tick.preview = preview.status().map(|s| s.name());
-        let mut dg = [0u8; COMMAND_LEN];
-        Command {
+        let command = Command {
             hold: failsafe.mode() != Mode::Run,
             seq: cmd_seq,
             valve_v: cmd,
-        }
-        .encode(&mut dg);
+        };
+        send(io, &command, sequence.epoch(), key.as_ref());
         cmd_seq = cmd_seq.wrapping_add(1);
-        io.send_command(&dg);
         last_cmd = cmd;
         tick.valve_v = cmd;
         let done = io.now();
@@ -552,14 +577,12 @@ fn run_loop(
         k += 1;
     }
     // leave the valve neutral
-    let mut dg = [0u8; COMMAND_LEN];
-    Command {
+    let neutral = Command {
         hold: true,
         seq: cmd_seq,
         valve_v: VALVE_NEUTRAL_V,
-    }
-    .encode(&mut dg);
-    io.send_command(&dg);
+    };
+    send(io, &neutral, sequence.epoch(), key.as_ref());
     let summary = Summary {
         periods: k,
         missed_deadlines: missed,

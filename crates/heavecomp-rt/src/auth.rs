@@ -1,0 +1,289 @@
+//! The authenticated plant protocol (feedback version 3, command version 2): every datagram
+//! carries an HMAC-SHA256 tag (RFC 2104, truncated to its first 16 bytes) under a pre-shared
+//! 32-byte key, and the plant's **epoch**, a number it raises at every start (its boot count, or
+//! its start time in seconds), so a restart resynchronises cleanly and a datagram recorded before
+//! it cannot be replayed after.
+//!
+//! ```text
+//! feedback, plant → runtime (version 3: 56 bytes)    command, runtime → plant (version 2: 40 bytes)
+//!  0  4  magic  "HCFB"                                 0  4  magic  "HCCM"
+//!  4  1  version = 3                                   4  1  version = 2
+//!  5  1  flags: bit 0 plant (re)started                5  1  mode: 0 control, 1 hold
+//!           bit 1 tension valid                        6  2  reserved = 0
+//!  6  2  reserved = 0                                  8  4  epoch u32: the plant's, echoed
+//!  8  4  epoch u32 (raised at every plant start)      12  4  seq u32
+//! 12  4  seq u32 (from 0 in each epoch)               16  8  valve signal [V] f64, in [3, 9]
+//! 16  8  plant time [s] f64                           24 16  HMAC-SHA256(key, bytes 0..24)[0..16]
+//! 24  8  motor position [rev] f64 (encoder)
+//! 32  8  cable tension [N] f64 (with flag bit 1)
+//! 40 16  HMAC-SHA256(key, bytes 0..40)[0..16]
+//! ```
+//!
+//! The plant takes a command only with a valid tag and its own current epoch. HMAC-SHA256 is the
+//! choice because PLC and DAQ runtimes have it (IEC 62443 devices, OpenSSL, mbedTLS, wolfSSL), its
+//! truncation to 128 bits is standard (RFC 2104 §5), and RustCrypto's `hmac` verifies in constant
+//! time. The key file holds 64 hexadecimal digits and must not be readable by group or others.
+
+use crate::protocol::{f64_at, u32_at, Bad, Command, Feedback};
+use hmac::{Hmac, Mac};
+use sha2::Sha256;
+use std::path::Path;
+
+/// Authenticated feedback length [bytes].
+pub const FEEDBACK_V3_LEN: usize = 56;
+/// Authenticated command length [bytes].
+pub const COMMAND_V2_LEN: usize = 40;
+const TAG_LEN: usize = 16;
+const RESTARTED: u8 = 1;
+const TENSION_VALID: u8 = 2;
+
+/// A pre-shared 32-byte key.
+#[derive(Clone, PartialEq, Eq)]
+pub struct Key([u8; 32]);
+
+impl std::fmt::Debug for Key {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("Key(…)") // never print a key
+    }
+}
+
+impl Key {
+    /// From 64 hexadecimal digits (surrounding whitespace ignored).
+    pub fn from_hex(text: &str) -> Result<Self, String> {
+        let t = text.trim();
+        if t.len() != 64 || !t.bytes().all(|c| c.is_ascii_hexdigit()) {
+            return Err("must hold exactly 64 hexadecimal digits (a 32-byte key)".into());
+        }
+        let mut k = [0u8; 32];
+        for (i, byte) in k.iter_mut().enumerate() {
+            *byte = u8::from_str_radix(&t[2 * i..2 * i + 2], 16).map_err(|e| e.to_string())?;
+        }
+        Ok(Self(k))
+    }
+
+    /// Reads a key file, refusing one that group or others may read (Unix permissions).
+    pub fn load(path: &Path) -> Result<Self, String> {
+        let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            let mode = meta.permissions().mode() & 0o777;
+            if mode & 0o077 != 0 {
+                return Err(format!(
+                    "{}: mode {mode:o} lets group or others read the key: chmod 600 it",
+                    path.display()
+                ));
+            }
+        }
+        #[cfg(not(unix))]
+        let _ = meta;
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        Self::from_hex(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    fn tag(&self, bytes: &[u8]) -> [u8; TAG_LEN] {
+        let mut mac = <Hmac<Sha256> as Mac>::new_from_slice(&self.0)
+            .unwrap_or_else(|_| unreachable!("HMAC takes any key length"));
+        mac.update(bytes);
+        let full = mac.finalize().into_bytes();
+        let mut t = [0u8; TAG_LEN];
+        t.copy_from_slice(&full[..TAG_LEN]);
+        t
+    }
+
+    fn verify(&self, bytes: &[u8], tag: &[u8]) -> bool {
+        let mut mac = <Hmac<Sha256> as Mac>::new_from_slice(&self.0)
+            .unwrap_or_else(|_| unreachable!("HMAC takes any key length"));
+        mac.update(bytes);
+        mac.verify_truncated_left(tag).is_ok()
+    }
+}
+
+/// Encodes feedback of plant epoch `epoch` (version 3).
+pub fn encode_feedback(fb: &Feedback, epoch: u32, key: &Key, out: &mut [u8; FEEDBACK_V3_LEN]) {
+    out[0..4].copy_from_slice(b"HCFB");
+    out[4] = 3;
+    out[5] = u8::from(fb.restarted) * RESTARTED + u8::from(fb.tension_n.is_some()) * TENSION_VALID;
+    out[6] = 0;
+    out[7] = 0;
+    out[8..12].copy_from_slice(&epoch.to_le_bytes());
+    out[12..16].copy_from_slice(&fb.seq.to_le_bytes());
+    out[16..24].copy_from_slice(&fb.time_s.to_le_bytes());
+    out[24..32].copy_from_slice(&fb.position_rev.to_le_bytes());
+    out[32..40].copy_from_slice(&fb.tension_n.unwrap_or(0.0).to_le_bytes());
+    let tag = key.tag(&out[..40]);
+    out[40..56].copy_from_slice(&tag);
+}
+
+/// Decodes and authenticates feedback (version 3 only): the feedback and the plant's epoch.
+pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
+    header(b, FEEDBACK_V3_LEN, b"HCFB", 3)?;
+    if !key.verify(&b[..40], &b[40..56]) {
+        return Err(Bad::Auth);
+    }
+    let fb = Feedback {
+        restarted: b[5] & RESTARTED != 0,
+        seq: u32_at(b, 12),
+        time_s: f64_at(b, 16),
+        position_rev: f64_at(b, 24),
+        tension_n: (b[5] & TENSION_VALID != 0).then(|| f64_at(b, 32)),
+    };
+    let finite = fb.time_s.is_finite() && fb.position_rev.is_finite();
+    if b[5] & !(RESTARTED | TENSION_VALID) != 0
+        || !finite
+        || fb.tension_n.is_some_and(|t| !t.is_finite())
+    {
+        return Err(Bad::Field);
+    }
+    Ok((fb, u32_at(b, 8)))
+}
+
+/// Encodes a command for plant epoch `epoch` (version 2).
+pub fn encode_command(c: &Command, epoch: u32, key: &Key, out: &mut [u8; COMMAND_V2_LEN]) {
+    out[0..4].copy_from_slice(b"HCCM");
+    out[4] = 2;
+    out[5] = u8::from(c.hold);
+    out[6] = 0;
+    out[7] = 0;
+    out[8..12].copy_from_slice(&epoch.to_le_bytes());
+    out[12..16].copy_from_slice(&c.seq.to_le_bytes());
+    out[16..24].copy_from_slice(&c.valve_v.to_le_bytes());
+    let tag = key.tag(&out[..24]);
+    out[24..40].copy_from_slice(&tag);
+}
+
+/// Decodes and authenticates a command (version 2 only): the command and the epoch it is for.
+pub fn decode_command(b: &[u8], key: &Key) -> Result<(Command, u32), Bad> {
+    header(b, COMMAND_V2_LEN, b"HCCM", 2)?;
+    if !key.verify(&b[..24], &b[24..40]) {
+        return Err(Bad::Auth);
+    }
+    let c = Command {
+        hold: b[5] == 1,
+        seq: u32_at(b, 12),
+        valve_v: f64_at(b, 16),
+    };
+    if b[5] > 1 || !(3.0..=9.0).contains(&c.valve_v) {
+        return Err(Bad::Field);
+    }
+    Ok((c, u32_at(b, 8)))
+}
+
+fn header(b: &[u8], len: usize, magic: &[u8; 4], version: u8) -> Result<(), Bad> {
+    if b.len() != len {
+        return Err(Bad::Length);
+    }
+    if &b[0..4] != magic {
+        return Err(Bad::Magic);
+    }
+    if b[4] != version {
+        return Err(Bad::Version);
+    }
+    if b[6] != 0 || b[7] != 0 {
+        return Err(Bad::Field);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The key 00 01 02 … 1f.
+    fn key() -> Key {
+        Key::from_hex(&(0u8..32).map(|b| format!("{b:02x}")).collect::<String>()).unwrap()
+    }
+
+    fn fb() -> Feedback {
+        Feedback {
+            restarted: false,
+            seq: 7,
+            time_s: 1.5,
+            position_rev: 0.25,
+            tension_n: Some(9000.0),
+        }
+    }
+
+    fn hex(b: &[u8]) -> String {
+        b.iter().map(|x| format!("{x:02x}")).collect()
+    }
+
+    /// The tags were checked with Python's `hmac` (an independent implementation):
+    /// `hmac.new(bytes(range(32)), datagram[:40], hashlib.sha256).digest()[:16]`.
+    #[test]
+    fn the_test_vector_of_docs_runtime_md() {
+        let mut out = [0u8; FEEDBACK_V3_LEN];
+        encode_feedback(&fb(), 42, &key(), &mut out);
+        assert_eq!(
+            hex(&out),
+            "4843464203020000\
+             2a00000007000000\
+             000000000000f83f\
+             000000000000d03f\
+             000000000094c140\
+             afaaa35f50bf5a5b9bcb3c44291d530d"
+                .replace(' ', "")
+        );
+        let mut cmd = [0u8; COMMAND_V2_LEN];
+        let c = Command {
+            hold: false,
+            seq: 9,
+            valve_v: 7.5,
+        };
+        encode_command(&c, 42, &key(), &mut cmd);
+        assert_eq!(
+            hex(&cmd),
+            "4843434d020000002a000000090000000000000000001e40fec8bf4e64b34d3f40e69e0f905f6364"
+        );
+    }
+
+    #[test]
+    fn round_trip_and_every_forgery_is_refused() {
+        let (k, other) = (key(), Key::from_hex(&"ab".repeat(32)).unwrap());
+        let mut out = [0u8; FEEDBACK_V3_LEN];
+        encode_feedback(&fb(), 42, &k, &mut out);
+        assert_eq!(decode_feedback(&out, &k), Ok((fb(), 42)));
+        assert_eq!(decode_feedback(&out, &other), Err(Bad::Auth));
+        for i in 0..FEEDBACK_V3_LEN * 8 {
+            let mut flipped = out;
+            flipped[i / 8] ^= 1 << (i % 8);
+            assert!(decode_feedback(&flipped, &k).is_err(), "bit {i}");
+        }
+        let c = Command {
+            hold: true,
+            seq: 3,
+            valve_v: 6.0,
+        };
+        let mut cmd = [0u8; COMMAND_V2_LEN];
+        encode_command(&c, 5, &k, &mut cmd);
+        assert_eq!(decode_command(&cmd, &k), Ok((c, 5)));
+        assert_eq!(decode_command(&cmd, &other), Err(Bad::Auth));
+        // the unauthenticated versions are not accepted for the authenticated ones
+        let mut v2 = [0u8; crate::protocol::FEEDBACK_LEN];
+        fb().encode(&mut v2);
+        assert_eq!(decode_feedback(&v2, &k), Err(Bad::Length));
+    }
+
+    #[test]
+    fn key_files_are_checked() {
+        assert!(Key::from_hex("abc").is_err());
+        assert!(Key::from_hex(&"zz".repeat(32)).is_err());
+        let dir = std::env::temp_dir().join(format!("heavecomp-key-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("plant.key");
+        std::fs::write(&f, format!("{}\n", "0f".repeat(32))).unwrap();
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::PermissionsExt;
+            std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o644)).unwrap();
+            let e = Key::load(&f).unwrap_err();
+            assert!(
+                e.contains("mode 644 lets group or others read the key"),
+                "{e}"
+            );
+            std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o600)).unwrap();
+        }
+        assert!(Key::load(&f).is_ok());
+        std::fs::remove_dir_all(&dir).ok();
+    }
+}
