@@ -81,21 +81,23 @@ impl Key {
         Self::from_hex(&text).map_err(|e| format!("{}: {e}", path.display()))
     }
 
-    fn tag(&self, bytes: &[u8]) -> [u8; TAG_LEN] {
+    /// HMAC-SHA256 of `bytes` under the key, ready to finalise or verify.
+    fn mac(&self, bytes: &[u8]) -> Hmac<Sha256> {
         let mut mac = <Hmac<Sha256> as Mac>::new_from_slice(&self.0)
             .unwrap_or_else(|_| unreachable!("HMAC takes any key length"));
         mac.update(bytes);
-        let full = mac.finalize().into_bytes();
+        mac
+    }
+
+    fn tag(&self, bytes: &[u8]) -> [u8; TAG_LEN] {
+        let full = self.mac(bytes).finalize().into_bytes();
         let mut t = [0u8; TAG_LEN];
         t.copy_from_slice(&full[..TAG_LEN]);
         t
     }
 
     fn verify(&self, bytes: &[u8], tag: &[u8]) -> bool {
-        let mut mac = <Hmac<Sha256> as Mac>::new_from_slice(&self.0)
-            .unwrap_or_else(|_| unreachable!("HMAC takes any key length"));
-        mac.update(bytes);
-        mac.verify_truncated_left(tag).is_ok()
+        self.mac(bytes).verify_truncated_left(tag).is_ok()
     }
 }
 
