@@ -1,4 +1,4 @@
-"""How small can a linear predictor's error be? Two of the issue's targets, bounded from below.
+"""How small can a linear predictor's error be? Two of the prediction targets, bounded from below.
 
 1. At 0.25 s on a record with the thesis's noise added.
 2. At 5 s on the clean record (the target is half the thesis method's error there).
