@@ -1,4 +1,4 @@
-"""The heave predictors on real records they were not developed on (issue #4's "held-out records").
+"""The heave predictors on real records they were not developed on (held-out records).
 
 Every method and default in heavecomp was chosen on the records in ``../shared/data`` (a Seapath
 MRU, two Datawell buoys, a flume). This script scores them, unchanged, on three sea-surface records
@@ -18,7 +18,7 @@ checked against its published SHA-256; the records are not redistributed with he
 
 For each record: every method's NRMSE by the one scoring rule (``heavecomp.prediction``), clean
 and with the thesis's noise (uniform in ±0.05 m at 20 Hz, scored against the clean record); the
-issue's three ratios; and the in-sample least-squares floor of a linear predictor with 20 s and
+project's three target ratios; and the in-sample least-squares floor of a linear predictor with 20 s and
 60 s of memory (``prediction_floors.floor``, on the first gap-free 2 h), below which no linear
 predictor can be expected to go.
 
