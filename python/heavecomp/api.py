@@ -359,22 +359,27 @@ def _heave_record(path, fill_gaps: bool, until_s: float | None = None):
     return rec.t_s, rec.heave_m
 
 
-def resolved_scenario(s: dict[str, Any]) -> dict[str, Any]:
-    """The scenario with every rule applied and every default filled in, as it runs (Rust's
-    ``Scenario::resolve``). A best controller on a simulated plant whose model Rust has not
-    recorded gets the model identified here first (system identification is Python's)."""
+def _with_model(s: dict[str, Any]) -> dict[str, Any]:
+    """``s``, with a best controller on a simulated plant whose model Rust has not recorded given
+    the model identified here (system identification is Python's)."""
     ctrl = s.get("controller") or {}
     if ctrl.get("kind") == "best" and ctrl.get("model") is None:
         plant = s.get("plant") or {"kind": "identified"}
         if _core.recorded_model(plant) is None:
-            s = {**s, "controller": {**ctrl, "model": _identified_model(plant)}}
-    return _core.resolve_scenario(s)
+            return {**s, "controller": {**ctrl, "model": _identified_model(plant)}}
+    return s
+
+
+def resolved_scenario(s: dict[str, Any]) -> dict[str, Any]:
+    """The scenario with every rule applied and every default filled in, as it runs (Rust's
+    ``Scenario::resolve``)."""
+    return _core.resolve_scenario(_with_model(s))
 
 
 def run_scenario(s: dict[str, Any]) -> RunResult:
-    """Runs a scenario dict (:func:`resolved_scenario`) in Rust (GIL released) and wraps the result."""
-    resolved = resolved_scenario(s)
-    return RunResult._from_core(_core.run_scenario(resolved), resolved)
+    """Runs a scenario dict in Rust (resolved there once; GIL released) and wraps the result."""
+    out = _core.run_scenario(_with_model(s))
+    return RunResult._from_core(out, out["scenario"])
 
 
 def run(base: dict[str, Any] | None = None, **options: Any) -> RunResult:

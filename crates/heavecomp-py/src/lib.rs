@@ -263,15 +263,19 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
 /// defaults) and returns a dict with `trace` (NumPy arrays), `metrics`, `true_metrics` (a noisy
 /// reference's, against the noise-free set-point; else None), `payload_metrics` (an elastic
 /// cable's payload motion; else None), `solve_time`, `wall_time_s`,
-/// `controller` and `plant`. Releases the GIL while simulating.
+/// `controller` and `plant`, and `scenario`: the scenario as it ran (`Scenario::resolve`).
+/// Releases the GIL while simulating.
 #[pyfunction]
 fn run_scenario<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let sc: Scenario = parse("scenario", scenario)?;
-    let r = interruptible(py, |stop| heavecomp_sim::runner::run_until(&sc, stop))?;
-    result_to_py(py, r.map_err(to_py_err)?)
+    let resolved = sc.resolve().map_err(to_py_err)?;
+    let r = interruptible(py, |stop| heavecomp_sim::runner::run_until(&resolved, stop))?;
+    let out = result_to_py(py, r.map_err(to_py_err)?)?;
+    out.set_item("scenario", pythonize::pythonize(py, &resolved)?)?;
+    Ok(out)
 }
 
 /// Runs `f` on a worker thread with the GIL released while this thread checks for signals every

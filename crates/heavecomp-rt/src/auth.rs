@@ -103,26 +103,18 @@ impl Key {
 
 /// Encodes feedback of plant epoch `epoch` (version 3).
 pub fn encode_feedback(fb: &Feedback, epoch: u32, key: &Key, out: &mut [u8; FEEDBACK_V3_LEN]) {
-    out[0..4].copy_from_slice(b"HCFB");
-    out[4] = 3;
-    out[5] = u8::from(fb.restarted) * RESTARTED + u8::from(fb.tension_n.is_some()) * TENSION_VALID;
-    out[6] = 0;
-    out[7] = 0;
-    out[8..12].copy_from_slice(&epoch.to_le_bytes());
-    out[12..16].copy_from_slice(&fb.seq.to_le_bytes());
+    let flags =
+        u8::from(fb.restarted) * RESTARTED + u8::from(fb.tension_n.is_some()) * TENSION_VALID;
+    put_header(out, b"HCFB", 3, flags, epoch, fb.seq);
     out[16..24].copy_from_slice(&fb.time_s.to_le_bytes());
     out[24..32].copy_from_slice(&fb.position_rev.to_le_bytes());
     out[32..40].copy_from_slice(&fb.tension_n.unwrap_or(0.0).to_le_bytes());
-    let tag = key.tag(&out[..40]);
-    out[40..56].copy_from_slice(&tag);
+    sign(out, key);
 }
 
 /// Decodes and authenticates feedback (version 3 only): the feedback and the plant's epoch.
 pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
-    header(b, FEEDBACK_V3_LEN, b"HCFB", 3)?;
-    if !key.verify(&b[..40], &b[40..56]) {
-        return Err(Bad::Auth);
-    }
+    open(b, FEEDBACK_V3_LEN, b"HCFB", 3, key)?;
     let fb = Feedback {
         restarted: b[5] & RESTARTED != 0,
         seq: u32_at(b, 12),
@@ -142,24 +134,14 @@ pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
 
 /// Encodes a command for plant epoch `epoch` (version 2).
 pub fn encode_command(c: &Command, epoch: u32, key: &Key, out: &mut [u8; COMMAND_V2_LEN]) {
-    out[0..4].copy_from_slice(b"HCCM");
-    out[4] = 2;
-    out[5] = u8::from(c.hold);
-    out[6] = 0;
-    out[7] = 0;
-    out[8..12].copy_from_slice(&epoch.to_le_bytes());
-    out[12..16].copy_from_slice(&c.seq.to_le_bytes());
+    put_header(out, b"HCCM", 2, u8::from(c.hold), epoch, c.seq);
     out[16..24].copy_from_slice(&c.valve_v.to_le_bytes());
-    let tag = key.tag(&out[..24]);
-    out[24..40].copy_from_slice(&tag);
+    sign(out, key);
 }
 
 /// Decodes and authenticates a command (version 2 only): the command and the epoch it is for.
 pub fn decode_command(b: &[u8], key: &Key) -> Result<(Command, u32), Bad> {
-    header(b, COMMAND_V2_LEN, b"HCCM", 2)?;
-    if !key.verify(&b[..24], &b[24..40]) {
-        return Err(Bad::Auth);
-    }
+    open(b, COMMAND_V2_LEN, b"HCCM", 2, key)?;
     let c = Command {
         hold: b[5] == 1,
         seq: u32_at(b, 12),
@@ -169,6 +151,33 @@ pub fn decode_command(b: &[u8], key: &Key) -> Result<(Command, u32), Bad> {
         return Err(Bad::Field);
     }
     Ok((c, u32_at(b, 8)))
+}
+
+/// Bytes 0..16 of either datagram: magic, version, flags (or mode), reserved, epoch, seq.
+fn put_header(out: &mut [u8], magic: &[u8; 4], version: u8, flags: u8, epoch: u32, seq: u32) {
+    out[0..4].copy_from_slice(magic);
+    out[4] = version;
+    out[5] = flags;
+    out[6] = 0;
+    out[7] = 0;
+    out[8..12].copy_from_slice(&epoch.to_le_bytes());
+    out[12..16].copy_from_slice(&seq.to_le_bytes());
+}
+
+/// The tag over everything before it, in the datagram's last 16 bytes.
+fn sign(out: &mut [u8], key: &Key) {
+    let body = out.len() - TAG_LEN;
+    let tag = key.tag(&out[..body]);
+    out[body..].copy_from_slice(&tag);
+}
+
+/// Length, magic, version and reserved bytes, then the tag.
+fn open(b: &[u8], len: usize, magic: &[u8; 4], version: u8, key: &Key) -> Result<(), Bad> {
+    header(b, len, magic, version)?;
+    if !key.verify(&b[..len - TAG_LEN], &b[len - TAG_LEN..]) {
+        return Err(Bad::Auth);
+    }
+    Ok(())
 }
 
 fn header(b: &[u8], len: usize, magic: &[u8; 4], version: u8) -> Result<(), Bad> {
