@@ -96,7 +96,13 @@ def test_the_runtime_accepts_what_rt_config_writes(tmp_path, heavecomp_rt):
         timeout=300,
     )
     assert p.returncode == 0, p.stderr
+    # one new key for both, readable by its owner only, named relative to each file
+    key = tmp_path / "plant.key"
+    assert key.stat().st_mode & 0o777 == 0o600 and len(key.read_text().strip()) == 64
+    assert "a new key" in p.stderr
     cfg = tomllib.loads(rt.read_text())
+    assert cfg["plant"]["key_file"] == "plant.key" and cfg["plant"]["insecure_v1"] is False
+    assert tomllib.loads(hil.read_text())["key_file"] == "plant.key"
     assert cfg["motion"]["format"] == "psxn23" and "payload" in cfg["control"]
     assert tomllib.loads(hil.read_text())["heave"]["format"] == "psxn23"
     c = subprocess.run([heavecomp_rt, "check", "--config", rt], capture_output=True, text=True)
@@ -105,6 +111,16 @@ def test_the_runtime_accepts_what_rt_config_writes(tmp_path, heavecomp_rt):
         [heavecomp_rt.with_name("heavecomp-hil"), "check", "--config", hil], capture_output=True, text=True
     )
     assert h.returncode == 0, h.stderr
+    # a second run keeps the key the plant holds
+    before = key.read_text()
+    p = subprocess.run(
+        [sys.executable, "-m", "heavecomp", "rt-config", *args, "--out", str(rt)], capture_output=True, text=True
+    )
+    assert p.returncode == 0 and key.read_text() == before and "a new key" not in p.stderr, p.stderr
+    # without its key the runtime says what to do
+    key.unlink()
+    c = subprocess.run([heavecomp_rt, "check", "--config", rt], capture_output=True, text=True)
+    assert c.returncode == 1 and "plant.key_file" in c.stderr and "keygen" in c.stderr, c.stderr
     # and a value out of range is named
     rt.write_text(rt.read_text().replace("rate_hz = 20.0", "rate_hz = 5000.0", 1))
     c = subprocess.run([heavecomp_rt, "check", "--config", rt], capture_output=True, text=True)

@@ -7,6 +7,8 @@ ROOT=$(pwd)
 RT=$ROOT/target/release/heavecomp-rt
 HIL=$ROOT/target/release/heavecomp-hil
 LOG=$ROOT/tests/data/seapath-nbp1406-s330-2014-08-01.nmea.gz
+# the plant protocol's key, beside the example configurations (made once, never replaced)
+[ -f "$ROOT/examples/rt/plant.key" ] || $RT keygen --out "$ROOT/examples/rt/plant.key"
 mkdir -p "$1" && cd "$1"
 # real-time priority for the controller and the plant (needs root or CAP_SYS_NICE; else plain)
 FIFO="chrt -f"

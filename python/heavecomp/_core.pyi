@@ -1,6 +1,7 @@
 """Type stubs of the Rust extension ``heavecomp._core`` (crates/heavecomp-py): checked against the
 built module by ``python -m mypy.stubtest heavecomp._core`` in CI."""
 
+import os
 from collections.abc import Sequence
 from typing import Any
 
@@ -15,6 +16,7 @@ __all__ = [
     "resolve_scenario",
     "recorded_model",
     "runtime_configs",
+    "write_key",
     "best_profile",
     "check_tuned",
     "MAX_DEPTH",
@@ -61,8 +63,13 @@ def run_scenario(scenario: Any) -> dict[str, Any]: ...
 def resolve_scenario(scenario: Any = None) -> dict[str, Any]: ...
 def recorded_model(plant: Any) -> dict[str, Any] | None: ...
 def runtime_configs(
-    scenario: Any, motion_format: str, mru_rate_hz: float, smoothing_samples: int | None = None
+    scenario: Any,
+    motion_format: str,
+    mru_rate_hz: float,
+    key_file: str | os.PathLike[str],
+    smoothing_samples: int | None = None,
 ) -> tuple[dict[str, Any], dict[str, Any]]: ...
+def write_key(path: str | os.PathLike[str]) -> None: ...
 def best_profile(name: str) -> dict[str, Any]: ...
 def check_tuned(values: Any) -> dict[str, Any]: ...
 def payload_compensation(load: Any) -> dict[str, Any] | None: ...

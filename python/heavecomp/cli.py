@@ -166,20 +166,37 @@ def rt_config(
         float, typer.Option(help="The motion sensor's message rate [Hz] (the HIL plant sends at it).")
     ] = 200.0,
     telemetry: Annotated[str, typer.Option(help="The runtime's telemetry file.")] = "telemetry.jsonl",
+    key_file: Annotated[
+        Path | None,
+        typer.Option(
+            help="The plant protocol's pre-shared key file, made (mode 600) if it is not there; "
+            "the plant needs the same key. [default: plant.key beside --out]"
+        ),
+    ] = None,
     **options: Any,
 ) -> None:
     """Write the configuration that runs this controller in the real-time runtime (heavecomp-rt run),
     with the same values as `run` simulates — --controller best with its identified model, tuned values
-    and payload damping — and, with --hil-out, the HIL plant's (heavecomp-hil plant)."""
+    and payload damping — and, with --hil-out, the HIL plant's (heavecomp-hil plant). Both authenticate
+    the plant protocol with one key file."""
+    import os
+
     from heavecomp import rtconfig
 
     s = _scenario_from_options(options, reference_needed=False)
     fmt = MotionFormat(motion_format).value
-    rt = rtconfig.runtime_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz, telemetry=telemetry)
+    key = key_file if key_file is not None else out.parent / "plant.key"
+    # each file names the key relative to itself
+    rel = lambda cfg: os.path.relpath(key.absolute(), cfg.absolute().parent)  # noqa: E731
+    rt = rtconfig.runtime_config(
+        s, motion_format=fmt, mru_rate_hz=mru_rate_hz, telemetry=telemetry, key_file=rel(out)
+    )
     rtconfig.write_toml(rt, out, f"heavecomp-rt run --config {out.name}  (written by heavecomp rt-config)")
     typer.echo(f"wrote {out}", err=True)
+    if rtconfig.write_key(key):
+        typer.echo(f"wrote {key}: a new key, readable by you only; give the plant the same key", err=True)
     if hil_out is not None:
-        hil = rtconfig.hil_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz)
+        hil = rtconfig.hil_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz, key_file=rel(hil_out))
         comment = f"heavecomp-hil plant --config {hil_out.name}  (written by heavecomp rt-config)"
         rtconfig.write_toml(hil, hil_out, comment)
         typer.echo(f"wrote {hil_out}", err=True)

@@ -1,6 +1,7 @@
 //! Memory soak: the runtime at 1 kHz against the HIL plant (identified plant, a 0.1 Hz heave from
 //! the ship at 1 kHz) in simulated time, for an hour by default; prints the runtime's resident
-//! memory after a minute and at the end, and the growth between (target: at most 64 kB).
+//! memory after a minute and at the end, and the growth between (target: at most 64 kB), on the
+//! authenticated plant protocol.
 //!
 //! ```text
 //! cargo run --release -p heavecomp-hil --example soak -- [simulated seconds, default 3600]
@@ -23,14 +24,15 @@ fn rss_bytes() -> u64 {
         .map_or(0, |pages| pages * 4096)
 }
 
-fn rig_configs(duration_s: f64) -> (RtConfig, HilConfig) {
+fn rig_configs(duration_s: f64, key: &std::path::Path) -> (RtConfig, HilConfig) {
     let rt = RtConfig::from_toml(&format!(
         "rate_hz = 1000.0\nduration_s = {duration_s}\n[motion]\nformat = \"tss1\"\nmax_rate_hz = 1000.0\n\
-         [control.controller]\nkind = \"pid\"\nts_s = 0.001\n"
+         [plant]\nkey_file = {key:?}\n[control.controller]\nkind = \"pid\"\nts_s = 0.001\n"
     ))
     .expect("the soak's runtime configuration");
     let hil = HilConfig {
         duration_s: Some(duration_s),
+        key_file: Some(key.into()),
         heave: Some(HeaveConfig {
             reference: ReferenceConfig::Sine {
                 freq_hz: 0.1,
@@ -55,9 +57,15 @@ fn main() {
         .unwrap_or(3600.0);
     let warm = 60.0f64.min(total / 2.0);
     let t0 = Instant::now();
-    let (rt, hil) = rig_configs(total);
+    let dir = std::env::temp_dir().join(format!("heavecomp-soak-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a temporary directory");
+    let key = dir.join("plant.key");
+    heavecomp_rt::auth::Key::generate()
+        .and_then(|k| k.write_new(&key))
+        .expect("a key");
+    let (rt, hil) = rig_configs(total, &key);
     // the ship's heave is sampled for the whole run up front; the runtime's memory is what grows
-    let mut rig = SimRig::new(&rt, &hil).expect("rig");
+    let mut rig = SimRig::new(&rt, &hil).expect("rig").without_command_log();
     let marks = std::rc::Rc::new(std::cell::Cell::new(0u64));
     let m = marks.clone();
     rig.at(warm, move || m.set(rss_bytes()));
@@ -75,4 +83,5 @@ fn main() {
         s.hold_periods,
         s.missed_deadlines,
     );
+    std::fs::remove_dir_all(&dir).ok();
 }

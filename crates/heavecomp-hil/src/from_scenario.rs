@@ -1,15 +1,17 @@
 //! The runtime's and the HIL plant's configurations from a scenario: the controller a simulation
 //! runs — `best` with its model and tuned values, its valve corrections, its payload damping — on
 //! the machine, and the plant and heave it ran on behind the plant protocol. The scenario is
-//! resolved first ([`Scenario::resolve`]), so both run the values the simulation ran.
+//! resolved first ([`Scenario::resolve`]), so both run the values the simulation ran. Both speak
+//! the authenticated plant protocol with the key in `key_file` (`heavecomp-rt keygen` makes one).
 
 use crate::plant::HilConfig;
 use crate::ship::HeaveConfig;
 use heavecomp_core::pipeline::LoopConfig;
 use heavecomp_core::preview::PreviewMode;
-use heavecomp_rt::config::{MotionConfig, MotionFormat, RtConfig};
+use heavecomp_rt::config::{MotionConfig, MotionFormat, PlantIoConfig, RtConfig};
 use heavecomp_rt::runtime::RtError;
 use heavecomp_sim::Scenario;
+use std::path::Path;
 
 /// The motion sensor a scenario's runtime reads.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,9 +45,14 @@ fn check_rate(sensor: &Sensor) -> Result<(), RtError> {
 }
 
 /// The runtime configuration that runs `scenario`'s controller (default addresses and
-/// fail-safe; no telemetry), for the scenario's `duration_s` if it sets one (else until stopped).
-/// The preview must be one a runtime can have (`hold` or a predictor).
-pub fn rt_config(scenario: &Scenario, sensor: Sensor) -> Result<RtConfig, RtError> {
+/// fail-safe; no telemetry; the plant protocol authenticated with `key_file`), for the scenario's
+/// `duration_s` if it sets one (else until stopped). The preview must be one a runtime can have
+/// (`hold` or a predictor).
+pub fn rt_config(
+    scenario: &Scenario,
+    sensor: Sensor,
+    key_file: &Path,
+) -> Result<RtConfig, RtError> {
     let s = scenario
         .resolve()
         .map_err(|e| RtError::Control(e.to_string()))?;
@@ -68,7 +75,10 @@ pub fn rt_config(scenario: &Scenario, sensor: Sensor) -> Result<RtConfig, RtErro
         rate_hz: 1.0 / ts,
         duration_s: scenario.duration_s,
         motion,
-        plant: Default::default(),
+        plant: PlantIoConfig {
+            key_file: Some(key_file.into()),
+            ..Default::default()
+        },
         control: LoopConfig {
             controller: s.controller.clone(),
             valve: s.valve.clone(),
@@ -83,8 +93,13 @@ pub fn rt_config(scenario: &Scenario, sensor: Sensor) -> Result<RtConfig, RtErro
 }
 
 /// The HIL plant configuration for `scenario`: its plant, the valve whose dither the driver adds,
-/// and the ship sending its reference as `sensor` datagrams over its duration and scoring window.
-pub fn hil_config(scenario: &Scenario, sensor: Sensor) -> Result<HilConfig, RtError> {
+/// and the ship sending its reference as `sensor` datagrams over its duration and scoring window,
+/// the plant protocol authenticated with `key_file`.
+pub fn hil_config(
+    scenario: &Scenario,
+    sensor: Sensor,
+    key_file: &Path,
+) -> Result<HilConfig, RtError> {
     let s = scenario
         .resolve()
         .map_err(|e| RtError::Control(e.to_string()))?;
@@ -100,6 +115,7 @@ pub fn hil_config(scenario: &Scenario, sensor: Sensor) -> Result<HilConfig, RtEr
             score_from_s: s.score_from_s,
             score_to_s: s.score_to_s,
         }),
+        key_file: Some(key_file.into()),
         ..Default::default()
     })
 }

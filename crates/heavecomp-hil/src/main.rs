@@ -54,11 +54,7 @@ fn fail(e: impl std::fmt::Display) -> ! {
 
 /// Reads a HIL plant configuration, or exits naming the file and the problem.
 fn hil_config(p: &std::path::Path) -> HilConfig {
-    let text = std::fs::read_to_string(p).unwrap_or_else(|e| fail(format!("{}: {e}", p.display())));
-    toml::from_str::<HilConfig>(&text).unwrap_or_else(|e| {
-        let msg = heavecomp_core::error::with_suggestion(&e.to_string());
-        fail(format!("{}: {msg}", p.display()))
-    })
+    HilConfig::load(p).unwrap_or_else(|e| fail(e))
 }
 
 fn main() {

@@ -68,8 +68,12 @@ pub struct HilConfig {
     pub faults: HilFaults,
     /// The pre-shared key file of the authenticated plant protocol (the runtime's
     /// `plant.key_file`): feedback version 3, and only authenticated commands of the current
-    /// epoch are taken. Default none: the CRC-checked versions.
+    /// epoch are taken. A relative path is taken from the configuration file's directory.
+    /// Required, unless `insecure_v1`.
     pub key_file: Option<std::path::PathBuf>,
+    /// Speak the unauthenticated, CRC-checked versions instead (the runtime's
+    /// `plant.insecure_v1`). Default false.
+    pub insecure_v1: bool,
     /// The plant's first epoch (raised by one at each restart), the authenticated protocol's; a
     /// real plant takes its boot count or start time. Default 1.
     pub epoch: u32,
@@ -91,6 +95,7 @@ impl Default for HilConfig {
             duration_s: None,
             faults: HilFaults::default(),
             key_file: None,
+            insecure_v1: false,
             epoch: 1,
             heave: None,
         }
@@ -154,6 +159,19 @@ pub fn run(cfg: &HilConfig, stop: &AtomicBool) -> Result<HilSummary, RtError> {
     Ok(world.summary())
 }
 
+impl HilConfig {
+    /// Reads a TOML file; a relative `key_file` is taken from the file's directory.
+    pub fn load(path: &std::path::Path) -> Result<Self, String> {
+        let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let mut cfg = toml::from_str::<HilConfig>(&text).map_err(|e| {
+            let msg = heavecomp_core::error::with_suggestion(&e.to_string());
+            format!("{}: {msg}", path.display())
+        })?;
+        cfg.key_file = cfg.key_file.map(|k| heavecomp_rt::config::beside(path, k));
+        Ok(cfg)
+    }
+}
+
 /// Checks a configuration as [`run`] does at start-up, without binding its command socket.
 pub fn check(cfg: &HilConfig) -> Result<(), RtError> {
     prepare(cfg).map(|_| ())
@@ -161,9 +179,31 @@ pub fn check(cfg: &HilConfig) -> Result<(), RtError> {
 
 /// The plant, the valve driver, the configuration with the heave's duration filled in, and the
 /// ship; or what is wrong with the configuration.
+#[allow(clippy::type_complexity)]
 fn prepare(
     cfg: &HilConfig,
-) -> Result<(AnyPlant, ValveCorrection, HilConfig, Option<ShipMotion>), RtError> {
+) -> Result<
+    (
+        AnyPlant,
+        ValveCorrection,
+        HilConfig,
+        Option<ShipMotion>,
+        Option<Key>,
+    ),
+    RtError,
+> {
+    heavecomp_rt::config::check_link(
+        "hil",
+        cfg.key_file.as_deref(),
+        cfg.insecure_v1,
+        "heavecomp-rt keygen --out plant.key",
+    )
+    .map_err(|e| RtError::Control(e.to_string()))?;
+    let key = cfg
+        .key_file
+        .as_deref()
+        .map(|p| Key::load(p).map_err(|e| RtError::Control(format!("key_file: {e}"))))
+        .transpose()?;
     let plant = AnyPlant::new(&cfg.plant).map_err(|e| RtError::Control(e.to_string()))?;
     let valve = ValveCorrection::new(&cfg.valve).map_err(|e| RtError::Control(e.to_string()))?;
     let timeout_ok = cfg.command_timeout_s.is_finite() && cfg.command_timeout_s > 0.0;
@@ -192,7 +232,7 @@ fn prepare(
             Some(ShipMotion::new(h, d)?)
         }
     };
-    Ok((plant, valve, cfg, ship))
+    Ok((plant, valve, cfg, ship, key))
 }
 
 /// Which way a datagram the HIL plant makes goes.
@@ -425,12 +465,7 @@ macro_rules! each {
 impl AnyWorld {
     /// The world of a checked configuration (the heave's duration filled in).
     pub fn new(cfg: &HilConfig) -> Result<Self, RtError> {
-        let (plant, valve, cfg, ship) = prepare(cfg)?;
-        let key = cfg
-            .key_file
-            .as_deref()
-            .map(|p| Key::load(p).map_err(|e| RtError::Control(format!("key_file: {e}"))))
-            .transpose()?;
+        let (plant, valve, cfg, ship, key) = prepare(cfg)?;
         Ok(match plant {
             AnyPlant::Identified(p) => {
                 AnyWorld::Identified(HilWorld::new(p, valve, cfg, ship, key))

@@ -32,8 +32,9 @@ pub struct SimRig {
     /// Datagrams from elsewhere, delivered at the first period at or after their time
     /// ([`SimRig::inject`]).
     injected: Vec<Injected>,
-    /// Every command the runtime sent: (time [s], valve signal [V], hold).
+    /// Every command the runtime sent: (time [s], valve signal [V], hold), unless not kept.
     sent: Vec<(f64, f64, bool)>,
+    keep_sent: bool,
     /// The ship's datagrams in these windows [s] are lost ([`SimRig::lose_motion`]).
     lost_motion: Vec<[f64; 2]>,
 }
@@ -70,8 +71,15 @@ impl SimRig {
             hooks: Vec::new(),
             injected: Vec::new(),
             sent: Vec::new(),
+            keep_sent: true,
             lost_motion: Vec::new(),
         })
+    }
+
+    /// Keeps no log of the commands (a long run whose memory is measured).
+    pub fn without_command_log(mut self) -> Self {
+        self.keep_sent = false;
+        self
     }
 
     /// Loses the ship's MRU datagrams sent within [from, to] s (a sensor dropout).
@@ -90,7 +98,8 @@ impl SimRig {
         });
     }
 
-    /// Every command the runtime sent: (time [s], valve signal [V], hold flag).
+    /// Every command the runtime sent: (time [s], valve signal [V], hold flag) (none
+    /// [`SimRig::without_command_log`]).
     pub fn commands(&self) -> &[(f64, f64, bool)] {
         &self.sent
     }
@@ -205,7 +214,7 @@ impl Io for SimRig {
             }
             _ => None,
         };
-        if let Some((v, hold)) = sent {
+        if let (Some((v, hold)), true) = (sent, self.keep_sent) {
             self.sent.push((self.now_s, v, hold));
         }
         self.commands.push_back(datagram.to_vec());

@@ -7,6 +7,10 @@
 //! * A **fault** must hold the valve neutral in the very period it becomes visible, and control
 //!   must resume once it is over (recovery time measured).
 //!
+//! The matrix runs the unauthenticated protocol (`insecure_v1`), whose sequence and plausibility
+//! checks it probes with forged plain datagrams; the authenticated one refuses those before
+//! (`feedback.length`), and the last test shows it runs the same and refuses its own forgeries.
+//!
 //! `cargo test -p heavecomp-hil --test fault_matrix -- --nocapture` prints the matrix
 //! (docs/runtime.md shows it).
 
@@ -21,17 +25,22 @@ use heavecomp_sim::reference::ReferenceConfig;
 use std::net::SocketAddr;
 use std::sync::atomic::AtomicBool;
 
+mod common;
+use common::key_file;
+
 const RUN_S: f64 = 20.0;
 const AT: f64 = 5.0;
 
 fn configs(faults: HilFaults) -> (RtConfig, HilConfig) {
     let rt = RtConfig::from_toml(&format!(
-        "rate_hz = 20.0\nduration_s = {RUN_S}\n[motion]\nformat = \"tss1\"\n[control.controller]\nkind = \"pid\"\n"
+        "rate_hz = 20.0\nduration_s = {RUN_S}\n[motion]\nformat = \"tss1\"\n[plant]\ninsecure_v1 = true\n\
+         [control.controller]\nkind = \"pid\"\n"
     ))
     .unwrap();
     let hil = HilConfig {
         duration_s: Some(RUN_S + 0.1),
         faults,
+        insecure_v1: true,
         heave: Some(HeaveConfig {
             reference: ReferenceConfig::Sine {
                 freq_hz: 0.1,
@@ -293,20 +302,6 @@ fn faults_hold_neutral_in_the_period_they_are_seen_and_control_resumes() {
     }
 }
 
-/// A key file readable by its owner only.
-fn key_file(name: &str, hex: &str) -> std::path::PathBuf {
-    let dir = std::env::temp_dir().join(format!("heavecomp-auth-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let f = dir.join(name);
-    std::fs::write(&f, hex).unwrap();
-    #[cfg(unix)]
-    {
-        use std::os::unix::fs::PermissionsExt;
-        std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o600)).unwrap();
-    }
-    f
-}
-
 fn run_keyed(
     rt_key: Option<&std::path::Path>,
     hil_key: Option<&std::path::Path>,
@@ -315,7 +310,9 @@ fn run_keyed(
 ) -> (Summary, Commands, heavecomp_hil::plant::HilSummary) {
     let (mut rt, mut hil) = configs(faults);
     rt.plant.key_file = rt_key.map(Into::into);
+    rt.plant.insecure_v1 = rt_key.is_none();
     hil.key_file = hil_key.map(Into::into);
+    hil.insecure_v1 = hil_key.is_none();
     let mut rig = SimRig::new(&rt, &hil).unwrap();
     probe(&mut rig);
     let s = runtime::run_with(&rt, &mut rig, &AtomicBool::new(false)).unwrap();
@@ -379,5 +376,5 @@ fn the_authenticated_protocol_runs_as_the_plain_one_and_refuses_forgeries() {
     let (_, _, deaf) = run_keyed(None, k, HilFaults::default(), |_| {});
     assert_eq!(deaf.commands, 0, "{deaf:?}");
     assert!(deaf.rejected > 300, "{deaf:?}");
-    std::fs::remove_dir_all(key.parent().unwrap()).ok();
+    std::fs::remove_file(&key).ok();
 }

@@ -6,6 +6,9 @@ use heavecomp_hil::sim;
 use heavecomp_rt::config::MotionFormat;
 use heavecomp_sim::Scenario;
 
+mod common;
+use common::rig_key;
+
 /// best on the hydraulic plant following a 0.1 Hz, 1 m heave for 60 s, scored from 20 s, the
 /// set-point held (a runtime cannot see the future), a TSS1 sensor (1 cm) at the loop's 20 Hz.
 fn scenario() -> Scenario {
@@ -27,8 +30,8 @@ const TSS1_20HZ: Sensor = Sensor {
 fn a_simulated_run_repeats_to_the_bit() {
     let s = scenario();
     let (rt, hil) = (
-        rt_config(&s, TSS1_20HZ).unwrap(),
-        hil_config(&s, TSS1_20HZ).unwrap(),
+        rt_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
+        hil_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
     );
     let a = sim::run(&rt, &hil).unwrap();
     let b = sim::run(&rt, &hil).unwrap();
@@ -48,8 +51,8 @@ fn a_simulated_run_repeats_to_the_bit() {
 fn best_on_the_runtime_agrees_with_the_offline_run() {
     let s = scenario();
     let (rt, hil) = (
-        rt_config(&s, TSS1_20HZ).unwrap(),
-        hil_config(&s, TSS1_20HZ).unwrap(),
+        rt_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
+        hil_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
     );
     assert_eq!(rt.control.controller.name(), "best");
     let (_, plant) = sim::run(&rt, &hil).unwrap();
@@ -92,9 +95,9 @@ fn the_runtime_damps_the_payload_as_offline_and_falls_back_without_a_load_cell()
         rate_hz: 200.0,
         smoothing_samples: Some(20),
     };
-    let rt = rt_config(&s, sensor).unwrap();
+    let rt = rt_config(&s, sensor, &rig_key()).unwrap();
     let payload = |lost: Option<[f64; 2]>| {
-        let mut hil = hil_config(&s, sensor).unwrap();
+        let mut hil = hil_config(&s, sensor, &rig_key()).unwrap();
         hil.faults = HilFaults {
             tension_lost_s: lost,
             ..Default::default()

@@ -404,14 +404,16 @@ fn resolve_scenario<'py>(
 /// The real-time runtime's configuration (`heavecomp-rt run --config`) and the HIL plant's
 /// (`heavecomp-hil plant --config`) that run `scenario` on the machine, as dicts
 /// (`heavecomp_hil::from_scenario`): `motion_format` is "tss1" or "psxn23", `mru_rate_hz` the
-/// sensor's rate, `smoothing_samples` its smoothing (None: 0.1 s of samples).
+/// sensor's rate, `key_file` the plant protocol's key (as the files name it), `smoothing_samples`
+/// the sensor's smoothing (None: 0.1 s of samples).
 #[pyfunction]
-#[pyo3(signature = (scenario, motion_format, mru_rate_hz, smoothing_samples=None))]
+#[pyo3(signature = (scenario, motion_format, mru_rate_hz, key_file, smoothing_samples=None))]
 fn runtime_configs<'py>(
     py: Python<'py>,
     scenario: &Bound<'py, PyAny>,
     motion_format: &str,
     mru_rate_hz: f64,
+    key_file: std::path::PathBuf,
     smoothing_samples: Option<usize>,
 ) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyAny>)> {
     use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
@@ -437,12 +439,21 @@ fn runtime_configs<'py>(
         }
         e => ConfigError::new_err(e.to_string()),
     };
-    let rt = rt_config(&sc, sensor).map_err(rt_err)?;
-    let hil = hil_config(&sc, sensor).map_err(rt_err)?;
+    let rt = rt_config(&sc, sensor, &key_file).map_err(rt_err)?;
+    let hil = hil_config(&sc, sensor, &key_file).map_err(rt_err)?;
     Ok((
         pythonize::pythonize(py, &rt)?,
         pythonize::pythonize(py, &hil)?,
     ))
+}
+
+/// Writes a new pre-shared key for the authenticated plant protocol to `path` (readable by its
+/// owner only; an existing file is never overwritten: `heavecomp-rt keygen`).
+#[pyfunction]
+fn write_key(path: std::path::PathBuf) -> PyResult<()> {
+    heavecomp_rt::auth::Key::generate()
+        .and_then(|k| k.write_new(&path))
+        .map_err(pyo3::exceptions::PyOSError::new_err)
 }
 
 /// The recorded identified model of a simulated plant (a dict in the layout of `PlantConfig`), or
@@ -670,6 +681,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(resolve_scenario, m)?)?;
     m.add_function(wrap_pyfunction!(recorded_model, m)?)?;
     m.add_function(wrap_pyfunction!(runtime_configs, m)?)?;
+    m.add_function(wrap_pyfunction!(write_key, m)?)?;
     m.add_function(wrap_pyfunction!(best_profile, m)?)?;
     m.add_function(wrap_pyfunction!(check_tuned, m)?)?;
     m.add("MAX_DEPTH", MAX_DEPTH)?;

@@ -22,7 +22,8 @@
 //! The plant takes a command only with a valid tag and its own current epoch. HMAC-SHA256 is the
 //! choice because PLC and DAQ runtimes have it (IEC 62443 devices, OpenSSL, mbedTLS, wolfSSL), its
 //! truncation to 128 bits is standard (RFC 2104 §5), and RustCrypto's `hmac` verifies in constant
-//! time. The key file holds 64 hexadecimal digits and must not be readable by group or others.
+//! time. The key file holds 64 hexadecimal digits and must not be readable by group or others;
+//! `heavecomp-rt keygen --out FILE` makes one from the operating system's random source.
 
 use crate::protocol::{f64_at, u32_at, Bad, Command, Feedback};
 use hmac::{Hmac, Mac};
@@ -63,7 +64,14 @@ impl Key {
 
     /// Reads a key file, refusing one that group or others may read (Unix permissions).
     pub fn load(path: &Path) -> Result<Self, String> {
-        let meta = std::fs::metadata(path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let meta = std::fs::metadata(path).map_err(|e| match e.kind() {
+            std::io::ErrorKind::NotFound => format!(
+                "{0}: no such file: make a key with `heavecomp-rt keygen --out {0}` and give the \
+                 plant the same key",
+                path.display()
+            ),
+            _ => format!("{}: {e}", path.display()),
+        })?;
         #[cfg(unix)]
         {
             use std::os::unix::fs::PermissionsExt;
@@ -79,6 +87,30 @@ impl Key {
         let _ = meta;
         let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
         Self::from_hex(&text).map_err(|e| format!("{}: {e}", path.display()))
+    }
+
+    /// A fresh key from the operating system's random source.
+    pub fn generate() -> Result<Self, String> {
+        let mut k = [0u8; 32];
+        getrandom::fill(&mut k).map_err(|e| format!("no random source: {e}"))?;
+        Ok(Self(k))
+    }
+
+    /// Writes the key to a new file (64 hexadecimal digits and a newline), readable by its owner
+    /// only; an existing file is never overwritten (the plant holds that key).
+    pub fn write_new(&self, path: &Path) -> Result<(), String> {
+        use std::io::Write;
+        let mut opts = std::fs::OpenOptions::new();
+        opts.write(true).create_new(true);
+        #[cfg(unix)]
+        {
+            use std::os::unix::fs::OpenOptionsExt;
+            opts.mode(0o600);
+        }
+        let hex: String = self.0.iter().map(|b| format!("{b:02x}")).collect();
+        opts.open(path)
+            .and_then(|mut f| f.write_all(format!("{hex}\n").as_bytes()))
+            .map_err(|e| format!("{}: {e}", path.display()))
     }
 
     /// HMAC-SHA256 of `bytes` under the key, ready to finalise or verify.
@@ -295,6 +327,15 @@ mod tests {
             std::fs::set_permissions(&f, std::fs::Permissions::from_mode(0o600)).unwrap();
         }
         assert!(Key::load(&f).is_ok());
+        // a generated key: owner-only, loads back, never overwrites
+        let g = dir.join("new.key");
+        let k = Key::generate().unwrap();
+        k.write_new(&g).unwrap();
+        assert_eq!(Key::load(&g).unwrap(), k);
+        let e = Key::generate().unwrap().write_new(&g).unwrap_err();
+        assert!(e.contains("exists"), "{e}");
+        assert_eq!(Key::load(&g).unwrap(), k);
+        assert_ne!(Key::generate().unwrap(), k);
         std::fs::remove_dir_all(&dir).ok();
     }
 }

@@ -168,12 +168,16 @@ pub struct PlantIoConfig {
     /// `feedback.foreign`. Default `command_to`: the plant answers from where it takes commands.
     #[serde(default)]
     pub peer: Option<String>,
-    /// A file with the pre-shared key (64 hexadecimal digits, readable by its owner only): the
-    /// plant protocol is then the authenticated one ([`crate::auth`]: feedback version 3, command
-    /// version 2), and unauthenticated feedback is refused. Default none: the CRC-checked
-    /// versions 1–2, for a plant on a trusted link.
+    /// The file with the pre-shared key of the authenticated plant protocol ([`crate::auth`]:
+    /// feedback version 3, command version 2; 64 hexadecimal digits, readable by its owner only,
+    /// made by `heavecomp-rt keygen`). A relative path is taken from the configuration file's
+    /// directory. Required, unless `insecure_v1`.
     #[serde(default)]
     pub key_file: Option<PathBuf>,
+    /// Speak the unauthenticated, CRC-checked versions (feedback 1–2, command 1) instead: only for
+    /// a plant on a trusted, private link that cannot sign. Default false.
+    #[serde(default)]
+    pub insecure_v1: bool,
 }
 
 impl Default for PlantIoConfig {
@@ -183,6 +187,7 @@ impl Default for PlantIoConfig {
             command_to: default_command_to(),
             peer: None,
             key_file: None,
+            insecure_v1: false,
         }
     }
 }
@@ -290,6 +295,43 @@ pub fn address(field: &'static str, value: &str) -> Result<SocketAddr, RtConfigE
     })
 }
 
+/// `file` as named in the configuration file `config`: a relative path from its directory.
+pub fn beside(config: &Path, file: PathBuf) -> PathBuf {
+    match config.parent() {
+        Some(dir) if file.is_relative() => dir.join(file),
+        _ => file,
+    }
+}
+
+/// The plant link's rule, the runtime's and the HIL plant's: authenticated with a key file, or
+/// unauthenticated only when said outright (`{side}.insecure_v1 = true`), never both.
+pub fn check_link(
+    side: &'static str,
+    key_file: Option<&Path>,
+    insecure_v1: bool,
+    make_one: &str,
+) -> Result<(), ConfigError> {
+    let (key_field, insecure_field) = match side {
+        "plant" => ("plant.key_file", "plant.insecure_v1"),
+        _ => ("key_file", "insecure_v1"),
+    };
+    match (key_file, insecure_v1) {
+        (Some(_), true) => Err(ConfigError::Inconsistent {
+            field: insecure_field,
+            reason: format!("give {key_field} or {insecure_field} = true, not both"),
+        }),
+        (None, false) => Err(ConfigError::Inconsistent {
+            field: key_field,
+            reason: format!(
+                "the plant protocol is authenticated: give {key_field} = \"plant.key\" (make one \
+                 with `{make_one}` and give the plant the same key), or {insecure_field} = true \
+                 for a plant on a trusted link that cannot sign"
+            ),
+        }),
+        _ => Ok(()),
+    }
+}
+
 /// The fastest motion sensor the runtime reads [Hz] (a limit the per-period count can honour).
 pub const MAX_MOTION_RATE_HZ: f64 = 10_000.0;
 
@@ -302,8 +344,10 @@ impl RtConfig {
         })
     }
 
-    /// The plant protocol's key ([`PlantIoConfig::key_file`]), if it is authenticated.
+    /// The plant protocol's key ([`PlantIoConfig::key_file`]), read and checked; `None` only with
+    /// `insecure_v1`.
     pub fn plant_key(&self) -> Result<Option<crate::auth::Key>, RtConfigError> {
+        self.check_plant_link()?;
         self.plant
             .key_file
             .as_deref()
@@ -316,6 +360,17 @@ impl RtConfig {
                 })
             })
             .transpose()
+    }
+
+    /// Either a key or, said outright, the unauthenticated protocol ([`PlantIoConfig::insecure_v1`]).
+    fn check_plant_link(&self) -> Result<(), RtConfigError> {
+        check_link(
+            "plant",
+            self.plant.key_file.as_deref(),
+            self.plant.insecure_v1,
+            "heavecomp-rt keygen --out plant.key",
+        )
+        .map_err(Into::into)
     }
 
     /// The plant's pinned sender ([`PlantIoConfig::peer`]).
@@ -333,13 +388,15 @@ impl RtConfig {
             path: path.into(),
             source,
         })?;
-        Self::from_toml(&text).map_err(|e| match e {
+        let mut cfg = Self::from_toml(&text).map_err(|e| match e {
             RtConfigError::Parse { message, .. } => RtConfigError::Parse {
                 path: path.into(),
                 message,
             },
             other => other,
-        })
+        })?;
+        cfg.plant.key_file = cfg.plant.key_file.map(|k| beside(path, k));
+        Ok(cfg)
     }
 
     /// Parses and checks TOML text.
@@ -453,7 +510,7 @@ impl RtConfig {
         }
         self.motion_peer()?;
         self.plant_peer()?;
-        self.plant_key()?;
+        self.check_plant_link()?;
         if let Some(u) = &self.telemetry.udp {
             address("telemetry.udp", u)?;
         }
@@ -497,7 +554,50 @@ mod tests {
     use super::*;
 
     fn with(motion: &str) -> Result<RtConfig, RtConfigError> {
-        RtConfig::from_toml(&format!("[motion]\nformat = \"tss1\"\n{motion}\n"))
+        RtConfig::from_toml(&format!(
+            "[plant]\ninsecure_v1 = true\n[motion]\nformat = \"tss1\"\n{motion}\n"
+        ))
+    }
+
+    #[test]
+    fn the_plant_link_is_authenticated_unless_said_outright() {
+        let motion = "[motion]\nformat = \"tss1\"\n";
+        let e = RtConfig::from_toml(motion).unwrap_err().to_string();
+        assert!(
+            e.starts_with("plant.key_file: the plant protocol is authenticated"),
+            "{e}"
+        );
+        assert!(
+            e.contains("heavecomp-rt keygen") && e.contains("plant.insecure_v1 = true"),
+            "{e}"
+        );
+        let both = format!("{motion}[plant]\nkey_file = \"k\"\ninsecure_v1 = true\n");
+        let e = RtConfig::from_toml(&both).unwrap_err().to_string();
+        assert!(
+            e.starts_with("plant.insecure_v1: give plant.key_file"),
+            "{e}"
+        );
+        // a key file is checked when the runtime starts (or `check`s), not when parsed
+        let keyed = RtConfig::from_toml(&format!("{motion}[plant]\nkey_file = \"no.key\"\n"));
+        let e = keyed.unwrap().plant_key().unwrap_err().to_string();
+        assert!(e.starts_with("plant.key_file: no.key"), "{e}");
+        // and a relative one is the configuration file's neighbour
+        let dir = std::env::temp_dir().join(format!("heavecomp-cfg-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("rt.toml");
+        std::fs::write(
+            &path,
+            format!("{motion}[plant]\nkey_file = \"plant.key\"\n"),
+        )
+        .unwrap();
+        let cfg = RtConfig::load(&path).unwrap();
+        assert_eq!(cfg.plant.key_file, Some(dir.join("plant.key")));
+        crate::auth::Key::generate()
+            .unwrap()
+            .write_new(&dir.join("plant.key"))
+            .unwrap();
+        assert!(cfg.plant_key().unwrap().is_some());
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]
@@ -530,5 +630,49 @@ mod tests {
             .unwrap_err()
             .to_string();
         assert!(e.starts_with("motion.limits.max_heave_m"), "{e}");
+    }
+
+    #[test]
+    fn bad_configuration_names_the_field() {
+        let base = "[plant]\ninsecure_v1 = true\n[motion]\nformat = \"tss1\"\n";
+        assert!(RtConfig::from_toml(base).is_ok());
+        for (extra, field) in [
+            ("rate_hz = 5000.0\n", "rate_hz"),
+            (
+                "[failsafe]\nmotion_timeout_s = -1.0\n",
+                "failsafe.motion_timeout_s",
+            ),
+            ("preview = \"exact\"\n", "preview"),
+            ("[telemetry]\nudp = \"not an address\"\n", "telemetry.udp"),
+            (
+                "[control.controller]\nkind = \"mpc\"\nts_s = 0.01\n",
+                "control.controller.ts_s",
+            ),
+        ] {
+            let text = if extra.starts_with('[') {
+                format!("{base}{extra}")
+            } else {
+                format!("{extra}{base}")
+            };
+            let e = RtConfig::from_toml(&text).unwrap_err().to_string();
+            assert!(e.contains(field), "{extra:?}: {e}");
+        }
+        let e = RtConfig::from_toml(
+            "[plant]\nbind = \"not an address\"\ninsecure_v1 = true\n[motion]\nformat = \"tss1\"\n",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.contains("plant.bind"), "{e}");
+        for n in [0, 65] {
+            let e = RtConfig::from_toml(&format!("{base}smoothing_samples = {n}\n"))
+                .unwrap_err()
+                .to_string();
+            assert!(e.contains("motion.smoothing_samples"), "{n}: {e}");
+        }
+        assert!(RtConfig::from_toml(&format!("{base}smoothing_samples = 64\n")).is_ok());
+        let e = RtConfig::from_toml("[motion]\nformat = \"tss2\"\n")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("format"), "{e}");
     }
 }

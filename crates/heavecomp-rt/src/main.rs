@@ -1,4 +1,4 @@
-//! `heavecomp-rt run | check | replay` (docs/runtime.md). The HIL plant is `heavecomp-hil`.
+//! `heavecomp-rt run | check | keygen | replay` (docs/runtime.md). The HIL plant is `heavecomp-hil`.
 
 use clap::{Parser, Subcommand, ValueEnum};
 use heavecomp_rt::config::{MotionFormat, RtConfig};
@@ -41,6 +41,13 @@ enum Cmd {
         /// A runtime configuration (`run --config`).
         #[arg(long)]
         config: PathBuf,
+    },
+    /// Write a new pre-shared key for the authenticated plant protocol (64 hexadecimal digits,
+    /// readable by its owner only): the runtime's `plant.key_file`, and the plant's.
+    Keygen {
+        /// The key file to create (never overwritten).
+        #[arg(long)]
+        out: PathBuf,
     },
     /// Send a heave record (CSV) or a motion log (.nmea, .nmea.gz) as MRU datagrams at real time.
     Replay {
@@ -95,6 +102,15 @@ fn main() {
             let cfg = RtConfig::load(&config).unwrap_or_else(|e| fail(e));
             runtime::check(&cfg).unwrap_or_else(|e| fail(format!("{}: {e}", config.display())));
             println!("{}: ok", config.display());
+        }
+        Cmd::Keygen { out } => {
+            heavecomp_rt::auth::Key::generate()
+                .and_then(|k| k.write_new(&out))
+                .unwrap_or_else(|e| fail(e));
+            eprintln!(
+                "wrote {} (mode 600): give the plant the same key",
+                out.display()
+            );
         }
         Cmd::Replay {
             input,

@@ -40,7 +40,7 @@ use crate::failsafe::{Failsafe, Mode, Observed, Transition};
 use crate::io::{Io, Sockets};
 use crate::motion::{Motion, MotionInput, Plausibility};
 use crate::protocol::{Command, Feedback, Order, Sequence, COMMAND_LEN};
-use crate::stats::{Percentiles, RunningStd};
+use crate::stats::{Counts, Percentiles, RunningStd};
 use heavecomp_core::mru::smoothing::LineFit;
 use heavecomp_core::pipeline::ControlLoop;
 use heavecomp_core::preview::Previewer;
@@ -146,29 +146,6 @@ fn send(io: &mut impl Io, c: &Command, epoch: u32, key: Option<&auth::Key>) {
             io.send_command(&dg);
         }
     }
-}
-
-/// Counts by (group, name).
-type Counts = BTreeMap<(&'static str, &'static str), u64>;
-
-fn count(m: &mut Counts, key: (&'static str, &'static str)) {
-    *m.entry(key).or_insert(0) += 1;
-}
-
-/// `group.name` keys for the summary.
-fn named(m: &Counts) -> BTreeMap<String, u64> {
-    m.iter()
-        .map(|((g, n), c)| {
-            (
-                if n.is_empty() {
-                    g.to_string()
-                } else {
-                    format!("{g}.{n}")
-                },
-                *c,
-            )
-        })
-        .collect()
 }
 
 /// One telemetry record.
@@ -304,6 +281,7 @@ pub fn check(cfg: &RtConfig) -> Result<(), RtError> {
 /// The control loop, the preview and the heave smoothing of a checked configuration.
 fn prepare(cfg: &RtConfig) -> Result<(ControlLoop, Previewer, LineFit), RtError> {
     cfg.check()?;
+    cfg.plant_key()?;
     let period = cfg.period_s();
     let lp = ControlLoop::new(&cfg.control).map_err(|e| RtError::Control(e.to_string()))?;
     let len = heavecomp_core::pipeline::Controller::preview_len(lp.controller());
@@ -357,9 +335,8 @@ fn run_loop(
     let max_motion = (cfg.motion.max_rate_hz / cfg.rate_hz).ceil() as usize + 1;
     let n_max = cfg.duration_s.map(|d| (d / period).round() as u64);
 
-    // keys are static names: counting allocates only the first time a reason is seen
-    let mut rejected: Counts = BTreeMap::new();
-    let mut transitions: Counts = BTreeMap::new();
+    // static names in fixed memory: counting never allocates
+    let (mut rejected, mut transitions) = (Counts::default(), Counts::default());
     let (mut jitter, mut work) = (Percentiles::default(), Percentiles::default());
     let mut buf = [0u8; 512];
     let mut heave: Option<f64> = None;
@@ -390,7 +367,7 @@ fn run_loop(
         let mut used = 0usize;
         while let Some((n, from)) = io.recv_motion(&mut buf) {
             if !motion_peer.accepts(from) {
-                count(&mut rejected, ("motion", "foreign"));
+                rejected.count(("motion", "foreign"));
                 continue;
             }
             let decoded = match input.decode(&buf[..n]) {
@@ -402,7 +379,7 @@ fn run_loop(
             };
             if matches!(decoded, Motion::Heave(_) | Motion::Flagged) {
                 if used >= max_motion {
-                    count(&mut rejected, ("motion", "over_rate"));
+                    rejected.count(("motion", "over_rate"));
                     continue;
                 }
                 used += 1;
@@ -420,16 +397,16 @@ fn run_loop(
                 }
                 Motion::Flagged => {
                     flagged = true;
-                    count(&mut rejected, ("motion", "flagged_invalid"));
+                    rejected.count(("motion", "flagged_invalid"));
                 }
-                Motion::Rejected(r) => count(&mut rejected, ("motion", r)),
+                Motion::Rejected(r) => rejected.count(("motion", r)),
             }
         }
         // plant feedback: the pinned plant's, the newest in sequence
         let (mut new_feedback, mut restarted) = (false, false);
         while let Some((n, from)) = io.recv_feedback(&mut buf) {
             if !plant_peer.accepts(from) {
-                count(&mut rejected, ("feedback", "foreign"));
+                rejected.count(("feedback", "foreign"));
                 continue;
             }
             let decoded = match &key {
@@ -437,23 +414,23 @@ fn run_loop(
                 None => Feedback::decode(&buf[..n]).map(|f| (f, 0)),
             };
             match decoded {
-                Err(b) => count(&mut rejected, ("feedback", b.name())),
+                Err(b) => rejected.count(("feedback", b.name())),
                 Ok((f, epoch)) => {
                     match sequence.judge(&f, epoch, now, cfg.failsafe.feedback_timeout_s) {
                         Order::Old => {
-                            count(&mut rejected, ("feedback", "out_of_order"));
+                            rejected.count(("feedback", "out_of_order"));
                             continue;
                         }
                         Order::FarAhead => {
-                            count(&mut rejected, ("feedback", "far_ahead"));
+                            rejected.count(("feedback", "far_ahead"));
                             continue;
                         }
                         Order::StaleEpoch => {
-                            count(&mut rejected, ("feedback", "stale_epoch"));
+                            rejected.count(("feedback", "stale_epoch"));
                             continue;
                         }
                         Order::Restart => restarted = true,
-                        Order::Resync => count(&mut rejected, ("feedback", "resync")),
+                        Order::Resync => rejected.count(("feedback", "resync")),
                         Order::Next => {}
                     }
                     position = Some(f.position_rev);
@@ -483,7 +460,7 @@ fn run_loop(
                 Mode::Run => ("run", ""),
                 Mode::Hold(r) => ("hold", r.name()),
             };
-            count(&mut transitions, key);
+            transitions.count(key);
             telemetry.write(Record::Transition {
                 event: "transition",
                 k,
@@ -589,8 +566,8 @@ fn run_loop(
         jitter_us: jitter.p50_p99_max(),
         work_us: work.p50_p99_max(),
         telemetry_dropped: telemetry.dropped,
-        rejected: named(&rejected),
-        transitions: named(&transitions),
+        rejected: rejected.named(),
+        transitions: transitions.named(),
         hold_periods: holds,
         error_std_rev: error.std(),
         undamped_periods: undamped,

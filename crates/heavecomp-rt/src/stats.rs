@@ -77,6 +77,31 @@ mod tests {
     use super::*;
 
     #[test]
+    fn counts_are_named_and_overflow_into_other() {
+        let mut c = Counts::default();
+        c.count(("motion", "field"));
+        c.count(("run", ""));
+        c.count(("motion", "field"));
+        let named = c.named();
+        assert_eq!(named.get("motion.field"), Some(&2));
+        assert_eq!(named.get("run"), Some(&1));
+        // (static names, as the runtime's are)
+        let names: Vec<&'static str> = (0..60)
+            .map(|i| &*Box::leak(format!("n{i}").into_boxed_str()))
+            .collect();
+        for n in names {
+            c.count(("g", n));
+        }
+        let named = c.named();
+        assert_eq!(named.len(), MAX_REASONS);
+        assert_eq!(named.values().sum::<u64>(), 63);
+        assert_eq!(
+            named.get("other"),
+            Some(&(60 + 2 - (MAX_REASONS as u64 - 1)))
+        );
+    }
+
+    #[test]
     fn percentiles_to_three_digits() {
         let mut p = Percentiles::default();
         assert!(p.p50_p99_max()[0].is_nan());
@@ -87,5 +112,59 @@ mod tests {
         assert!((p50 - 500.0).abs() <= 0.5, "{p50}");
         assert!((p99 - 990.0).abs() <= 1.0, "{p99}");
         assert!((max - 1000.0).abs() <= 1.0, "{max}");
+    }
+}
+
+/// How many distinct reasons a [`Counts`] holds (every rejection and transition name fits).
+pub const MAX_REASONS: usize = 48;
+
+/// Counts by `(group, name)` in fixed memory: counting a reason for the first time allocates
+/// nothing (a map would, in the control period). Reasons beyond the first `MAX_REASONS - 1` are
+/// counted together as `other`.
+#[derive(Debug, Clone)]
+pub struct Counts {
+    slots: [((&'static str, &'static str), u64); MAX_REASONS],
+    len: usize,
+}
+
+impl Default for Counts {
+    fn default() -> Self {
+        Self {
+            slots: [(("", ""), 0); MAX_REASONS],
+            len: 0,
+        }
+    }
+}
+
+impl Counts {
+    /// Counts one `(group, name)`.
+    pub fn count(&mut self, key: (&'static str, &'static str)) {
+        let used = &mut self.slots[..self.len];
+        if let Some(slot) = used.iter_mut().find(|(k, _)| *k == key) {
+            slot.1 += 1;
+        } else if self.len < MAX_REASONS - 1 {
+            self.slots[self.len] = (key, 1);
+            self.len += 1;
+        } else {
+            // the last slot is the overflow's
+            self.slots[MAX_REASONS - 1].0 = ("other", "");
+            self.slots[MAX_REASONS - 1].1 += 1;
+            self.len = MAX_REASONS;
+        }
+    }
+
+    /// `group.name` → count (`group` alone for an empty name), for the summary.
+    pub fn named(&self) -> std::collections::BTreeMap<String, u64> {
+        self.slots[..self.len]
+            .iter()
+            .map(|((g, n), c)| {
+                let name = if n.is_empty() {
+                    g.to_string()
+                } else {
+                    format!("{g}.{n}")
+                };
+                (name, *c)
+            })
+            .collect()
     }
 }

@@ -1,0 +1,277 @@
+//! What the runtime's telemetry says, in simulated time (heavecomp_hil::sim), so every period is
+//! exact and the tests do not depend on the machine's load: each fault is named by its hold and the
+//! valve is neutral in that very period; a plant hold keeps the heave predictor warm and a motion
+//! dropout restarts it; a fast sensor's heave is smoothed. The runtime (20 Hz) runs against the
+//! identified plant and a ship heaving 0.6 m at 0.1 Hz (TSS1 at 20 Hz), over the authenticated
+//! plant protocol.
+
+use heavecomp_core::mru::tss1;
+use heavecomp_hil::plant::{HilConfig, HilFaults};
+use heavecomp_hil::ship::HeaveConfig;
+use heavecomp_hil::sim::{Port, SimRig};
+use heavecomp_rt::config::{MotionFormat, RtConfig};
+use heavecomp_rt::runtime::{self, Summary};
+use heavecomp_sim::reference::ReferenceConfig;
+use serde_json::Value;
+use std::net::SocketAddr;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::AtomicBool;
+
+mod common;
+use common::rig_key;
+
+/// The faulty sensor's address: the runtime pins 127.0.0.1, any port, and the rig's ship sends from
+/// port 40000, whose datagrams a lost window drops.
+const SENSOR: &str = "127.0.0.1:40001";
+const PERIOD: f64 = 0.05;
+
+fn telemetry_path(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("heavecomp-telemetry-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(format!("{name}.jsonl"))
+}
+
+/// The runtime's configuration (`extra` TOML appended) and the plant's, with the ship's heave
+/// unless `ship` is false.
+fn configs(run_s: f64, extra: &str, telemetry: &Path, ship: bool) -> (RtConfig, HilConfig) {
+    let mut rt = RtConfig::from_toml(&format!(
+        "rate_hz = 20.0\nduration_s = {run_s}\n[motion]\nformat = \"tss1\"\n\
+         [plant]\nkey_file = {:?}\n{extra}",
+        rig_key()
+    ))
+    .unwrap();
+    rt.telemetry.path = Some(telemetry.into());
+    let hil = HilConfig {
+        duration_s: Some(run_s + 0.1),
+        key_file: Some(rig_key()),
+        heave: ship.then(|| HeaveConfig {
+            reference: ReferenceConfig::Sine {
+                freq_hz: 0.1,
+                amplitude_rev: 0.6 / heavecomp_core::units::M_PER_REV,
+                offset_rev: 0.0,
+            },
+            send_to: "127.0.0.1:5600".into(),
+            format: MotionFormat::Tss1,
+            rate_hz: 20.0,
+            score_from_s: None,
+            score_to_s: None,
+        }),
+        ..Default::default()
+    };
+    (rt, hil)
+}
+
+fn run(rt: &RtConfig, hil: &HilConfig, probe: impl FnOnce(&mut SimRig)) -> Summary {
+    let mut rig = SimRig::new(rt, hil).unwrap();
+    probe(&mut rig);
+    runtime::run_with(rt, &mut rig, &AtomicBool::new(false)).unwrap()
+}
+
+fn lines(path: &Path) -> Vec<Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+fn tss1(heave_m: f64, valid: bool) -> Vec<u8> {
+    let mut m = [0u8; 27];
+    tss1::format(heave_m, 0.0, 0.0, valid, &mut m);
+    m.to_vec()
+}
+
+fn sensor() -> SocketAddr {
+    SENSOR.parse().unwrap()
+}
+
+/// The sensor's messages over [from, to) replaced by `dg` (every period).
+fn replace_motion(rig: &mut SimRig, from: f64, to: f64, dg: impl Fn(f64) -> Vec<u8>) {
+    rig.lose_motion([from, to - 1e-9]);
+    let mut t = from;
+    while t < to - 1e-9 {
+        rig.inject(t, Port::Motion, sensor(), &dg(t));
+        t += PERIOD;
+    }
+}
+
+fn heave_at(t: f64) -> f64 {
+    0.6 * (std::f64::consts::TAU * 0.1 * t).sin()
+}
+
+#[test]
+fn every_fault_is_named_and_the_valve_is_neutral_in_the_period_it_is_seen() {
+    const RUN: f64 = 14.0;
+    let path = telemetry_path("faults");
+    let (rt, mut hil) = configs(RUN, "[control.controller]\nkind = \"pid\"\n", &path, true);
+    hil.faults = HilFaults {
+        freeze_encoder_s: Some([9.0, 10.2]),
+        restart_at_s: Some(12.0),
+        ..Default::default()
+    };
+    let summary = run(&rt, &hil, |rig| {
+        rig.lose_motion([3.0, 3.6 - 1e-9]); // a dropout
+        replace_motion(rig, 4.5, 5.1, |_| b":00 garbage \xff\xfe".to_vec());
+        replace_motion(rig, 5.9, 6.5, |t| {
+            let mut m = tss1(heave_at(t), true);
+            m[9..12].copy_from_slice(b"nan"); // a NaN heave in a well-framed message
+            m
+        });
+        replace_motion(rig, 7.3, 7.6, |t| tss1(heave_at(t), false)); // the sensor's own flag
+    });
+    let lines = lines(&path);
+    let ticks: Vec<&Value> = lines
+        .iter()
+        .filter(|v| v.get("k").is_some() && v.get("event").is_none())
+        .collect();
+    let transitions: Vec<&Value> = lines
+        .iter()
+        .filter(|v| v["event"] == "transition")
+        .collect();
+    assert_eq!(ticks.len() as f64, RUN * 20.0);
+    // the first hold of `reason` at or after `from_s`: its time, and the valve neutral in its period
+    let hold = |reason: &str, from_s: f64| {
+        let tr = transitions
+            .iter()
+            .find(|t| t["to"]["reason"] == reason && t["t_s"].as_f64().unwrap() >= from_s - 1e-9)
+            .unwrap_or_else(|| panic!("no hold for {reason} after {from_s} s: {transitions:?}"));
+        let k = tr["k"].as_u64().unwrap();
+        let tick = ticks.iter().find(|x| x["k"].as_u64() == Some(k)).unwrap();
+        assert_eq!(
+            tick["valve_v"].as_f64(),
+            Some(6.0),
+            "{reason} at {from_s} s"
+        );
+        tr["t_s"].as_f64().unwrap()
+    };
+    let timeout = rt.failsafe.motion_timeout_s;
+    // a silent sensor, garbage and a NaN heave: no valid sample for the timeout, seen the next period
+    for from in [3.0, 4.5, 5.9] {
+        let at = hold("motion_silent", from);
+        assert!(
+            at <= from + timeout + PERIOD + 1e-9,
+            "{from}: held at {at} s"
+        );
+    }
+    // the sensor's invalid flag: the first flagged message's period
+    assert!((hold("motion_invalid", 7.3) - 7.3).abs() < 1e-9);
+    // a frozen encoder while the valve drives: after frozen_after_s without a count (the first
+    // period of the freeze still sees the last count)
+    let frozen = hold("encoder_frozen", 9.0);
+    let by = 9.0 + rt.failsafe.frozen_after_s + 2.0 * PERIOD + 1e-9;
+    assert!(frozen <= by, "frozen seen at {frozen} s");
+    // no control while it stays frozen: the valve is not driven blind again
+    let run_at = |t: &&&Value| t["to"]["mode"] == "run";
+    assert!(
+        !transitions
+            .iter()
+            .filter(run_at)
+            .any(|t| (frozen..10.2).contains(&t["t_s"].as_f64().unwrap())),
+        "resumed on a frozen encoder: {transitions:?}"
+    );
+    // the plant's restart: the period its first feedback arrives
+    assert!(hold("plant_restart", 12.0) <= 12.0 + PERIOD + 1e-9);
+    // and after each fault, control again
+    for after in [3.6, 5.1, 6.5, 7.6, 10.2, 12.0] {
+        assert!(
+            transitions
+                .iter()
+                .filter(run_at)
+                .any(|t| t["t_s"].as_f64().unwrap() > after),
+            "no resume after {after} s"
+        );
+    }
+    // every bad datagram counted by its reason
+    for reason in ["motion.field", "motion.flagged_invalid"] {
+        assert!(
+            summary.rejected.get(reason).copied().unwrap_or(0) > 0,
+            "{reason}: {:?}",
+            summary.rejected
+        );
+    }
+    let framing = ["motion.truncated", "motion.framing"]
+        .iter()
+        .filter_map(|r| summary.rejected.get(*r))
+        .sum::<u64>();
+    assert!(framing > 0, "{:?}", summary.rejected);
+    // the last line is the summary, as returned
+    let last = lines.last().unwrap();
+    assert_eq!(
+        last["summary"]["periods"].as_u64(),
+        Some(summary.periods),
+        "{last}"
+    );
+}
+
+/// A hold for the plant (a restart) keeps the heave predictor warm; a break in the motion stream
+/// (a dropout) restarts its warm-up. The telemetry's `preview` says which.
+#[test]
+fn only_a_motion_dropout_resets_the_heave_predictor() {
+    const RUN: f64 = 10.0;
+    let path = telemetry_path("warm");
+    // an AR that is ready within a few seconds
+    let preview = "preview = {predicted = {kind = \"ar\", order = 4, fit_window_s = 4.0, \
+                   refit_s = 0.5, max_horizon_s = 1.0}}\n";
+    let (mut rt, mut hil) = configs(RUN, "", &path, true);
+    rt.preview = RtConfig::from_toml(&format!(
+        "{preview}[plant]\ninsecure_v1 = true\n[motion]\nformat = \"tss1\"\n"
+    ))
+    .unwrap()
+    .preview;
+    hil.faults.restart_at_s = Some(6.0);
+    run(&rt, &hil, |rig| rig.lose_motion([8.0, 8.5 - 1e-9]));
+    let lines = lines(&path);
+    // the predictor's state in the first period of Run after `from_s`
+    let first_run_after = |from_s: f64| {
+        let resume = lines
+            .iter()
+            .find(|v| {
+                v["event"] == "transition"
+                    && v["to"]["mode"] == "run"
+                    && v["t_s"].as_f64().unwrap() > from_s
+            })
+            .unwrap_or_else(|| panic!("no resume after {from_s} s"));
+        let k = resume["k"].as_u64();
+        let tick = lines
+            .iter()
+            .find(|v| v.get("event").is_none() && v["k"].as_u64() == k)
+            .unwrap();
+        tick["preview"].as_str().unwrap().to_string()
+    };
+    let before = lines
+        .iter()
+        .find(|v| v.get("event").is_none() && v["t_s"].as_f64().is_some_and(|t| t > 5.6))
+        .unwrap();
+    assert_eq!(before["preview"], "ready", "{before}");
+    assert_eq!(first_run_after(6.0), "ready");
+    assert_eq!(first_run_after(8.0), "warming_up");
+}
+
+/// A 200 Hz sensor whose heave flips between 0.10 and 0.12 m at every sample, read by the 20 Hz
+/// loop: without smoothing each period's heave is one of the two; smoothed over 20 samples it is
+/// the line through them, 0.11 m within Σ(−1)ⁱwᵢ · 0.01 m = 1.4 mm.
+#[test]
+fn the_runtime_smooths_a_fast_sensors_heave() {
+    const RUN: f64 = 2.0;
+    let worst = |n: usize| {
+        let path = telemetry_path(&format!("smooth-{n}"));
+        let (mut rt, hil) = configs(RUN, "", &path, false);
+        rt.motion.smoothing_samples = n;
+        run(&rt, &hil, |rig| {
+            for k in 0..(RUN * 200.0) as u64 {
+                let h = if k % 2 == 0 { 0.10 } else { 0.12 };
+                rig.inject(k as f64 * 0.005, Port::Motion, sensor(), &tss1(h, true));
+            }
+        });
+        let heaves: Vec<f64> = lines(&path)
+            .iter()
+            .filter(|l| l["t_s"].as_f64().is_some_and(|t| t > 0.5))
+            .filter_map(|l| l["heave_m"].as_f64())
+            .collect();
+        assert!(heaves.len() > 20, "{}", heaves.len());
+        heaves.iter().fold(0.0f64, |a, h| a.max((h - 0.11).abs()))
+    };
+    let (raw, smoothed) = (worst(1), worst(20));
+    assert!((raw - 0.01).abs() < 1e-9, "unsmoothed: {raw} m from 0.11");
+    assert!(smoothed < 0.002, "smoothed: {smoothed} m from 0.11");
+}
