@@ -5,11 +5,12 @@
 #   make bench   the benchmarks (criterion, plus the per-solve QP statistics)
 #   make wheel   the wheel a user installs with pip (abi3: every CPython >= 3.11), in dist/
 #   make wheel-check  that wheel in a fresh virtualenv with no Rust on PATH: reproduce --quick, a smoke run
+#   make screenshots  the report's first screen and two of its sections, as the browser test sees them, in docs/img
 PY ?= python3
 VENV ?= .venv
 BIN := $(VENV)/bin
 
-.PHONY: setup run test bench lint wheel wheel-check clean
+.PHONY: setup run test bench lint wheel wheel-check screenshots clean
 
 setup:
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
@@ -56,6 +57,9 @@ wheel-check: wheel
 	cd /tmp && PATH=$(NO_RUST_PATH) $(CURDIR)/.venv-wheel/bin/python -c "import heavecomp; \
 	    r = heavecomp.run(plant='hydraulic', controller='best', reference='case', case='a', duration_s=20, score_from_s=5); \
 	    assert 0 < r.metrics.error_std_rev < 0.05, r.metrics; print('wheel smoke run:', r.metrics.error_std_rev, 'rev')"
+
+screenshots: setup
+	HEAVECOMP_SCREENSHOTS=$(CURDIR)/docs/img $(BIN)/python -m pytest -q tests/test_reproduce.py -k chromium
 
 clean:
 	rm -rf $(VENV) .venv-wheel target dist wheel-out

@@ -29,9 +29,38 @@ def test_quick_run_writes_results_and_a_self_contained_report(tmp_path):
         assert e["rows"] and all(r["ours"] > 0 for r in e["rows"])
         assert e["scenarios"] or EXPERIMENTS[name].compute  # the configuration behind every cell
     html = (tmp_path / "report.html").read_text()
-    assert html.count("src='data:image/png;base64,") >= 2
+    # a figure for every section, and the summary's
+    assert html.count("src='data:image/png;base64,") >= len(res["experiments"]) + 1
     assert "http://" not in html and "https://" not in html  # no network needed
     assert "Sine tracking" in p.stdout
+    # the summary, the legend and the contents come before the first section
+    first = html.index("<h2 id='ch3-identification'")
+    for part in ("<h2 id='summary'>", "<p class='legend'><b>Colours.</b>", "<nav><b>Contents</b>"):
+        assert html.index(part) < first, part
+    _check_ledger(res)
+
+
+def _check_ledger(res: dict) -> None:
+    """Every thesis number is tagged, a calibration says why, and the ledger counts its rows."""
+    from heavecomp.reproduce.ledger import agrees
+
+    tagged = []
+    for name, e in res["experiments"].items():
+        for r in e["rows"]:
+            if EXPERIMENTS[name].targets:
+                assert r["tag"] == "beyond" and r["target"] > 0, r
+            elif r["thesis"] is not None and EXPERIMENTS[name].in_ledger:
+                assert r["tag"] in ("calibration", "validation"), r
+                assert (r["tag"] == "calibration") == bool(r.get("why")), r
+                tagged.append(r)
+            else:
+                assert r["tag"] is None, r
+    led = res["ledger"]
+    assert len(led["rows"]) == len(tagged) > 0
+    for tag in ("calibration", "validation"):
+        rows = [r for r in tagged if r["tag"] == tag]
+        assert led["by_tag"][tag]["rows"] == len(rows)
+        assert led["by_tag"][tag]["within_25_percent"] == sum(agrees(r["ratio"]) for r in rows)
 
 
 def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
@@ -44,6 +73,11 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
     assert all(cases[f"MPC {c}"] < cases[f"PID {c}"] for c in ("benchmark", "a", "b", "c"))
     corner = {r["label"]: r["ours"] for r in res["experiments"]["fig-4.20"]["rows"]}
     assert all(corner[f"{c}: error increase at ×0.1"] > 0 for c in ("benchmark", "a", "b", "c"))
+    _check_ledger(res)
+    # the PID's test-case rows are what the cases were calibrated on; the MPC's validate
+    tags = {r["label"]: r["tag"] for r in res["experiments"]["test-cases"]["rows"]}
+    assert tags["PID a"] == "calibration" and tags["MPC a"] == "validation"
+    assert res["ledger"]["beyond"]["total"] == len(res["experiments"]["best"]["rows"])
 
 
 def test_unknown_experiment_is_a_clear_error():
@@ -76,33 +110,82 @@ def test_dask_cluster_gives_the_same_tables_as_the_local_pool(tmp_path, dask_clu
     assert json.loads((tmp_path / "dask" / "results.json").read_text())["experiments"].keys() == {"table-4.4", "noise"}
 
 
-def test_report_renders_in_headless_chromium(tmp_path):
-    browser = shutil.which("chromium") or shutil.which("chromium-browser")
-    if not browser:
-        pytest.skip("chromium not installed")
-    reproduce(only=["table-4.4"], out_dir=tmp_path, progress=False, workers=1)
-    shot = tmp_path / "shot.png"
+def _screenshot(browser: str, page, shot, height: int) -> None:
     p = subprocess.run(
-        [browser, "--headless", "--no-sandbox", "--disable-gpu", f"--screenshot={shot}", "--window-size=1200,2000",
-         (tmp_path / "report.html").as_uri()],
+        [browser, "--headless", "--no-sandbox", "--disable-gpu", "--hide-scrollbars", f"--screenshot={shot}",
+         f"--window-size=1200,{height}", page.as_uri()],
         capture_output=True, text=True, timeout=120,
     )  # fmt: skip
     assert p.returncode == 0, p.stderr
-    assert shot.stat().st_size > 20_000
+
+
+def _pixels_near(image, rgb: tuple[int, int, int], tol: int = 6) -> int:
+    import numpy as np
+
+    a = np.asarray(image.convert("RGB"), dtype=int)
+    return int((np.abs(a - np.array(rgb)).max(axis=2) <= tol).sum())
+
+
+def _section_page(html: str, name: str, out):
+    """The report's head and one section, as a page of its own (to photograph it)."""
+    head = html[: html.index("<body>") + len("<body>")]
+    start = html.index(f"<h2 id='{name}'>")
+    end = html.find("<h2 id=", start + 1)
+    out.write_text(head + html[start : end if end > 0 else None] + "</body></html>")
+    return out
+
+
+def test_report_renders_in_headless_chromium(tmp_path):
+    """The first screen shows the summary's figure (its ±25 % band) and the colour legend (its
+    grey box); two sections photographed on their own show their figures. With
+    HEAVECOMP_SCREENSHOTS=DIR the pictures are kept there (`make screenshots`: docs/img)."""
+    import os
+
+    from matplotlib.colors import to_rgb
+    from PIL import Image
+
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if not browser:
+        pytest.skip("chromium not installed")
+    reproduce(only=["ch3-identification", "table-4.4", "test-cases", "ch5-loaded"], out_dir=tmp_path, progress=False)
+    report = tmp_path / "report.html"
+    top = tmp_path / "report-top.png"
+    _screenshot(browser, report, top, 1300)
+    first = Image.open(top)
+    band = tuple(round(255 * (0.85 + 0.15 * c)) for c in to_rgb("tab:green"))  # the band at alpha 0.15 on white
+    assert _pixels_near(first, band) > 50_000, "the summary's ±25 % band is not on the first screen"
+    assert _pixels_near(first, (0xF6, 0xF6, 0xF6), tol=1) > 20_000, "the colour legend is not on the first screen"
+    html = report.read_text()
+    shots = [top]
+    for name in ("test-cases", "ch5-loaded"):
+        shot = tmp_path / f"report-{name}.png"
+        _screenshot(browser, _section_page(html, name, tmp_path / f"{name}.html"), shot, 1100)
+        # the section's trace figure: its shaded scored window (matplotlib's 0.92 grey)
+        assert _pixels_near(Image.open(shot), (235, 235, 235), tol=1) > 20_000, name
+        shots.append(shot)
+    if keep := os.environ.get("HEAVECOMP_SCREENSHOTS"):
+        for shot in shots:
+            shutil.copy(shot, keep)
 
 
 def test_best_bars_show_the_thesis_metric_not_the_true_heave_rows():
     from heavecomp.reproduce.report import _best_bars
 
     rows = [
-        {"label": "unloaded, a + noise: best vs thesis MPC", "ours": 0.031, "thesis": 0.029},
-        {"label": "unloaded, a + noise: best vs thesis PID", "ours": 0.031, "thesis": 0.033},
+        {"label": "unloaded, a + noise: best vs thesis MPC", "ours": 0.031, "thesis": 0.029, "target": 0.5},
+        {"label": "unloaded, a + noise: best vs thesis PID", "ours": 0.031, "thesis": 0.033, "target": 0.33},
         {"label": "unloaded, a + noise: best vs thesis MPC, against the true heave", "ours": 0.020, "thesis": 0.019},
         {"label": "unloaded, a + noise: best, noisy-sensor profile, vs thesis MPC", "ours": 0.027, "thesis": 0.029},
-        {"label": "unloaded, sea Hs 1 m, seed 11: best vs thesis MPC", "ours": 0.002, "thesis": 0.01},
+        {"label": "unloaded, sea Hs 1 m, seed 11: best vs thesis MPC", "ours": 0.002, "thesis": 0.01, "target": 0.5},
     ]
     ax = _best_bars(rows).axes[0]
-    heights = [round(p.get_height(), 6) for p in ax.patches]
-    # bars grouped by series (best, MPC, PID), one per case (a + noise, the sea); the sea has no PID row
-    assert heights[:4] == [0.031, 0.002, 0.029, 0.01] and heights[4] == 0.033
+    bars = [p for p in ax.patches if p.get_height() == p.get_height()]  # (the sea has no PID bar: NaN)
+    heights = [round(p.get_height(), 4) for p in bars]
+    # best / the thesis controller, grouped by series (MPC, PID), one per case (a + noise, the sea)
+    assert heights == [round(0.031 / 0.029, 4), 0.2, round(0.031 / 0.033, 4)]
+    # green where the target is met (the sea: 0.2 ≤ 0.5), red where it is missed
+    green, red = (0.17, 0.63, 0.17), (0.84, 0.15, 0.16)
+    colours = [tuple(round(c, 2) for c in p.get_facecolor()[:3]) for p in bars]
+    assert colours == [red, green, red]
     assert [t.get_text() for t in ax.get_xticklabels()] == ["a + noise", "sea Hs 1 m, seed 11"]
+    assert sorted(round(line.get_ydata()[0], 2) for line in ax.get_lines()) == [0.33, 0.5]

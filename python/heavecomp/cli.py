@@ -188,9 +188,7 @@ def rt_config(
     key = key_file if key_file is not None else out.parent / "plant.key"
     # each file names the key relative to itself
     rel = lambda cfg: os.path.relpath(key.absolute(), cfg.absolute().parent)  # noqa: E731
-    rt = rtconfig.runtime_config(
-        s, motion_format=fmt, mru_rate_hz=mru_rate_hz, telemetry=telemetry, key_file=rel(out)
-    )
+    rt = rtconfig.runtime_config(s, motion_format=fmt, mru_rate_hz=mru_rate_hz, telemetry=telemetry, key_file=rel(out))
     rtconfig.write_toml(rt, out, f"heavecomp-rt run --config {out.name}  (written by heavecomp rt-config)")
     typer.echo(f"wrote {out}", err=True)
     if rtconfig.write_key(key):

@@ -1,5 +1,6 @@
 """Running the thesis's experiments (:data:`~heavecomp.reproduce.registry.EXPERIMENTS`) on a
-sweep executor (:mod:`heavecomp.sweep`) and writing ``results.json`` and ``report.html``."""
+sweep executor (:mod:`heavecomp.sweep`) and writing ``results.json`` (every row tagged, and the
+fidelity ledger: :mod:`heavecomp.reproduce.ledger`) and ``report.html``."""
 
 from __future__ import annotations
 
@@ -14,6 +15,7 @@ from heavecomp import __version__
 from heavecomp.errors import ConfigError
 from heavecomp.ioutil import atomic_write_text
 from heavecomp.progress import progress as show_progress
+from heavecomp.reproduce import ledger
 from heavecomp.reproduce.registry import EXPERIMENTS, Experiment
 from heavecomp.reproduce.report import render
 from heavecomp.sweep import execute
@@ -76,10 +78,19 @@ def reproduce(
             "source": e.source,
             "notes": e.notes,
             "rows": [
-                {"label": r.label, "ours": r.ours, "thesis": r.thesis, "ratio": r.ratio, "unit": r.unit} for r in rows
+                {
+                    "label": r.label,
+                    "ours": r.ours,
+                    "thesis": r.thesis,
+                    "ratio": r.ratio,
+                    "unit": r.unit,
+                    **ledger.tag_row(e, r.label, r.thesis),
+                }
+                for r in rows
             ],
             "scenarios": {run.key: run.scenario for run in e.runs(quick)},
         }
+    results["ledger"] = ledger.summary(results["experiments"])
     wall = time.perf_counter() - t0
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)

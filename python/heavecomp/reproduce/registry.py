@@ -4,6 +4,12 @@ scenarios (plain dicts, so any executor can ship them) and how to turn their met
 
 Thesis values are from the thesis text (its tables and sections are named beside each); "testbed" is
 the thesis's experimental value (ch. 4), "simulator" its Simulink value (ch. 5).
+
+Each thesis number is either **calibration** — heavecomp used it to fit or build a parameter, so it
+cannot validate that parameter — or **validation**, a number nothing was fitted to. The split is
+decided here, per experiment (``Experiment.calibration``: which rows, and why), before any fit, and
+:mod:`heavecomp.reproduce.ledger` counts both. Rows beyond the thesis compare heavecomp's controllers
+with its own runs of the thesis's, against targets (``Experiment.targets``).
 """
 
 from __future__ import annotations
@@ -65,9 +71,17 @@ class Experiment:
     rows: Callable[[dict[str, dict]], list[Row]]
     #: computed in the main process instead of from runs (identification, which runs its own pipeline)
     compute: Callable[[], list[Row]] | None = None
-    figure: str | None = None  # name of a figure builder in heavecomp.reproduce.figures
+    figure: str | None = None  # name of a figure builder in heavecomp.reproduce.report
     quick: bool = False  # part of --quick
     notes: list[str] = field(default_factory=list)
+    #: row label pattern (a regular expression, matched from the start) → why that thesis number is
+    #: calibration; every other row with a thesis number validates
+    calibration: dict[str, str] = field(default_factory=dict)
+    #: beyond the thesis: row label pattern → the largest ratio that meets the target
+    targets: dict[str, float] = field(default_factory=dict)
+    #: whether its thesis numbers enter the fidelity ledger (not when they repeat another
+    #: experiment's)
+    in_ledger: bool = True
 
 
 # --- Table 4.4: sine tracking, MPC vs PID -----------------------------------------------------
@@ -520,6 +534,10 @@ EXPERIMENTS: dict[str, Experiment] = {
             lambda m: [],
             compute=_ch3_rows,
             quick=True,
+            calibration={
+                "": "the identified plant is built from these thesis values (eqs. 3.2–3.3, §3.4): the row checks "
+                "that the identification recovers its input, not that the plant is right"
+            },
             notes=[
                 "Run on the identified plant, whose truth is the thesis's identified values: this checks that "
                 "the identification recovers them. The thesis's −3 dB value is its TF's (29.47 rad/s; the "
@@ -533,6 +551,11 @@ EXPERIMENTS: dict[str, Experiment] = {
             lambda quick: [],
             lambda m: [],
             compute=_ch5_identification_rows,
+            calibration={
+                "deadband": "the valve's spool overlap is set to give the thesis simulator's deadband (§5.4)",
+                "velocity|−3 dB": "the spool servo's bandwidth was chosen so that the step fit and the frequency "
+                "response bracket the thesis's pole (23.78 rad/s) and the testbed's corner (50.27 rad/s)",
+            },
             notes=[
                 "The deadband is what the plant's valve overlap puts in; the gain, pole and corner emerge from "
                 "the spool servo, pump, lines and motor. The first-order fit sees the rate-limited spool "
@@ -577,6 +600,8 @@ EXPERIMENTS: dict[str, Experiment] = {
             _best_runs,
             _best_rows,
             figure="best",
+            targets={".*vs thesis MPC": 0.5, ".*vs thesis PID": 0.33},
+            in_ledger=False,
             notes=[
                 "The 'thesis' column here is heavecomp's run of the thesis controller on the same case, plant and "
                 "preview (ar-adaptive predicted; the 20 s sines exactly); the ratio is best / that. 'best' is the "
@@ -644,6 +669,10 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "The cases are reconstructions calibrated on the PID (docs/scenarios.md): "
                 "PID rows match by construction."
             ],
+            calibration={
+                "PID": "each case's amplitude is bisected until this PID's error equals the testbed's "
+                "(docs/scenarios.md)"
+            },
         ),
         Experiment(
             "noise",
@@ -659,6 +688,8 @@ EXPERIMENTS: dict[str, Experiment] = {
             "§5.5.1, §6.3",
             _mpci_runs,
             _mpci_rows,
+            in_ledger=False,  # its thesis numbers are Table 4.4's and the test cases'
+            figure="bars",
             notes=[
                 "The thesis proposes the term for the loaded winch (motor leakage) and gives no result; on the "
                 "unloaded identified plant it removes the bias the asymmetric valve leaves (Ki = 10 V/(rev·s), "

@@ -1,6 +1,8 @@
-"""The self-contained HTML report: tables of ours vs the thesis, and the thesis's figures (position
-and error traces with motor revolutions and metres, bar charts), embedded as PNG data URIs — no
-network needed to read it."""
+"""The self-contained HTML report: first a summary (the fidelity ledger's figure — ours/thesis for
+every thesis number, calibration and validation marked — and the beyond-the-thesis targets), a table
+of contents, then per experiment its table of ours vs the thesis and a figure (the thesis's traces
+with the scored window shaded, bar charts, or the section's ratios), embedded as PNG data URIs — no
+network needed to read it. Every colour has a legend."""
 
 from __future__ import annotations
 
@@ -10,7 +12,11 @@ import io
 import re
 from typing import Any
 
+from heavecomp.reproduce.ledger import TOLERANCE, agrees
 from heavecomp.units import M_PER_REV
+
+#: the ledger's colours: a number fitted to (calibration) and one not (validation)
+TAG_COLOURS = {"calibration": "tab:gray", "validation": "tab:blue"}
 
 CSS = """
 body{font-family:system-ui,sans-serif;margin:2em auto;max-width:1100px;color:#222;line-height:1.4}
@@ -18,6 +24,8 @@ h1{font-size:1.6em} h2{font-size:1.25em;margin-top:2em;border-bottom:1px solid #
 table{border-collapse:collapse;margin:.6em 0} td,th{padding:.25em .7em;border-bottom:1px solid #eee;text-align:right}
 td:first-child,th:first-child{text-align:left} .src{color:#666;font-size:.9em} img{max-width:100%}
 .far{color:#b00} .near{color:#070} .note{color:#555;font-size:.9em}
+.legend{background:#f6f6f6;padding:.4em .8em;font-size:.9em} .tag{color:#666;font-size:.85em}
+nav ol{columns:2;font-size:.95em} .summary{font-size:1.05em}
 """
 
 
@@ -36,7 +44,8 @@ def _axes_m(ax, label: str):
 
 
 def _trace_figure(pairs: list[tuple[str, dict]]):
-    """Set-point/position (top) and error (bottom) per run, side by side (thesis Figs. 4.11–4.15)."""
+    """Set-point/position (top) and error (bottom) per run, side by side (thesis Figs. 4.11–4.15),
+    the scored window shaded; each pair is (title, run output with its trace and metrics)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -45,18 +54,22 @@ def _trace_figure(pairs: list[tuple[str, dict]]):
     fig, axes = plt.subplots(2, len(pairs), figsize=(5.5 * len(pairs), 5.2), sharex="col", constrained_layout=True)
     if len(pairs) == 1:
         axes = [[axes[0]], [axes[1]]]
-    for j, (title, tr) in enumerate(pairs):
+    for j, (title, run) in enumerate(pairs):
+        tr, m = run["trace"], run["metrics"]
         top, bot = axes[0][j], axes[1][j]
+        for ax in (top, bot):
+            ax.axvspan(m["score_from_s"], m["score_to_s"], color="0.92", zorder=0, label="scored window")
         top.plot(tr["time_s"], tr["reference_rev"], color="0.3", lw=1, label="set-point")
         top.plot(tr["time_s"], tr["position_rev"], color="tab:blue", lw=0.8, label="motor")
         top.set_title(title, fontsize=10)
         top.set_ylabel("motor rotation [rev]")
         _axes_m(top, "heave [m]")
-        bot.plot(tr["time_s"], tr["error_rev"], color="tab:red", lw=0.7)
+        bot.plot(tr["time_s"], tr["error_rev"], color="tab:red", lw=0.7, label="error")
         bot.set_ylabel("error [rev]")
         bot.set_xlabel("time [s]")
         _axes_m(bot, "error [m]")
     axes[0][0].legend(fontsize=8)
+    axes[1][0].legend(fontsize=8)
     return fig
 
 
@@ -80,72 +93,196 @@ def _bars(rows: list[dict]):
 
 
 def _best_bars(rows: list[dict]):
-    """Per load, per case: best, thesis MPC and thesis PID side by side (rows labelled
-    '<load>, <case>: best vs thesis MPC|PID'; the noisy cases' other rows — against the true heave,
-    the noisy-sensor profile — are left to the table, so that every bar is the default best scored as
-    the thesis scored it)."""
+    """Per load, per case: best's error as a fraction of the thesis MPC's and of the thesis PID's on
+    a linear axis, with the targets drawn; a bar is green where best meets its target, red where
+    it misses (rows labelled '<load>, <case>: best vs thesis MPC|PID'; the noisy cases' other rows
+    — against the true heave, the noisy-sensor profile — are left to the table, so that every bar
+    is the default best scored as the thesis scored it)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.patches import Patch
 
-    table: dict[str, dict[str, dict[str, float]]] = {}
+    table: dict[str, dict[str, dict[str, dict]]] = {}
     for r in rows:
         match = re.fullmatch(r"(.+?), (.+): best vs thesis (MPC|PID)", r["label"])
         if match is None:
             continue
         load, case, vs = match.groups()
-        cell = table.setdefault(load, {}).setdefault(case, {})
-        cell["best"], cell[vs] = r["ours"], r["thesis"]
+        table.setdefault(load, {}).setdefault(case, {})[vs] = r
     fig, axes = plt.subplots(len(table), 1, figsize=(12, 3.4 * len(table)), constrained_layout=True, squeeze=False)
     for ax, (load, cases) in zip(axes[:, 0], table.items()):
         x = np.arange(len(cases))
-        for i, (name, colour) in enumerate((("best", "tab:green"), ("MPC", "tab:blue"), ("PID", "tab:orange"))):
+        for i, vs in enumerate(("MPC", "PID")):
+            cells = [c.get(vs) for c in cases.values()]
+            ratio = [np.nan if c is None else c["ours"] / c["thesis"] for c in cells]
+            met = [c is not None and c["ours"] / c["thesis"] <= c["target"] for c in cells]
             ax.bar(
-                x + (i - 1) * 0.27,
-                [c.get(name, np.nan) for c in cases.values()],
-                0.27,
-                color=colour,
-                label=name if name == "best" else f"thesis {name}",
+                x + (i - 0.5) * 0.38,
+                ratio,
+                0.38,
+                color=["tab:green" if m else "tab:red" for m in met],
+                hatch="" if vs == "MPC" else "//",
+                edgecolor="white",
             )
+            target = next((c["target"] for c in cells if c is not None), None)
+            if target is not None:
+                ax.axhline(target, color="0.2", ls="--" if vs == "MPC" else ":", lw=1)
         ax.set_xticks(x, list(cases), rotation=25, ha="right", fontsize=8)
-        ax.set_yscale("log")
-        ax.set_ylabel("error std [rev]")
-        _axes_m(ax, "[m]")
+        ax.set_ylabel("best / thesis controller")
         ax.set_title(f"hydraulic plant, {load}", fontsize=10)
-        ax.legend(fontsize=8)
+        ax.legend(
+            handles=[
+                Patch(facecolor="tab:green", label="target met"),
+                Patch(facecolor="tab:red", label="target missed"),
+                Patch(facecolor="white", edgecolor="0.3", label="vs thesis MPC (target ≤ 0.5, dashed)"),
+                Patch(facecolor="white", edgecolor="0.3", hatch="//", label="vs thesis PID (target ≤ 0.33, dotted)"),
+            ],
+            fontsize=8,
+            loc="upper left",
+        )
     return fig
+
+
+def _ratio_figure(rows: list[dict], groups: list[tuple[str, int]] | None = None):
+    """ours/thesis for every row with a thesis number, on a log axis, the ±25 % band shaded, each
+    point coloured by its ledger tag; `groups` (experiment, number of rows) labels consecutive runs
+    of rows, else each row is labelled."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    x = np.arange(len(rows))
+    fig, ax = plt.subplots(figsize=(12 if groups else max(6, 0.45 * len(rows) + 2), 4.2), constrained_layout=True)
+    ax.axhspan(1 - TOLERANCE, 1 + TOLERANCE, color="tab:green", alpha=0.15, zorder=0)
+    ax.axhline(1.0, color="tab:green", lw=0.8)
+    for tag, colour in TAG_COLOURS.items():
+        idx = [i for i, r in enumerate(rows) if r.get("tag") == tag and (r["ratio"] or 0) > 0]
+        ax.scatter(x[idx], [rows[i]["ratio"] for i in idx], s=22, color=colour, zorder=3)
+    ax.set_yscale("log")
+    ticks = [0.1, 0.25, 0.5, 0.75, 1.0, 1.25, 2.0, 4.0, 10.0]
+    ax.set_yticks(ticks, [f"{t:g}" for t in ticks])
+    ax.minorticks_off()
+    ratios = [r["ratio"] for r in rows if (r["ratio"] or 0) > 0]
+    if ratios:
+        ax.set_ylim(min(min(ratios), 0.7) / 1.15, max(max(ratios), 1.3) * 1.15)
+    ax.set_ylabel("heavecomp / thesis")
+    if groups:
+        edges = np.cumsum([0] + [n for _, n in groups])
+        for e in edges[1:-1]:
+            ax.axvline(e - 0.5, color="0.8", lw=0.8)
+        ax.set_xticks((edges[:-1] + edges[1:] - 1) / 2, [g for g, _ in groups], rotation=30, ha="right", fontsize=8)
+    else:
+        ax.set_xticks(x, [r["label"] for r in rows], rotation=35, ha="right", fontsize=7)
+    ax.legend(
+        handles=[
+            Patch(facecolor="tab:green", alpha=0.3, label=f"within ±{TOLERANCE:.0%} of the thesis"),
+            *(
+                Line2D([], [], ls="", marker="o", color=c, label=f"{tag}: {_TAG_MEANING[tag]}")
+                for tag, c in TAG_COLOURS.items()
+            ),
+        ],
+        fontsize=8,
+        loc="best",
+    )
+    return fig
+
+
+_TAG_MEANING = {
+    "calibration": "used to fit a parameter (cannot validate it)",
+    "validation": "nothing was fitted to it",
+}
 
 
 def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | None:
     if kind == "sines":
-        pairs = [(f"{k.split('@')[0].upper()}, 0.1 Hz", runs[k]["trace"]) for k in ("mpc@0.1", "pid@0.1")]
+        pairs = [(f"{k.split('@')[0].upper()}, 0.1 Hz", runs[k]) for k in ("mpc@0.1", "pid@0.1")]
         return _png(_trace_figure(pairs))
     if kind == "cases":
-        pairs = [
-            (f"{k.split('/')[0].upper()} {k.split('/')[1]}", runs[k]["trace"])
-            for k in sorted(runs)
-            if "trace" in runs[k]
-        ]
+        pairs = [(f"{k.split('/')[0].upper()} {k.split('/')[1]}", runs[k]) for k in sorted(runs) if "trace" in runs[k]]
         # MPC and PID on Test Case B, the case where they differ most
         pick = [p for p in pairs if p[0].endswith(" b")] or pairs[:2]
         return _png(_trace_figure(pick))
     if kind == "loaded":
         pairs = [
-            ("MPC, 1800 N·m, no CBV (Fig. 5.27)", runs["mpc/free"]["trace"]),
-            ("MPC, 1800 N·m, CBV (Fig. 5.29)", runs["mpc/cbv"]["trace"]),
+            ("MPC, 1800 N·m, no CBV (Fig. 5.27)", runs["mpc/free"]),
+            ("MPC, 1800 N·m, CBV (Fig. 5.29)", runs["mpc/cbv"]),
         ]
         return _png(_trace_figure(pairs))
     if kind == "bars":
         return _png(_bars(exp_result["rows"]))
     if kind == "best":
         return _png(_best_bars(exp_result["rows"]))
-    return None
+    compared = [r for r in exp_result["rows"] if r.get("tag") in TAG_COLOURS and (r["ratio"] or 0) > 0]
+    return _png(_ratio_figure(compared)) if compared else None
 
 
 def _fmt(v) -> str:
     return "—" if v is None else f"{v:.4g}"
+
+
+def _ratio_class(row: dict) -> str:
+    """Green or red: within tolerance (a reproduction), or target met (beyond the thesis)."""
+    if row["ratio"] is None or row.get("tag") is None:
+        return ""
+    ok = row["ratio"] <= row["target"] if row["tag"] == "beyond" else agrees(row["ratio"])
+    return "near" if ok else "far"
+
+
+def _summary(results: dict[str, Any], exps) -> list[str]:
+    """The summary: the ledger's counts and figure, then the beyond-the-thesis targets."""
+    led = results["ledger"]
+    cal, val = led["by_tag"]["calibration"], led["by_tag"]["validation"]
+    out = ["<h2 id='summary'>Summary</h2>"]
+    out.append(
+        f"<p class='summary'>Of the thesis's numbers reproduced here, <b>{val['rows']} are validation</b> "
+        f"(nothing was fitted to them): <b>{val['within_25_percent']} within ±{TOLERANCE:.0%}</b>. "
+        f"{cal['rows']} are calibration (heavecomp used them to fit or build a parameter, so they cannot "
+        f"validate it): {cal['within_25_percent']} within ±{TOLERANCE:.0%}.</p>"
+    )
+    order = [e.name for e in exps if e.name in led["by_experiment"]]
+    rows = sorted(led["rows"], key=lambda r: order.index(r["experiment"]))
+    rows = [r for r in rows if (r["ratio"] or 0) > 0]
+    groups = [(name, sum(r["experiment"] == name for r in rows)) for name in order]
+    groups = [g for g in groups if g[1]]
+    if rows:
+        out.append(f"<img alt='ours/thesis for every thesis number' src='{_png(_ratio_figure(rows, groups))}'>")
+    out.append(
+        "<table><tr><th>experiment</th><th>validation: within ±25 % / rows</th>"
+        "<th>calibration: within ±25 % / rows</th><th>median ours/thesis</th></tr>"
+    )
+    for name in order:
+        c = led["by_experiment"][name]
+        cells = "".join(
+            f"<td>{c[t]['within_25_percent']} / {c[t]['rows']}</td>" if c[t]["rows"] else "<td>—</td>"
+            for t in ("validation", "calibration")
+        )
+        link = f"<a href='#{html.escape(name)}'>{html.escape(name)}</a>"
+        out.append(f"<tr><td>{link}</td>{cells}<td>{_fmt(c['all']['median_ratio'])}</td></tr>")
+    out.append("</table>")
+    b = led["beyond"]
+    if b["total"]:
+        out.append(
+            f"<p class='summary'><b>Beyond the thesis</b> (<a href='#best'>best</a>: heavecomp's controller against "
+            f"its own runs of the thesis's MPC and PID on the same case, plant and preview): the target is met on "
+            f"<b>{b['met']} of {b['total']}</b> comparisons.</p>"
+        )
+    return out
+
+
+LEGEND = (
+    "<p class='legend'><b>Colours.</b> In a reproduction table the ratio is green when heavecomp is within ±25 % "
+    "of the thesis and red when it is not. In the beyond-the-thesis table (best) green means the target is met "
+    "and red that it is missed. The tag column says whether a thesis number was <i>calibration</i> (heavecomp "
+    "fitted or built a parameter from it; hover for why) or <i>validation</i> (nothing was fitted to it). On the "
+    "traces the scored window is shaded grey.</p>"
+)
 
 
 def render(results: dict[str, Any], exps, per_exp: dict[str, dict], wall_s: float) -> str:
@@ -160,17 +297,23 @@ def render(results: dict[str, Any], exps, per_exp: dict[str, dict], wall_s: floa
         f"{' (quick subset)' if results['quick'] else ''}; {wall_s:.1f} s. Errors are the standard deviation of "
         "motor position − set-point in motor revolutions (× π·0.4064 m for metres of heave).</p>",
     ]
+    parts += _summary(results, exps)
+    parts.append(LEGEND)
+    toc = "".join(f"<li><a href='#{html.escape(e.name)}'>{html.escape(e.title)}</a></li>" for e in exps)
+    parts.append(f"<nav><b>Contents</b><ol><li><a href='#summary'>Summary</a></li>{toc}</ol></nav>")
     for e in exps:
         r = results["experiments"][e.name]
         parts.append(f"<h2 id='{html.escape(e.name)}'>{html.escape(e.title)}</h2>")
         parts.append(f"<p class='src'>{html.escape(e.source)} — experiment <code>{html.escape(e.name)}</code></p>")
-        parts.append("<table><tr><th></th><th>heavecomp</th><th>thesis</th><th>ratio</th></tr>")
+        parts.append("<table><tr><th></th><th>heavecomp</th><th>thesis</th><th>ratio</th><th>tag</th></tr>")
         for row in r["rows"]:
-            ratio = row["ratio"]
-            cls = "" if ratio is None else ("near" if 0.75 <= ratio <= 1.33 else "far")
+            tag = row.get("tag") or ""
+            why = f" title='{html.escape(row['why'])}'" if row.get("why") else ""
+            label = {"beyond": f"target ≤ {row.get('target')}"}.get(tag, tag)
             parts.append(
                 f"<tr><td>{html.escape(row['label'])}</td><td>{_fmt(row['ours'])}</td>"
-                f"<td>{_fmt(row['thesis'])}</td><td class='{cls}'>{_fmt(ratio)}</td></tr>"
+                f"<td>{_fmt(row['thesis'])}</td><td class='{_ratio_class(row)}'>{_fmt(row['ratio'])}</td>"
+                f"<td class='tag'{why}>{html.escape(label)}</td></tr>"
             )
         parts.append("</table>")
         img = _figure(e.figure, r, per_exp[e.name])
