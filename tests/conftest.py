@@ -65,3 +65,21 @@ def dask_cluster():
             except subprocess.TimeoutExpired:  # a worker still finishing a task: stop it
                 p.kill()
                 p.wait()
+
+
+@pytest.fixture(scope="session")
+def heavecomp_rt() -> Path:
+    """The runtime's binary (and heavecomp-hil beside it), built by cargo (debug)."""
+    import shutil
+
+    if not shutil.which("cargo"):
+        pytest.skip("needs cargo to build heavecomp-rt")
+    b = subprocess.run(
+        ["cargo", "build", "-q", "-p", "heavecomp-rt", "-p", "heavecomp-hil", "--bins"],
+        cwd=REPO,
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
+    assert b.returncode == 0, b.stderr
+    return REPO / "target" / "debug" / "heavecomp-rt"

@@ -147,7 +147,7 @@ def test_report_renders_in_headless_chromium(tmp_path):
     browser = shutil.which("chromium") or shutil.which("chromium-browser")
     if not browser:
         pytest.skip("chromium not installed")
-    reproduce(only=["ch3-identification", "table-4.4", "test-cases", "ch5-loaded"], out_dir=tmp_path, progress=False)
+    reproduce(quick=True, out_dir=tmp_path, progress=False)
     report = tmp_path / "report.html"
     top = tmp_path / "report-top.png"
     _screenshot(browser, report, top, 1300)

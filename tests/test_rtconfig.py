@@ -2,7 +2,6 @@
 configuration (and the HIL plant's), with the same values — and accepted by `heavecomp-rt check` and
 `heavecomp-hil check`."""
 
-import shutil
 import subprocess
 import sys
 import tomllib
@@ -68,21 +67,6 @@ def test_what_a_runtime_cannot_do_is_refused():
         rtconfig.runtime_config(api.scenario(preview="hold"), motion_format="nmea")
     with pytest.raises(ConfigError, match="mru_rate_hz = 5000 is out of range"):
         rtconfig.hil_config(api.scenario(preview="hold"), mru_rate_hz=5000)
-
-
-@pytest.fixture(scope="module")
-def heavecomp_rt():
-    if not shutil.which("cargo"):
-        pytest.skip("needs cargo to build heavecomp-rt")
-    b = subprocess.run(
-        ["cargo", "build", "-q", "-p", "heavecomp-rt", "-p", "heavecomp-hil", "--bins"],
-        cwd=REPO,
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
-    assert b.returncode == 0, b.stderr
-    return REPO / "target" / "debug" / "heavecomp-rt"
 
 
 def test_the_runtime_accepts_what_rt_config_writes(tmp_path, heavecomp_rt):
