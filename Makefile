@@ -12,10 +12,11 @@ BIN := $(VENV)/bin
 
 .PHONY: setup run test bench lint wheel wheel-check screenshots clean
 
+# the extension is built by maturin in the open, so cargo's progress shows (pip would hide it)
 setup:
 	test -x $(BIN)/python || $(PY) -m venv $(VENV)
-	$(BIN)/python -m pip install -q --upgrade pip
-	$(BIN)/python -m pip install -q -e ".[test]"
+	$(BIN)/python -m pip install -q --upgrade pip "maturin>=1.5,<2"
+	VIRTUAL_ENV=$(abspath $(VENV)) $(BIN)/maturin develop --release --extras test
 
 run: setup
 	$(BIN)/heavecomp reproduce --out reproduce-out
@@ -41,7 +42,6 @@ lint: setup
 	$(BIN)/python -m mypy.stubtest heavecomp._core   # the extension's type stubs match it
 
 wheel: setup
-	$(BIN)/python -m pip install -q "maturin>=1.5,<2"
 	rm -rf dist
 	$(BIN)/maturin build --release --out dist
 

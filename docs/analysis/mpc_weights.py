@@ -1,0 +1,61 @@
+"""Which MPC cost did the thesis's LabVIEW controller minimise? Table 4.1 against four readings.
+
+Table 4.1 (testbed, 0.1 Hz 2 rev sine, Np = 10, Nc = 1) has the error grow ×6 as R goes from 0.5 to
+10 at Q = 10, and ×9 as Q falls from 10 to 0.5 at R = 10; §4.3.3 describes the cause as a "distinct
+delay between the set-point and the motor position". heavecomp's thesis MPC is eq. 4.1 as written
+(R on Δu, P = 0), whose error is flat in R. This runs the grid with:
+
+* eq. 4.1 as written (R on Δu);
+* R on Δu, scaled ×c (a unit the thesis does not state);
+* R on u (heavecomp's P = R, R = 0): a weight on the control action, which lags a moving set-point;
+* R on u, scaled ÷c;
+
+and, for the reading that fits Table 4.1, what it does to the rows run with Table 4.3's tuned weights
+(Q 10, R 0.5, Np 5, Nc 1): Table 4.4's sines and the test cases' MPC (exact preview, to leave the
+predictor out). For each: ours/thesis per row and how many are within ±25 %.
+
+Run: ``python docs/analysis/mpc_weights.py``
+"""
+
+import math
+
+import heavecomp
+
+QR = [(10, 0.5, 0.0158), (10, 1, 0.0205), (10, 3, 0.0363), (10, 5, 0.0568), (10, 7, 0.0770), (10, 10, 0.100),
+      (5, 10, 0.189), (3, 10, 0.283), (1, 10, 0.661), (0.5, 10, 0.939)]  # fmt: skip
+SINES = {0.1: 0.0279, 0.125: 0.0242, 0.15: 0.0270, 0.2: 0.0360}  # Table 4.4, MPC
+CASES = {"benchmark": 0.01600, "a": 0.01377, "b": 0.02908, "c": 0.08765}  # Figs. 4.12–4.15, MPC
+
+
+def error(q: float, r_du: float, r_u: float, np_: int, **reference) -> float:
+    s = heavecomp.scenario(controller="mpc", np=np_, nc=1, q=q, r=r_du, overrides={"controller.p": r_u}, **reference)
+    return heavecomp.run_scenario(s).metrics.error_std_rev
+
+
+def sine(f: float) -> dict:
+    return {"reference": "sine", "freq_hz": f, "amplitude_rev": 2.0, "duration_s": 20, "score_from_s": 2}
+
+
+def line(label: str, ratios: list[float]) -> None:
+    within = sum(abs(x - 1) <= 0.25 for x in ratios)
+    rms = math.sqrt(sum(math.log(x) ** 2 for x in ratios) / len(ratios))
+    print(f"{label:<22} {within:>2}/{len(ratios)} within ±25 %, log-rms {rms:.2f}:", " ".join(f"{x:.2f}" for x in ratios))
+
+
+def table_4_1(weights) -> list[float]:
+    """ours/thesis over the grid; weights(Q, R) gives (Q, R on Δu, weight on u)."""
+    return [error(*weights(q, r), 10, **sine(0.1)) / t for q, r, t in QR]
+
+
+if __name__ == "__main__":
+    print("Table 4.1 (rows: Q 10 with R 0.5, 1, 3, 5, 7, 10; then R 10 with Q 5, 3, 1, 0.5)")
+    line("eq. 4.1 (R on du)", table_4_1(lambda q, r: (q, r, 0.0)))
+    for c in (30, 300):
+        line(f"R on du, x{c}", table_4_1(lambda q, r, c=c: (q, r * c, 0.0)))
+    line("R on u", table_4_1(lambda q, r: (q, 0.0, r)))
+    for c in (3, 4):
+        line(f"R on u, /{c}", table_4_1(lambda q, r, c=c: (q, 0.0, r / c)))
+    print("\nTable 4.3's weights (Q 10, R 0.5, Np 5): Table 4.4's sines 0.1–0.2 Hz, then the cases (exact preview)")
+    for label, (r_du, r_u) in {"eq. 4.1 (R on du)": (0.5, 0.0), "R on u, /4": (0.0, 0.5 / 4)}.items():
+        line(label, [error(10, r_du, r_u, 5, **sine(f)) / t for f, t in SINES.items()])
+        line("", [error(10, r_du, r_u, 5, reference="case", case=c, preview="exact") / t for c, t in CASES.items()])
