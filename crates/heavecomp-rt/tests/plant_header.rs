@@ -1,0 +1,111 @@
+//! `include/heavecomp_plant.h`, the plant side's header, says what the runtime does: its lengths,
+//! versions, offsets and flags are read back from datagrams the runtime encodes, and its test
+//! vector is the runtime's own.
+
+use heavecomp_rt::auth::{self, Key};
+use heavecomp_rt::protocol::{Command, Feedback};
+use std::collections::HashMap;
+
+fn header() -> HashMap<String, String> {
+    let text = include_str!("../include/heavecomp_plant.h");
+    text.lines()
+        .filter_map(|l| l.strip_prefix("#define "))
+        .filter_map(|l| {
+            let mut parts = l.split_whitespace();
+            Some((
+                parts.next()?.to_string(),
+                parts.next()?.trim_matches('"').to_string(),
+            ))
+        })
+        .collect()
+}
+
+fn num(h: &HashMap<String, String>, name: &str) -> usize {
+    h[name]
+        .parse()
+        .unwrap_or_else(|_| panic!("{name} = {}", h[name]))
+}
+
+fn hex(b: &[u8]) -> String {
+    b.iter().map(|x| format!("{x:02x}")).collect()
+}
+
+fn key() -> Key {
+    Key::from_hex(&(0u8..32).map(|b| format!("{b:02x}")).collect::<String>()).unwrap()
+}
+
+#[test]
+fn the_header_describes_the_datagrams_the_runtime_makes() {
+    let h = header();
+    let fb = Feedback {
+        restarted: true,
+        seq: 0x0102_0304,
+        time_s: 12.5,
+        position_rev: -3.25,
+        tension_n: Some(9000.0),
+    };
+    let mut f = [0u8; auth::FEEDBACK_V3_LEN];
+    auth::encode_feedback(&fb, 0x0a0b_0c0d, &key(), &mut f);
+    assert_eq!(num(&h, "HC_FEEDBACK_LEN"), f.len());
+    assert_eq!(&f[..4], h["HC_FEEDBACK_MAGIC"].as_bytes());
+    assert_eq!(
+        f[num(&h, "HC_FB_OFF_VERSION")] as usize,
+        num(&h, "HC_FEEDBACK_VERSION")
+    );
+    let flags = f[num(&h, "HC_FB_OFF_FLAGS")] as usize;
+    assert_eq!(
+        flags,
+        num(&h, "HC_FLAG_RESTARTED") | num(&h, "HC_FLAG_TENSION_VALID")
+    );
+    let u32_at = |b: &[u8], o: usize| u32::from_le_bytes(b[o..o + 4].try_into().unwrap());
+    let f64_at = |b: &[u8], o: usize| f64::from_le_bytes(b[o..o + 8].try_into().unwrap());
+    assert_eq!(u32_at(&f, num(&h, "HC_FB_OFF_EPOCH")), 0x0a0b_0c0d);
+    assert_eq!(u32_at(&f, num(&h, "HC_FB_OFF_SEQ")), 0x0102_0304);
+    assert_eq!(f64_at(&f, num(&h, "HC_FB_OFF_TIME")), 12.5);
+    assert_eq!(f64_at(&f, num(&h, "HC_FB_OFF_POSITION")), -3.25);
+    assert_eq!(f64_at(&f, num(&h, "HC_FB_OFF_TENSION")), 9000.0);
+    assert_eq!(num(&h, "HC_FB_OFF_TAG") + num(&h, "HC_TAG_LEN"), f.len());
+
+    let c = Command {
+        hold: true,
+        seq: 77,
+        valve_v: 6.0,
+    };
+    let mut m = [0u8; auth::COMMAND_V2_LEN];
+    auth::encode_command(&c, 5, &key(), &mut m);
+    assert_eq!(num(&h, "HC_COMMAND_LEN"), m.len());
+    assert_eq!(&m[..4], h["HC_COMMAND_MAGIC"].as_bytes());
+    assert_eq!(
+        m[num(&h, "HC_CM_OFF_VERSION")] as usize,
+        num(&h, "HC_COMMAND_VERSION")
+    );
+    assert_eq!(m[num(&h, "HC_CM_OFF_MODE")], 1);
+    assert_eq!(u32_at(&m, num(&h, "HC_CM_OFF_EPOCH")), 5);
+    assert_eq!(u32_at(&m, num(&h, "HC_CM_OFF_SEQ")), 77);
+    assert_eq!(f64_at(&m, num(&h, "HC_CM_OFF_VALVE")), 6.0);
+    assert_eq!(num(&h, "HC_CM_OFF_TAG") + num(&h, "HC_TAG_LEN"), m.len());
+    assert_eq!(num(&h, "HC_KEY_LEN"), 32);
+}
+
+#[test]
+fn the_headers_test_vector_is_the_runtimes() {
+    let h = header();
+    let mut f = [0u8; auth::FEEDBACK_V3_LEN];
+    let fb = Feedback {
+        restarted: false,
+        seq: 7,
+        time_s: 1.5,
+        position_rev: 0.25,
+        tension_n: Some(9000.0),
+    };
+    auth::encode_feedback(&fb, 42, &key(), &mut f);
+    assert_eq!(hex(&f), h["HC_TEST_FEEDBACK_HEX"]);
+    let mut m = [0u8; auth::COMMAND_V2_LEN];
+    let c = Command {
+        hold: false,
+        seq: 9,
+        valve_v: 7.5,
+    };
+    auth::encode_command(&c, 42, &key(), &mut m);
+    assert_eq!(hex(&m), h["HC_TEST_COMMAND_HEX"]);
+}
