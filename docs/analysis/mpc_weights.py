@@ -39,7 +39,8 @@ def sine(f: float) -> dict:
 def line(label: str, ratios: list[float]) -> None:
     within = sum(abs(x - 1) <= 0.25 for x in ratios)
     rms = math.sqrt(sum(math.log(x) ** 2 for x in ratios) / len(ratios))
-    print(f"{label:<22} {within:>2}/{len(ratios)} within ±25 %, log-rms {rms:.2f}:", " ".join(f"{x:.2f}" for x in ratios))
+    cells = " ".join(f"{x:.2f}" for x in ratios)
+    print(f"{label:<22} {within:>2}/{len(ratios)} within ±25 %, log-rms {rms:.2f}: {cells}")
 
 
 def table_4_1(weights) -> list[float]:

@@ -26,6 +26,11 @@ from heavecomp.tuned import RECORDED
 
 MPC = {"kind": "mpc"}
 PID = {"kind": "pid"}
+#: the thesis's heave predictor (§4.2: FFT of the first 120 s, the observer of eq. 4.9) as the MPC's
+#: preview, as the thesis ran its MPC rows; heavecomp's AR predictor is its own, labelled so
+THESIS_PREVIEW = {"predicted": "thesis"}
+AR_PREVIEW = {"predicted": "ar"}
+AR_LABEL = "heavecomp's AR preview"
 
 
 def _sine(f: float) -> dict[str, Any]:
@@ -126,7 +131,7 @@ T42 = {  # (np, nc): {case: (optimal, heave)}
     (10, 3): {"benchmark": (0.0211, 0.0245), "a": (0.0117, 0.0141), "b": (0.0246, 0.0364)},
     (10, 10): {"benchmark": (0.0207, 0.0235), "a": (0.0112, 0.0135), "b": (0.0286, 0.0365)},
 }
-PREVIEWS = {"optimal": "exact", "heave": {"predicted": "ar"}}
+PREVIEWS = {"optimal": "exact", "heave": THESIS_PREVIEW, AR_LABEL: AR_PREVIEW}
 
 
 def _t42_runs(quick: bool) -> list[Run]:
@@ -140,7 +145,7 @@ def _t42_runs(quick: bool) -> list[Run]:
 
 def _t42_rows(m: dict[str, dict]) -> list[Row]:
     return [
-        Row(f"Np {np_}, Nc {nc}, {case}, {pv}", m[f"{np_},{nc}/{case}/{pv}"]["error_std_rev"], vals[i])
+        Row(f"Np {np_}, Nc {nc}, {case}, {pv}", m[f"{np_},{nc}/{case}/{pv}"]["error_std_rev"], (*vals, None)[i])
         for (np_, nc), cases in T42.items()
         for case, vals in cases.items()
         for i, pv in enumerate(PREVIEWS)
@@ -157,18 +162,26 @@ CASES = {  # case: (MPC testbed, PID testbed)
 NOISY = {"a": (0.01377 + 0.01873, 0.01704 + 0.01116), "b": (0.02908 + 0.01781, 0.07235 + 0.00825)}
 
 
-def _mpc_vs_pid(cases, noise: bool, keep_trace: bool) -> list[Run]:
-    """The MPC previewing heavecomp's AR predictor (the thesis's test cases used its predictor) and
-    the PID, on each case."""
-    return [
-        Run(
-            f"{c['kind']}/{case}",
-            {**_case(case, noise), "controller": c, "preview": {"predicted": "ar"} if c is MPC else "exact"},
-            keep_trace=keep_trace,
-        )
-        for case in cases
-        for c in (MPC, PID)
-    ]
+def _mpc_vs_pid(cases, noise: bool, keep_trace: bool, plant: dict | None = None) -> list[Run]:
+    """On each case: the MPC previewing the thesis's predictor (as the thesis ran it), the PID, and
+    the MPC previewing heavecomp's AR predictor (heavecomp's own row)."""
+    on = {"plant": plant} if plant else {}
+    runs = []
+    for case in cases:
+        base = {**_case(case, noise), **on}
+        runs.append(Run(f"mpc/{case}", {**base, "controller": MPC, "preview": THESIS_PREVIEW}, keep_trace=keep_trace))
+        runs.append(Run(f"pid/{case}", {**base, "controller": PID, "preview": "exact"}, keep_trace=keep_trace))
+        runs.append(Run(f"mpc-ar/{case}", {**base, "controller": MPC, "preview": AR_PREVIEW}))
+    return runs
+
+
+def _mpc_vs_pid_rows(m: dict[str, dict], cases: dict, suffix: str = "") -> list[Row]:
+    rows = []
+    for case, (tm, tp) in cases.items():
+        rows.append(Row(f"MPC {case}{suffix}", m[f"mpc/{case}"]["error_std_rev"], tm))
+        rows.append(Row(f"PID {case}{suffix}", m[f"pid/{case}"]["error_std_rev"], tp))
+        rows.append(Row(f"MPC {case}{suffix}, {AR_LABEL}", m[f"mpc-ar/{case}"]["error_std_rev"], None))
+    return rows
 
 
 def _cases_runs(quick: bool) -> list[Run]:
@@ -176,11 +189,7 @@ def _cases_runs(quick: bool) -> list[Run]:
 
 
 def _cases_rows(m: dict[str, dict]) -> list[Row]:
-    return [
-        Row(f"{ctrl.upper()} {case}", m[f"{ctrl}/{case}"]["error_std_rev"], vals[i])
-        for case, vals in CASES.items()
-        for i, ctrl in enumerate(("mpc", "pid"))
-    ]
+    return _mpc_vs_pid_rows(m, CASES)
 
 
 def _noise_runs(quick: bool) -> list[Run]:
@@ -188,11 +197,7 @@ def _noise_runs(quick: bool) -> list[Run]:
 
 
 def _noise_rows(m: dict[str, dict]) -> list[Row]:
-    return [
-        Row(f"{ctrl.upper()} {case} + noise", m[f"{ctrl}/{case}"]["error_std_rev"], vals[i])
-        for case, vals in NOISY.items()
-        for i, ctrl in enumerate(("mpc", "pid"))
-    ]
+    return _mpc_vs_pid_rows(m, NOISY, " + noise")
 
 
 # --- Fig. 4.20: model corner frequency -----------------------------------------------------------
@@ -229,7 +234,7 @@ def _mpci_runs(quick: bool) -> list[Run]:
             runs.append(Run(f"{name}@{f}", {**_sine(f), "controller": c}))
     for case in ("a", "b"):
         for name, c in (("mpc", MPC), ("mpci", {**MPC, "integral": {}})):
-            runs.append(Run(f"{name}/{case}", {**_case(case), "controller": c, "preview": {"predicted": "ar"}}))
+            runs.append(Run(f"{name}/{case}", {**_case(case), "controller": c, "preview": THESIS_PREVIEW}))
     return runs
 
 
@@ -306,19 +311,7 @@ def _ch5_runs(quick: bool) -> list[Run]:
         for c in (MPC, PID)
     ]
     if not quick:
-        runs += [
-            Run(
-                f"{c['kind']}/{case}",
-                {
-                    **_case(case),
-                    "controller": c,
-                    "plant": HYDRAULIC,
-                    "preview": {"predicted": "ar"} if c is MPC else "exact",
-                },
-            )
-            for case in SIM_CASES
-            for c in (MPC, PID)
-        ]
+        runs += _mpc_vs_pid(SIM_CASES, noise=False, keep_trace=False, plant=HYDRAULIC)
     return runs
 
 
@@ -327,10 +320,8 @@ def _ch5_rows(m: dict[str, dict]) -> list[Row]:
     for f, (tm, tp) in SIM_SINES.items():
         rows.append(Row(f"MPC {f:g} Hz", m[f"mpc@{f}"]["error_std_rev"], tm))
         rows.append(Row(f"PID {f:g} Hz", m[f"pid@{f}"]["error_std_rev"], tp))
-    for case, (tm, tp) in SIM_CASES.items():
-        if f"mpc/{case}" in m:
-            rows.append(Row(f"MPC {case}", m[f"mpc/{case}"]["error_std_rev"], tm))
-            rows.append(Row(f"PID {case}", m[f"pid/{case}"]["error_std_rev"], tp))
+    if "mpc/a" in m:
+        rows += _mpc_vs_pid_rows(m, SIM_CASES)
     return rows
 
 
@@ -353,7 +344,7 @@ def _loaded_runs(quick: bool) -> list[Run]:
         for case in ("benchmark", "a", "b", "c"):
             for name, plant in (("unloaded", HYDRAULIC), ("cbv", LOADED_CBV)):
                 for c in (MPC, PID):
-                    prev = {"predicted": "ar"} if c is MPC else "exact"
+                    prev = THESIS_PREVIEW if c is MPC else "exact"
                     runs.append(
                         Run(
                             f"{c['kind']}/{case}/{name}",
@@ -651,15 +642,18 @@ EXPERIMENTS: dict[str, Experiment] = {
         ),
         Experiment(
             "table-4.2",
-            "MPC horizons × preview (optimal = exact, heave = AR predictor) × Benchmark/A/B",
+            "MPC horizons × preview (optimal = exact, heave = the thesis's predictor) × Benchmark/A/B",
             "Table 4.2 (testbed)",
             _t42_runs,
             _t42_rows,
-            notes=["'heave' previews heavecomp's AR predictor; the thesis used its FFT + observer predictor."],
+            notes=[
+                "'heave' previews the thesis's predictor (§4.2: the FFT of the first 120 s, one mode, the observer "
+                f"of eq. 4.9), as the thesis ran it; the '{AR_LABEL}' rows are heavecomp's own, with no thesis value."
+            ],
         ),
         Experiment(
             "test-cases",
-            "Test cases: MPC (AR-predicted preview) vs PID",
+            "Test cases: MPC (the thesis's predictor as preview) vs PID",
             "Figs. 4.12–4.15 (testbed)",
             _cases_runs,
             _cases_rows,
