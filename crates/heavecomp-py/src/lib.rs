@@ -586,6 +586,7 @@ fn score_prediction<'py>(
     let out = PyDict::new(py);
     out.set_item("horizons_s", s.horizons_s)?;
     out.set_item("nrmse", s.nrmse)?;
+    out.set_item("mean_abs_error_m", s.mean_abs_error_m)?;
     out.set_item("n_scored", s.n_scored)?;
     out.set_item("skipped_gap", s.skipped_gap)?;
     out.set_item("diverged", s.diverged)?;

@@ -3,6 +3,7 @@
 //! ```text
 //! for horizon h (H = round(h·rate) samples): error(k) = prediction made at k for k + H − measured(k + H)
 //! NRMSE(h) = RMS(error) / std(measured)      over the scored span, after the warm-up
+//! MAE(h)   = mean |error| [m]                  (the thesis's "average error", §4.3.4)
 //! ```
 //!
 //! A sample k is scored only when k·dt ≥ warm-up, the predictor is ready, the history window
@@ -21,6 +22,8 @@ pub struct PredictionScore {
     pub horizons_s: Vec<f64>,
     /// NRMSE per horizon (NaN when nothing could be scored, or the predictor diverged).
     pub nrmse: Vec<f64>,
+    /// Mean absolute error per horizon [m] (NaN as `nrmse`).
+    pub mean_abs_error_m: Vec<f64>,
     /// Scored samples per horizon.
     pub n_scored: Vec<usize>,
     /// Samples skipped because the history window or the target held a gap.
@@ -129,6 +132,7 @@ pub fn score(
     let h_max = *steps.iter().max().unwrap_or(&1);
     let mut out = vec![0.0; h_max];
     let mut sq = vec![0.0; steps.len()];
+    let mut abs = vec![0.0; steps.len()];
     let mut n_scored = vec![0usize; steps.len()];
     let (warm, window) = (
         (opt.warmup_s / dt).round() as usize,
@@ -167,6 +171,7 @@ pub fn score(
                 if target.is_finite() {
                     let e = out[hs - 1] - target;
                     sq[j] += e * e;
+                    abs[j] += e.abs();
                     n_scored[j] += 1;
                 }
             }
@@ -195,9 +200,21 @@ pub fn score(
             }
         })
         .collect();
+    let mean_abs_error_m = abs
+        .iter()
+        .zip(&n_scored)
+        .map(|(a, &n)| {
+            if n > 0 && diverged == 0 {
+                a / n as f64
+            } else {
+                f64::NAN
+            }
+        })
+        .collect();
     Ok(PredictionScore {
         horizons_s: opt.horizons_s.clone(),
         nrmse,
+        mean_abs_error_m,
         n_scored,
         skipped_gap,
         diverged,

@@ -251,26 +251,32 @@ def _mpci_rows(m: dict[str, dict]) -> list[Row]:
 
 
 # --- Figs. 4.9 and 4.19: heave prediction on Test Case A ------------------------------------------
+#: the thesis's predictor errors on Test Case A, 0.25 s ahead: its "average error" (Fig. 4.9b) and
+#: the increase the 20 Hz noise brings (§4.4.3, Fig. 4.19)
+THESIS_PREDICTION_CLEAN, THESIS_PREDICTION_NOISE_INCREASE = 0.0120, 0.06417
+
+
 def _prediction_rows() -> list[Row]:
+    """The thesis's metric on the thesis's span: the mean |error| 0.25 s ahead, from 10 s after the
+    predictor starts (the observer's convergence, §4.3.4) to the end of the scored 120 s (240 s)."""
     import numpy as np
 
     from heavecomp import _core
     from heavecomp.units import M_PER_REV
 
-    h = reference_series(reference="case", case="a")["heave_m"]
-    sd = float(np.std(h[int(120 * 20) :]))
+    h = reference_series(reference="case", case="a")["heave_m"][: int(240 * 20) + 6]
+    clean = THESIS_PREDICTION_CLEAN
+    noisy = clean + THESIS_PREDICTION_NOISE_INCREASE
     rows = []
     for method in ("thesis", "ar"):
-        rms = {}
+        mae = {}
         for noise in (None, 0.05):
-            s = _core.score_prediction(method, np.ascontiguousarray(h), 20.0, [0.25], 120.0, 120.0, noise, 0, None)
-            rms[noise] = s["nrmse"][0] * sd / M_PER_REV
-        thesis_clean, thesis_noisy = (0.0120, 0.0120 + 0.06417) if method == "thesis" else (None, None)
-        rows.append(Row(f"{method}: error at 0.25 s, clean [rev]", rms[None], thesis_clean))
-        rows.append(Row(f"{method}: error at 0.25 s, + noise [rev]", rms[0.05], thesis_noisy))
-        rows.append(
-            Row(f"{method}: growth with noise", rms[0.05] / rms[None], 8.0 if method == "thesis" else None, "×")
-        )
+            s = _core.score_prediction(method, np.ascontiguousarray(h), 20.0, [0.25], 130.0, 120.0, noise, 0, None)
+            mae[noise] = s["mean_abs_error_m"][0] / M_PER_REV
+        ours = method == "thesis"
+        rows.append(Row(f"{method}: mean |error| at 0.25 s, clean [rev]", mae[None], clean if ours else None))
+        rows.append(Row(f"{method}: mean |error| at 0.25 s, + noise [rev]", mae[0.05], noisy if ours else None))
+        rows.append(Row(f"{method}: growth with noise", mae[0.05] / mae[None], noisy / clean if ours else None, "×"))
     return rows
 
 
@@ -697,12 +703,18 @@ EXPERIMENTS: dict[str, Experiment] = {
             lambda quick: [],
             lambda m: [],
             compute=_prediction_rows,
+            calibration={
+                "thesis": "the thesis does not say how many modes its predictor used: 3 is the number that "
+                "reproduces these errors (1, 2, 3, 4 modes give 0.0079, 0.0083, 0.0116, 0.0143 rev clean)"
+            },
             notes=[
-                "heavecomp reports the RMS error, scored against the clean record; the thesis its 'average "
-                "error' (§4.3.4) and, with noise, its increase (§4.4.3). The thesis predictor is run with one "
-                "mode (more modes diverge on broadband records). The AR is far better on the clean "
-                "record but follows the noise (its anchors are raw samples): with noise its error is about the "
-                "noise's own RMS (0.0226 rev): a weakness still open."
+                "The thesis's metric, its 'average error' (§4.3.4) as the mean |error|, on its span (from 10 s "
+                "after the predictor starts, once its observer has converged, to 240 s), scored against the "
+                "clean record. The thesis predictor identifies its modes on the first 120 s and runs its "
+                "observer over them before predicting, as the thesis's offline processing did. The thesis "
+                "calls the growth with noise 'approximately a factor of 8'; its own numbers give "
+                "(0.0120 + 0.06417) / 0.0120 = 6.3. The AR is far better on the clean record but follows the "
+                "noise (its anchors are raw samples): with noise its error is near the noise's own."
             ],
         ),
         Experiment(

@@ -13,7 +13,12 @@
 //! ```
 //!
 //! * [`HarmonicGain::Thesis`]: L = [0.2 3 … 0.2 3 0.1] (eq. 4.9), modes fixed for the run (§4.2),
-//!   frequencies at the DFT bins, the initial state from the DFT amplitude and phase (eq. 4.6).
+//!   frequencies at the DFT bins, the initial state from the DFT amplitude and phase (eq. 4.6) at
+//!   the window's first sample, and the observer run over the window from there (`warm_start`):
+//!   the thesis processed each record offline, its observer started with the record and converged
+//!   within 3 s (§4.3.4), so by the end of the 120 s FFT window it had long converged. Without
+//!   the warm start the state is the DFT's sinusoid at the window's end and the observer converges
+//!   on the live samples, with a large error over its first seconds.
 //! * [`HarmonicGain::Kalman`]: L = Φ K with K the steady-state Kalman gain for process noise that
 //!   lets each mode's amplitude wander on a time scale 1/α (variance 2αΔT·Aᵢ²/2 per step) and a
 //!   measurement noise estimated from the data's second differences (at least `noise_floor_m`);
@@ -55,8 +60,11 @@ pub struct HarmonicConfig {
     pub rate_hz: f64,
     /// Identification window [s], > 0. Default 120 (§4.2).
     pub window_s: f64,
-    /// Number of modes N, in [1, 8]. Thesis default 1 (numbers.md: N ≥ 2 diverges on broadband
-    /// records); Kalman default 3.
+    /// Number of modes N, in [1, 8]. Default 3 for both. The thesis does not say how many modes it
+    /// used; **assumed** (calibrated): 3 is the number that reproduces its published predictor errors
+    /// on Test Case A (Figs. 4.9, 4.19: mean |error| 0.25 s ahead 0.0120 rev clean, 0.0762 with the
+    /// 20 Hz noise; N = 1, 2, 3, 4 give 0.0079, 0.0083, 0.0116, 0.0143 clean and 0.0316, 0.0525,
+    /// 0.0707, 0.0892 noisy; `heavecomp reproduce --only prediction`).
     pub modes: usize,
     /// Lowest frequency searched [Hz]. Default 0.03 (33 s).
     pub min_freq_hz: f64,
@@ -68,6 +76,9 @@ pub struct HarmonicConfig {
     pub reidentify_s: Option<f64>,
     /// Observer gain.
     pub gain: HarmonicGain,
+    /// Start the state at the window's first sample (eq. 4.6) and run the observer over the
+    /// window before predicting (module doc). Thesis true, Kalman false.
+    pub warm_start: bool,
     /// Missing-sample handling.
     pub gap: GapPolicy,
     /// Longest horizon `predict` fills [s]. Default 10.
@@ -80,12 +91,13 @@ impl HarmonicConfig {
         Self {
             rate_hz: 20.0,
             window_s: 120.0,
-            modes: 1,
+            modes: 3,
             min_freq_hz: 0.03,
             max_freq_hz: 0.5,
             refine_frequency: false,
             reidentify_s: None,
             gain: HarmonicGain::Thesis,
+            warm_start: true,
             gap: GapPolicy::Reset,
             max_horizon_s: 10.0,
         }
@@ -94,13 +106,13 @@ impl HarmonicConfig {
     /// The Kalman variant.
     pub fn kalman() -> Self {
         Self {
-            modes: 3,
             refine_frequency: true,
             reidentify_s: Some(60.0),
             gain: HarmonicGain::Kalman {
                 adapt_per_s: 0.1,
                 noise_floor_m: 0.005,
             },
+            warm_start: false,
             gap: GapPolicy::Coast { max_s: 2.0 },
             ..Self::thesis()
         }
@@ -312,8 +324,10 @@ impl HarmonicPredictor {
             self.rot[i] = (libm::cos(w * self.dt), libm::sin(w * self.dt));
             let (re, im) = self.dft(w, mean);
             let a = 2.0 * libm::sqrt(re * re + im * im) / n as f64;
-            // h ≈ A cos(ω t + ψ) with t = 0 at the window's first sample; the state is for the next sample
-            let theta = w * n as f64 * self.dt + libm::atan2(im, re);
+            // h ≈ A cos(ω t + ψ) with t = 0 at the window's first sample; the state is for that
+            // sample with the warm start, else for the next sample
+            let at = if self.cfg.warm_start { 0.0 } else { n as f64 };
+            let theta = w * at * self.dt + libm::atan2(im, re);
             self.x[2 * i] = a * libm::cos(theta);
             self.x[2 * i + 1] = -w * a * libm::sin(theta);
             amp2[i] = a * a;
@@ -333,6 +347,13 @@ impl HarmonicPredictor {
             } => {
                 let r = noise_variance(self.history.recent(n)).max(noise_floor_m * noise_floor_m);
                 self.kalman_gain(adapt_per_s, &amp2, r);
+            }
+        }
+        if self.cfg.warm_start {
+            // the observer (eq. 4.3) over the window, from its first sample to the next
+            for j in 0..n {
+                let e = self.history.back(n - 1 - j) - self.output();
+                self.propagate(e);
             }
         }
         self.identified = true;
