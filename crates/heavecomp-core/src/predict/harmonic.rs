@@ -60,11 +60,13 @@ pub struct HarmonicConfig {
     pub rate_hz: f64,
     /// Identification window [s], > 0. Default 120 (§4.2).
     pub window_s: f64,
-    /// Number of modes N, in [1, 8]. Default 3 for both. The thesis does not say how many modes it
-    /// used; **assumed** (calibrated): 3 is the number that reproduces its published predictor errors
-    /// on Test Case A (Figs. 4.9, 4.19: mean |error| 0.25 s ahead 0.0120 rev clean, 0.0762 with the
-    /// 20 Hz noise; N = 1, 2, 3, 4 give 0.0079, 0.0083, 0.0116, 0.0143 clean and 0.0316, 0.0525,
-    /// 0.0707, 0.0892 noisy; `heavecomp reproduce --only prediction`).
+    /// Number of modes N, in [1, 8]. The thesis does not say how many modes it used. Thesis
+    /// default 1: with more, the high observer gains of eq. 4.9 make long forecasts on broadband
+    /// records explode (3 modes: NRMSE 5.2 at 5 s on the Seapath record, against 0.88 with one).
+    /// `heavecomp reproduce` runs the thesis's tables with 3, the number that reproduces the
+    /// thesis's published errors 0.25 s ahead on Test Case A (Figs. 4.9, 4.19: mean |error| 0.0120
+    /// rev clean, 0.0762 with the 20 Hz noise; N = 1, 2, 3, 4 give 0.0079, 0.0083, 0.0116, 0.0143
+    /// clean and 0.0316, 0.0525, 0.0707, 0.0892 noisy): a calibration. Kalman default 3.
     pub modes: usize,
     /// Lowest frequency searched [Hz]. Default 0.03 (33 s).
     pub min_freq_hz: f64,
@@ -91,7 +93,7 @@ impl HarmonicConfig {
         Self {
             rate_hz: 20.0,
             window_s: 120.0,
-            modes: 3,
+            modes: 1,
             min_freq_hz: 0.03,
             max_freq_hz: 0.5,
             refine_frequency: false,
@@ -106,6 +108,7 @@ impl HarmonicConfig {
     /// The Kalman variant.
     pub fn kalman() -> Self {
         Self {
+            modes: 3,
             refine_frequency: true,
             reidentify_s: Some(60.0),
             gain: HarmonicGain::Kalman {
