@@ -9,7 +9,7 @@ from functools import reduce
 import heavecomp
 import numpy as np
 import pytest
-from heavecomp import ConfigError, DataError
+from heavecomp import ConfigError, DataError, _core
 from heavecomp.motion import MotionRecord, read_motion_log
 from heavecomp.prediction import predict_record
 
@@ -239,3 +239,40 @@ def test_a_diverging_predictor_is_reported_and_horizons_are_whole_samples(tmp_pa
     assert thesis.to_dict()["nrmse"] == {"0.5": None, "1": None}
     with pytest.raises(ConfigError, match=r"0.25 s is not a whole number of samples at 2 Hz"):
         predict_record(f, ["ar"], [0.25], rate_hz=2.0)
+
+
+def test_the_ar_fits_a_smooth_swell_as_plain_least_squares_does():
+    """A smooth swell (integrated-accelerometer heave is this smooth) makes the AR's normal
+    equations ill-conditioned: a fixed ridge (λ = 1e-6 of the regressors' power) costs 10-20 × at
+    1-2 s, the default (the smallest ridge that factorises) predicts as numpy's least squares."""
+    rng = np.random.default_rng(3)
+    rate, p = 4.0, 40
+    t = np.arange(0, 3000, 1 / rate)
+    f = np.linspace(0.06, 0.14, 12)
+    amp, phase = np.exp(-(((f - 0.1) / 0.02) ** 2)), rng.uniform(0, 2 * np.pi, f.size)
+    h = (amp[:, None] * np.sin(2 * np.pi * f[:, None] * t + phase[:, None])).sum(0) + 1e-5 * rng.standard_normal(t.size)
+
+    def ours(ridge):
+        spec = {"kind": "ar", "rate_hz": rate, "decimation": 1, "order": p, "ridge": ridge}
+        return _core.score_prediction(spec, np.ascontiguousarray(h), rate, [1.0, 2.0], 700.0, 600.0, None, 0, None)[
+            "nrmse"
+        ]
+
+    # numpy's least squares: AR(40) with an intercept, fitted once on 100-700 s, iterated h steps
+    i0, i1 = int(100 * rate), int(700 * rate)
+    x = np.column_stack([np.ones(i1 - i0 - p)] + [h[i0 + p - j - 1 : i1 - j - 1] for j in range(p)])
+    theta = np.linalg.lstsq(x, h[i0 + p : i1], rcond=None)[0]
+    sd = np.std(h[i1:])
+    reference = []
+    for steps in (4, 8):
+        errors = []
+        for k in range(i1, len(h) - steps, 7):
+            hist = list(h[k - p + 1 : k + 1][::-1])  # newest first
+            for _ in range(steps):
+                hist.insert(0, theta[0] + np.dot(theta[1:], hist[:p]))
+            errors.append(hist[0] - h[k + steps])
+        reference.append(np.sqrt(np.mean(np.square(errors))) / sd)
+    default, fixed = ours(None), ours(1e-6)
+    for d, r, fx in zip(default, reference, fixed):
+        assert d <= 1.02 * r, (default, reference)
+        assert fx > 2 * r, (fixed, reference)

@@ -6,7 +6,7 @@ per case the drum's tracking error std and the payload's motion std in the earth
 of drum, i.e. metres / 1.277), for the thesis MPC and PID, and for best with its payload damping
 (heavecomp_core::pipeline::PayloadCompensation) with the values of its cable profile (what best uses
 on a cable: ``short-cable`` or ``cable`` by the bounce frequency, ζ_a included) and with the default
-profile's, and without the damping (``"payload": None``).
+profile's, and without the damping (``damp_payload = false``).
 
 Run: ``python docs/analysis/payload_cable.py``  (about a minute on two cores)
 """
@@ -26,7 +26,11 @@ def run(job: tuple[float, str, str]) -> tuple[float, float]:
     sc = {**BEST_CASES[case], "plant": cable_plant(length), "preview": {"predicted": "ar-adaptive"}}
     if ctrl.startswith("best"):
         tuned = "default" if "default" in ctrl else None  # None: best's own choice, the cable profile
-        s = api.best_controller({**sc, "payload": None} if "undamped" in ctrl else sc, tuned=tuned)
+        s = api.best_controller(sc, tuned=tuned)
+        if "undamped" in ctrl:
+            # the same values (the cable profile's) without the damping; best's recipe would take
+            # the default profile for a loop without it
+            s["controller"] = {**api.resolved_scenario(s)["controller"], "damp_payload": False}
     else:
         s = {**sc, "controller": {"kind": ctrl}}
     r = api.run_scenario(s)

@@ -8,9 +8,13 @@
 //! y(t) = c + Σ_{i=1..p} aᵢ y(t − i D) + e(t)
 //! ```
 //!
-//! with (c, a) the ridge-regularised least-squares fit over the last W decimated samples:
-//! (XᵀX + λ tr(XᵀX)/(p+1) I) θ = Xᵀy, rebuilt every `refit_s` in O(W p + p²) by the shift structure
-//! of the covariance method ([`ArPredictor::normal_equations`]) and solved by Cholesky.
+//! with (c, a) the least-squares fit over the last W decimated samples, (XᵀX + λ s̄ I) θ = Xᵀy with
+//! s̄ the mean of XᵀX's lag diagonal (the regressors' mean square, so λ is relative to the signal's
+//! power, whatever its units), rebuilt every `refit_s` in O(W p + p²) by the shift structure of the
+//! covariance method ([`ArPredictor::normal_equations`]) and solved by Cholesky. By default λ is
+//! chosen at each fit: the smallest of 0, 10⁻¹², 10⁻¹⁰, … 10⁻⁴ whose factorisation succeeds, so the
+//! fit is plain least squares wherever that is numerically possible (a fixed λ = 10⁻⁶ of the mean
+//! diagonal cost 7–11 % at 0.25 s on the smooth Seapath record, and more on smoother ones).
 //!
 //! With [`OrderSelection::Aic`], `order` is the largest order and each refit picks the order k
 //! minimising Akaike's criterion AIC(k) = m ln(RSS_k / m) + 2 (k + 1) over the m rows. The fits of
@@ -28,6 +32,9 @@ use crate::error::{positive, ConfigError};
 use alloc::vec;
 use alloc::vec::Vec;
 use serde::{Deserialize, Serialize};
+
+/// The ridge factors tried, in order, when [`ArConfig::ridge`] is `None`.
+const AUTO_RIDGE: [f64; 6] = [0.0, 1e-12, 1e-10, 1e-8, 1e-6, 1e-4];
 
 /// How the model order is chosen at each refit.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
@@ -58,8 +65,9 @@ pub struct ArConfig {
     pub fit_window_s: f64,
     /// Refit interval [s], > 0. Default 60.
     pub refit_s: f64,
-    /// Ridge factor λ (relative to the mean diagonal), ≥ 0. Default 1e-6.
-    pub ridge: f64,
+    /// Ridge factor λ (relative to the regressors' mean square), ≥ 0; `None` (default): the
+    /// smallest that factorises (module doc).
+    pub ridge: Option<f64>,
     /// Missing-sample handling. Default: coast up to 2 s.
     pub gap: GapPolicy,
     /// Longest horizon `predict` fills [s]. Default 10.
@@ -75,7 +83,7 @@ impl Default for ArConfig {
             order_selection: OrderSelection::Fixed,
             fit_window_s: 600.0,
             refit_s: 60.0,
-            ridge: 1e-6,
+            ridge: None,
             gap: GapPolicy::Coast { max_s: 2.0 },
             max_horizon_s: 10.0,
         }
@@ -128,7 +136,9 @@ impl ArConfig {
         positive("predict.fit_window_s", self.fit_window_s)?;
         positive("predict.refit_s", self.refit_s)?;
         positive("predict.max_horizon_s", self.max_horizon_s)?;
-        crate::error::non_negative("predict.ridge", self.ridge)?;
+        if let Some(r) = self.ridge {
+            crate::error::non_negative("predict.ridge", r)?;
+        }
         let rows = self.fit_window_s * self.rate_hz / self.decimation as f64;
         if rows < 3.0 * (self.order + 1) as f64 {
             return Err(ConfigError::OutOfRange {
@@ -326,23 +336,14 @@ impl ArPredictor {
         if q_max < 3 {
             return;
         }
-        let tr: f64 = (0..q).map(|i| self.xtx[i * q + i]).sum::<f64>() / q as f64;
-        let lam = self.cfg.ridge * tr + 1e-12;
-        for i in 0..q_max {
-            for k in 0..=i {
-                // XᵀX is kept in its upper triangle: element (i, k), k ≤ i, is stored at (k, i)
-                let ridge = if i == k { lam } else { 0.0 };
-                let s = self.xtx[k * q + i] + ridge
-                    - dot4(&self.chol[i * q..i * q + k], &self.chol[k * q..k * q + k]);
-                if i == k {
-                    if s.is_nan() || s <= 0.0 {
-                        return;
-                    }
-                    self.chol[i * q + i] = libm::sqrt(s);
-                } else {
-                    self.chol[i * q + k] = s / self.chol[k * q + k];
-                }
-            }
+        // the regressors' mean square: the lag diagonal of XᵀX (not the intercept's row count)
+        let power: f64 = (1..q).map(|i| self.xtx[i * q + i]).sum::<f64>() / (q - 1) as f64;
+        let factorised = match self.cfg.ridge {
+            Some(r) => self.factorise(q_max, r * power),
+            None => AUTO_RIDGE.iter().any(|&r| self.factorise(q_max, r * power)),
+        };
+        if !factorised {
+            return;
         }
         for i in 0..q_max {
             let s = self.xty[i] - dot4(&self.chol[i * q..i * q + i], &self.z[..i]);
@@ -365,6 +366,30 @@ impl ArPredictor {
         }
         self.order_used = k - 1;
         self.fitted = true;
+    }
+
+    /// Cholesky factor of the leading `q_max` block of XᵀX + (λ + 10⁻¹²) I into `chol`; false if a
+    /// pivot is not positive (the matrix is not numerically positive definite).
+    fn factorise(&mut self, q_max: usize, lam: f64) -> bool {
+        let q = self.q;
+        let lam = lam + 1e-12;
+        for i in 0..q_max {
+            for k in 0..=i {
+                // XᵀX is kept in its upper triangle: element (i, k), k ≤ i, is stored at (k, i)
+                let ridge = if i == k { lam } else { 0.0 };
+                let s = self.xtx[k * q + i] + ridge
+                    - dot4(&self.chol[i * q..i * q + k], &self.chol[k * q..k * q + k]);
+                if i == k {
+                    if s.is_nan() || s <= 0.0 {
+                        return false;
+                    }
+                    self.chol[i * q + i] = libm::sqrt(s);
+                } else {
+                    self.chol[i * q + k] = s / self.chol[k * q + k];
+                }
+            }
+        }
+        true
     }
 
     /// The number of parameters (order + 1, at least 3) with the least AIC(k) = m ln(RSS_k/m) + 2k

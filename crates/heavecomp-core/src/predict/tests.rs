@@ -195,11 +195,16 @@ fn aic_fits_early_on_few_rows() {
 
 #[test]
 fn adaptive_pair_predicts_as_its_long_model_on_a_stationary_sea() {
+    // two tones and a 1 mm measurement noise (on noise-free tones both models are exact to
+    // rounding, and which one the pair picks is rounding's choice)
     let mut pair = AdaptivePredictor::new(AdaptiveConfig::default()).unwrap();
     let mut long = ArPredictor::new(ArConfig::aic()).unwrap();
     let (mut a, mut b) = (vec![0.0; 100], vec![0.0; 100]);
+    let mut seed = 12345u64;
     for k in 0..20 * 400 {
-        let h = two_tone(k as f64 * 0.05);
+        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        let n = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
+        let h = two_tone(k as f64 * 0.05) + 2e-3 * n;
         pair.update(h);
         long.update(h);
         if k > 20 * 200 && k % 97 == 0 {
