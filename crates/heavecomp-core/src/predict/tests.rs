@@ -202,7 +202,9 @@ fn adaptive_pair_predicts_as_its_long_model_on_a_stationary_sea() {
     let (mut a, mut b) = (vec![0.0; 100], vec![0.0; 100]);
     let mut seed = 12345u64;
     for k in 0..20 * 400 {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        seed = seed
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
         let n = (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5;
         let h = two_tone(k as f64 * 0.05) + 2e-3 * n;
         pair.update(h);
