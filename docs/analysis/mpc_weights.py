@@ -12,7 +12,8 @@ delay between the set-point and the motor position". heavecomp's thesis MPC is e
 
 and, for the reading that fits Table 4.1, what it does to the rows run with Table 4.3's tuned weights
 (Q 10, R 0.5, Np 5, Nc 1): Table 4.4's sines and the test cases' MPC (exact preview, to leave the
-predictor out). For each: ours/thesis per row and how many are within ±25 %.
+predictor out), and the same on the hydraulic plant against §5.4's Simulink MPC. For each:
+ours/thesis per row and how many are within ±25 %.
 
 Run: ``python docs/analysis/mpc_weights.py``
 """
@@ -25,10 +26,15 @@ QR = [(10, 0.5, 0.0158), (10, 1, 0.0205), (10, 3, 0.0363), (10, 5, 0.0568), (10,
       (5, 10, 0.189), (3, 10, 0.283), (1, 10, 0.661), (0.5, 10, 0.939)]  # fmt: skip
 SINES = {0.1: 0.0279, 0.125: 0.0242, 0.15: 0.0270, 0.2: 0.0360}  # Table 4.4, MPC
 CASES = {"benchmark": 0.01600, "a": 0.01377, "b": 0.02908, "c": 0.08765}  # Figs. 4.12–4.15, MPC
+# §5.4, the thesis's Simulink MPC on its simulator: sines (Figs. 5.13–5.18) and cases (Figs. 5.19–5.26)
+SIM_SINES = {0.1: 0.02847, 0.125: 0.03879, 0.15: 0.06317}
+SIM_CASES = {"benchmark": 0.02835, "a": 0.02129, "b": 0.05181, "c": 0.08604}
 
 
-def error(q: float, r_du: float, r_u: float, np_: int, **reference) -> float:
+def error(q: float, r_du: float, r_u: float, np_: int, plant: dict | None = None, **reference) -> float:
     s = heavecomp.scenario(controller="mpc", np=np_, nc=1, q=q, r=r_du, overrides={"controller.p": r_u}, **reference)
+    if plant is not None:
+        s["plant"] = plant
     return heavecomp.run_scenario(s).metrics.error_std_rev
 
 
@@ -60,3 +66,12 @@ if __name__ == "__main__":
     for label, (r_du, r_u) in {"eq. 4.1 (R on du)": (0.5, 0.0), "R on u, /4": (0.0, 0.5 / 4)}.items():
         line(label, [error(10, r_du, r_u, 5, **sine(f)) / t for f, t in SINES.items()])
         line("", [error(10, r_du, r_u, 5, reference="case", case=c, preview="exact") / t for c, t in CASES.items()])
+    print("\n§5.4, the hydraulic plant against the thesis's Simulink MPC: sines, then the cases (exact preview)")
+    hydraulic = {"kind": "hydraulic"}
+    for label, (r_du, r_u) in {"eq. 4.1 (R on du)": (0.5, 0.0), "R on u, /4": (0.0, 0.5 / 4)}.items():
+        line(label, [error(10, r_du, r_u, 5, hydraulic, **sine(f)) / t for f, t in SIM_SINES.items()])
+        cases = [
+            error(10, r_du, r_u, 5, hydraulic, reference="case", case=c, preview="exact") / t
+            for c, t in SIM_CASES.items()
+        ]
+        line("", cases)
