@@ -38,6 +38,9 @@ enum Cmd {
         /// Stop after this long [s].
         #[arg(long)]
         duration_s: Option<f64>,
+        /// The plant protocol's pre-shared key file (overrides the file's; `heavecomp-rt keygen`).
+        #[arg(long)]
+        key_file: Option<PathBuf>,
     },
     /// Check a HIL plant configuration as `plant` would at start-up, without opening sockets.
     Check {
@@ -69,6 +72,7 @@ fn main() {
             config,
             plant: kind,
             duration_s,
+            key_file,
         } => {
             let stop = Arc::new(AtomicBool::new(false));
             {
@@ -88,6 +92,10 @@ fn main() {
             }
             if duration_s.is_some() {
                 cfg.duration_s = duration_s;
+            }
+            if key_file.is_some() {
+                cfg.key_file = key_file;
+                cfg.insecure_v1 = false;
             }
             let s = plant::run(&cfg, &stop).unwrap_or_else(|e| fail(e));
             println!("{}", serde_json::to_string(&s).unwrap_or_default());
