@@ -3,7 +3,8 @@
 //! dynamics, integration to the motor angle, and encoder quantisation.
 //!
 //! ```text
-//! v  →  s = play_h(v)                  hysteresis: s follows v with a backlash of ±h   (§3.4, Fig. 3.9)
+//! v  →  u:  τ_s u̇ = v − u              optional spool lag (the PVE actuator), off by default
+//! u  →  s = play_h(u)                  hysteresis: s follows u with a backlash of ±h   (§3.4, Fig. 3.9)
 //! s  →  ω_ss(s) = +c₊(s − V_hi)   for s > V_hi                                           (Figs. 3.13, 4.5)
 //!                 −ρ·c₊(V_lo − s)  for s < V_lo,   0 inside the deadband [V_lo, V_hi]     (§3.4)
 //! τ ω̇ = ω_ss − ω,  1/τ = a = 23.78 rad/s  (eq. 3.3; 50.27 rad/s, the measured −3 dB corner, §3.5)
@@ -48,6 +49,11 @@ pub struct IdentifiedParams {
     /// **assumed**: the thesis shows the band (Fig. 3.9) and that 0.3 V dither reduces but does not
     /// remove it (§3.4, Fig. 3.11) but gives no width.
     pub hysteresis_v: f64,
+    /// The spool's first-order lag τ_s [s], in (0, 1], between the valve signal and the play: the
+    /// PVE actuator moves the spool in tens of milliseconds, so it filters the 50 Hz dither before
+    /// the deadband. Default none — the thesis identified no such lag (its step fit folds every
+    /// lag into the velocity pole); **assumed** when set (the hydraulic plant's PVE: 0.028 s).
+    pub spool_time_constant_s: Option<f64>,
     /// Encoder resolution [counts/rev], ≥ 1. Default 57 600 (§3.3). 0 disables quantisation.
     pub encoder_counts_per_rev: f64,
     /// Initial motor position [rev]. Default 0.
@@ -63,6 +69,7 @@ impl Default for IdentifiedParams {
             negative_speed_ratio: 0.85,
             pole_rad_s: heavecomp_core::model::THESIS_CORNER_RAD_S,
             hysteresis_v: 0.33,
+            spool_time_constant_s: None,
             encoder_counts_per_rev: ENCODER_COUNTS_PER_REV,
             initial_position_rev: 0.0,
         }
@@ -85,6 +92,8 @@ pub struct IdentifiedState {
     pub omega_rps: f64,
     /// Output of the hysteresis play: the signal the spool responds to [V].
     pub spool_v: f64,
+    /// The lagged valve signal u [V] (the valve signal itself without a spool lag).
+    pub signal_v: f64,
 }
 
 impl IdentifiedPlant {
@@ -116,6 +125,14 @@ impl IdentifiedPlant {
             p.hysteresis_v >= 0.0 && p.hysteresis_v < 1.0,
             "in [0, 1) V",
         )?;
+        if let Some(tau) = p.spool_time_constant_s {
+            check(
+                "plant.spool_time_constant_s",
+                tau,
+                tau > 0.0 && tau <= 1.0,
+                "in (0, 1] s",
+            )?;
+        }
         check(
             "plant.encoder_counts_per_rev",
             p.encoder_counts_per_rev,
@@ -170,16 +187,22 @@ impl Plant for IdentifiedPlant {
             theta_rev: self.p.initial_position_rev,
             omega_rps: 0.0,
             spool_v: heavecomp_core::units::VALVE_NEUTRAL_V,
+            signal_v: heavecomp_core::units::VALVE_NEUTRAL_V,
         }
     }
 
     #[inline]
     fn step(&self, x: &mut IdentifiedState, valve_v: f64, dt_s: f64) {
-        let h = self.p.hysteresis_v;
-        if valve_v > x.spool_v + h {
-            x.spool_v = valve_v - h;
-        } else if valve_v < x.spool_v - h {
-            x.spool_v = valve_v + h;
+        x.signal_v = match self.p.spool_time_constant_s {
+            // exact for the signal held over the step
+            Some(tau) => valve_v + (x.signal_v - valve_v) * (-dt_s / tau).exp(),
+            None => valve_v,
+        };
+        let (u, h) = (x.signal_v, self.p.hysteresis_v);
+        if u > x.spool_v + h {
+            x.spool_v = u - h;
+        } else if u < x.spool_v - h {
+            x.spool_v = u + h;
         }
         let w_ss = self.steady_velocity_rps(x.spool_v);
         let a = self.p.pole_rad_s;
@@ -221,6 +244,47 @@ mod tests {
             p.step(&mut x, v, 1e-3);
         }
         x
+    }
+
+    #[test]
+    fn the_spool_lag_filters_the_dither_before_the_play() {
+        // 50 Hz, 0.3 V dither on a signal 0.1 V past the play's reach: without a lag the play
+        // sees the full swing; a 28 ms lag passes |1/(1 + jωτ)| = 0.11 of it
+        let lagged = IdentifiedPlant::new(&IdentifiedParams {
+            spool_time_constant_s: Some(0.028),
+            ..Default::default()
+        })
+        .unwrap();
+        let swing = |p: &IdentifiedPlant| {
+            let mut x = p.initial_state();
+            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+            for k in 0..4000 {
+                let t = k as f64 * 1e-4;
+                let v = 6.5 + 0.3 * (std::f64::consts::TAU * 50.0 * t).sin();
+                p.step(&mut x, v, 1e-4);
+                if t > 0.3 {
+                    (lo, hi) = (lo.min(x.signal_v), hi.max(x.signal_v));
+                }
+            }
+            hi - lo
+        };
+        let (raw, filtered) = (swing(&plant()), swing(&lagged));
+        assert!((raw - 0.6).abs() < 1e-3, "{raw}");
+        let gain = 1.0 / (1.0 + (std::f64::consts::TAU * 50.0 * 0.028f64).powi(2)).sqrt();
+        assert!(
+            (filtered / raw - gain).abs() < 0.01,
+            "{filtered} vs {}",
+            gain * raw
+        );
+        let e = IdentifiedPlant::new(&IdentifiedParams {
+            spool_time_constant_s: Some(0.0),
+            ..Default::default()
+        })
+        .unwrap_err();
+        assert!(
+            e.to_string().starts_with("plant.spool_time_constant_s"),
+            "{e}"
+        );
     }
 
     #[test]
@@ -294,6 +358,7 @@ mod tests {
             theta_rev: 1.0 / 57600.0 * 10.7,
             omega_rps: 0.0,
             spool_v: 6.0,
+            signal_v: 6.0,
         };
         assert_eq!(p.measured_position_rev(&x), 10.0 / 57600.0);
     }
