@@ -187,3 +187,21 @@ def test_parquet_heave_records(tmp_path):
     pq.write_table(pa.table({"time_s": t[::-1], "heave_m": t}), bad)
     with pytest.raises(DataError, match="row 1: time_s"):
         heavecomp.read_heave(bad)
+
+
+def test_the_operators_pay_out_is_superposed_on_the_compensation():
+    """A payload lowered at 0.2 m/s through a sea, on 300 m of cable: the set-point is the heave's
+    plus the commanded line, the drum follows both, and the payload's motion is scored about the
+    commanded descent (as without it, not the 36 m it sinks)."""
+    from heavecomp.units import M_PER_REV
+
+    base = dict(controller="mpc", plant="hydraulic", cable_length_m=300, cbv=True, reference="sea", hs_m=2.5)
+    base.update(tp_s=8, seed=3, duration_s=200, score_from_s=60, preview="ar-adaptive")
+    still = heavecomp.run_scenario(heavecomp.scenario(**base))
+    lowering = heavecomp.run_scenario(heavecomp.scenario(**base, pay_out_mps=[(20.0, 0.2)]))
+    line = (lowering.trace.reference_rev - still.trace.reference_rev) * M_PER_REV
+    assert abs(line[-1] - 0.2 * 180) < 1e-6 and abs(line[399]) < 1e-12  # nothing before 20 s
+    assert lowering.metrics.error_std_rev < 1.5 * still.metrics.error_std_rev
+    assert lowering.payload_metrics.error_std_rev < 1.5 * still.payload_metrics.error_std_rev
+    with pytest.raises(heavecomp.ConfigError, match="operator.pay_out_mps"):
+        heavecomp.run_scenario(heavecomp.scenario(**base, pay_out_mps=[(0.0, 9.0)]))

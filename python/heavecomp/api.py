@@ -68,6 +68,7 @@ def scenario(
     score_to_s: float | None = None,
     dt_s: float | None = None,
     command_delay_s: float | None = None,
+    pay_out_mps: list[tuple[float, float]] | None = None,
     motion: dict[str, Any] | None = None,
     preview: str | None = None,
     load_nm: float | None = None,
@@ -98,7 +99,9 @@ def scenario(
     real sensor's messages do (TSS1: 0.01), ``rate_hz`` a sensor faster than the loop, and
     ``smoothing_samples`` the runtime's smoothing of it, ``latency_s`` the age of its newest sample;
     the scores against the true heave are ``true_metrics``. ``command_delay_s`` is the time a command
-    takes to reach the valve. ``tuned`` (``controller="best"`` only) replaces
+    takes to reach the valve. ``pay_out_mps`` is the operator's command superposed on the
+    compensation: ``[(time_s, speed_mps), ...]`` steps of line speed (+ pays out), which the
+    controller tracks and previews held (the Rust ``OperatorCommand``). ``tuned`` (``controller="best"`` only) replaces
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
     :data:`heavecomp.tuned.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
@@ -177,6 +180,8 @@ def scenario(
     ):
         if val is not None:
             s[key] = val
+    if pay_out_mps is not None:
+        s["operator"] = {"pay_out_mps": [list(step) for step in pay_out_mps]}
     given_motion = {k: v for k, v in (motion or {}).items() if v is not None}
     if given_motion:
         s["motion"] = {**s.get("motion", {}), **given_motion}

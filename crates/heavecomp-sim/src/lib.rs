@@ -16,6 +16,7 @@
 pub mod cases;
 pub mod error;
 pub mod metrics;
+pub mod operator;
 pub mod plant;
 pub mod prediction;
 pub mod reference;

@@ -129,6 +129,20 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     } = s.motion.sense(&s.reference, ts, n + preview)?;
     let heave = clean.as_ref().unwrap_or(&drive);
     let mut preview = Previewer::new(&s.preview, ts, lp.controller().preview_len(), 0.0)?;
+    let operator = match (&s.operator, &drive) {
+        (None, _) => None,
+        (Some(_), Drive::Valve(_)) => {
+            return Err(heavecomp_core::ConfigError::Inconsistent {
+                field: "operator",
+                reason: "an open-loop run has no set-point to add the operator's command to".into(),
+            }
+            .into())
+        }
+        (Some(op), _) => {
+            op.validate()?;
+            Some(op.at_samples(ts, n + lp.controller().preview_len()))
+        }
+    };
     let timing = Timing {
         n,
         substeps,
@@ -141,12 +155,18 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         fault,
         hydraulics,
     } = match AnyPlant::new(&s.plant)? {
-        AnyPlant::Identified(p) => simulate(&p, &mut lp, &drive, heave, &mut preview, timing, stop),
+        AnyPlant::Identified(p) => simulate(
+            &p,
+            &mut lp,
+            (&drive, heave, operator.as_ref()),
+            &mut preview,
+            timing,
+            stop,
+        ),
         AnyPlant::Hydraulic(p) => simulate(
             p.as_ref(),
             &mut lp,
-            &drive,
-            heave,
+            (&drive, heave, operator.as_ref()),
             &mut preview,
             timing,
             stop,
@@ -157,7 +177,13 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         _ => s.controller.name(),
     };
     let true_metrics = match &clean {
-        Some(Drive::SetPoint(r)) => Some(metrics::tracking_against(&trace, r, from, to)),
+        Some(Drive::SetPoint(r)) => {
+            let with_operator: Vec<f64> = match &operator {
+                Some((line, _)) => r.iter().zip(line).map(|(r, l)| r + l).collect(),
+                None => r.clone(),
+            };
+            Some(metrics::tracking_against(&trace, &with_operator, from, to))
+        }
         _ => None,
     };
     let payload_metrics = trace.payload_m.iter().any(|p| p.is_finite()).then(|| {
@@ -178,16 +204,21 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     })
 }
 
+/// The operator's commanded line and speed per controller sample [rev, rev/s]
+/// ([`crate::operator::OperatorCommand::at_samples`]).
+type Operator = (Vec<f64>, Vec<f64>);
+
 /// The fixed-step loop for one plant type. Stops early if the plant reports a fault.
 ///
 /// The winch heaves with the true set-point z = M r(k) (`heave`): a hanging payload feels its
 /// acceleration at every plant step ([`winch::acceleration_mps2`]: central differences,
-/// interpolated between samples).
+/// interpolated between samples). With an operator's command the controller tracks the heave's
+/// set-point plus the commanded line, previewing the command held ([`crate::operator`]), and the
+/// payload's motion is scored about the commanded line.
 fn simulate<P: Plant, C: Controller>(
     plant: &P,
     lp: &mut ControlLoop<C>,
-    drive: &Drive,
-    heave: &Drive,
+    (drive, heave, operator): (&Drive, &Drive, Option<&Operator>),
     preview: &mut Previewer,
     timing: Timing,
     stop: &AtomicBool,
@@ -205,7 +236,10 @@ fn simulate<P: Plant, C: Controller>(
     let mut fault = None;
     let mut tr = Trace::with_capacity(n);
     let preview_len = lp.controller().preview_len();
+    let mut combined = vec![0.0; preview_len];
     for k in 0..n {
+        // the commanded line now, and its speed (held over the preview)
+        let (line, speed) = operator.map_or((0.0, 0.0), |(l, v)| (l[k], v[k]));
         let t_k = k as f64 * ts;
         if stop.load(Ordering::Relaxed) {
             return Err(SimError::Interrupted { time_s: t_k });
@@ -220,7 +254,13 @@ fn simulate<P: Plant, C: Controller>(
             Option<&ValveProfile>,
         ) = match drive {
             Drive::SetPoint(r) => {
-                let window = preview.window(&r[k..k + preview_len]);
+                let mut window = preview.window(&r[k..k + preview_len]);
+                if operator.is_some() {
+                    for (i, (c, w)) in combined.iter_mut().zip(window).enumerate() {
+                        *c = w + line + i as f64 * speed * ts;
+                    }
+                    window = &combined;
+                }
                 let t0 = Instant::now();
                 let out = lp.step_with_tension(
                     &Observation {
@@ -230,7 +270,14 @@ fn simulate<P: Plant, C: Controller>(
                     plant.tension_n(&x),
                 );
                 let ns = t0.elapsed().as_nanos() as f64;
-                (r[k], out.model_v, out.valve_v, out.status.code(), ns, None)
+                (
+                    r[k] + line,
+                    out.model_v,
+                    out.valve_v,
+                    out.status.code(),
+                    ns,
+                    None,
+                )
             }
             Drive::Valve(p) => (f64::NAN, f64::NAN, p.at(t_k), 0, f64::NAN, Some(p)),
         };
@@ -251,7 +298,9 @@ fn simulate<P: Plant, C: Controller>(
             Drive::Valve(_) => &[],
         };
         let z = h.first().map_or(0.0, |h0| (h[k] - h0) * M_PER_REV);
-        tr.payload_m.push(z + plant.payload_m(&x));
+        // (paid out, the payload sinks by the commanded line: its motion is scored about that)
+        tr.payload_m
+            .push(z + plant.payload_m(&x) + line * M_PER_REV);
         tr.tension_n.push(plant.tension_n(&x));
         for s in 0..substeps {
             let t = t_k + s as f64 * dt;
@@ -486,5 +535,86 @@ mod tests {
         })
         .unwrap_err();
         assert!(e.to_string().starts_with("duration_s = -1"), "{e}");
+    }
+}
+
+#[cfg(test)]
+mod operator_tests {
+    use super::*;
+    use crate::operator::OperatorCommand;
+    use crate::reference::ReferenceConfig;
+
+    /// A still sea (a sine of no amplitude), the thesis MPC with the exact preview, the operator
+    /// paying out as given.
+    fn paying_out(steps: Vec<[f64; 2]>) -> RunResult {
+        run(&Scenario {
+            reference: ReferenceConfig::Sine {
+                freq_hz: 0.1,
+                amplitude_rev: 0.0,
+                offset_rev: 0.0,
+            },
+            duration_s: Some(20.0),
+            score_from_s: Some(5.0),
+            operator: Some(OperatorCommand { pay_out_mps: steps }),
+            ..Default::default()
+        })
+        .unwrap()
+    }
+
+    #[test]
+    fn the_winch_pays_out_what_the_operator_commands() {
+        let r = paying_out(vec![[2.0, 0.2]]);
+        let tr = &r.trace;
+        // the set-point is the commanded line: 0.2 m/s for 18 s is 3.6 m
+        let end = tr.reference_rev[tr.len() - 1] * M_PER_REV;
+        assert!((end - 3.6).abs() < 1e-9, "{end} m");
+        // the motor follows it at 0.2 m/s of line, within a few millimetres
+        let speed = (tr.position_rev[400] - tr.position_rev[200]) * M_PER_REV / 10.0;
+        assert!((speed - 0.2).abs() < 1e-3, "{speed} m/s");
+        assert!(
+            r.metrics.error_std_rev * M_PER_REV < 0.005,
+            "{:?}",
+            r.metrics
+        );
+    }
+
+    #[test]
+    fn the_operators_command_is_previewed_held_not_seen_ahead() {
+        // the same run, but the operator stops paying out at 10 s: the controller cannot know,
+        // so every command before 10 s is the same as in the run where it goes on
+        let on = paying_out(vec![[2.0, 0.2]]);
+        let stops = paying_out(vec![[2.0, 0.2], [10.0, 0.0]]);
+        let k = 200; // 10 s
+        assert_eq!(on.trace.valve_v[..k], stops.trace.valve_v[..k]);
+        assert_ne!(on.trace.valve_v[k], stops.trace.valve_v[k]);
+        // while a heave, previewed exactly, is seen ahead: the same step in the sea's set-point
+        // changes the commands before it
+        let step = |at_s: f64| {
+            run(&Scenario {
+                reference: ReferenceConfig::Step {
+                    at_s,
+                    amplitude_rev: 1.0,
+                },
+                duration_s: Some(20.0),
+                ..Default::default()
+            })
+            .unwrap()
+        };
+        let (a, b) = (step(10.0), step(30.0));
+        assert_ne!(a.trace.valve_v[k - 2], b.trace.valve_v[k - 2]);
+    }
+
+    #[test]
+    fn an_open_loop_run_refuses_an_operators_command() {
+        let e = run(&Scenario {
+            reference: serde_json::from_str(r#"{"kind": "voltage_ramp"}"#).unwrap(),
+            operator: Some(OperatorCommand {
+                pay_out_mps: vec![[0.0, 0.1]],
+            }),
+            ..Default::default()
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("operator"), "{e}");
     }
 }

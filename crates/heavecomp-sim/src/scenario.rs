@@ -3,6 +3,7 @@
 //! unknown fields.
 
 use crate::error::SimError;
+use crate::operator::OperatorCommand;
 use crate::plant::hydraulic::cbv::CbvParams;
 use crate::plant::hydraulic::load::LoadParams;
 use crate::plant::hydraulic::HydraulicParams;
@@ -63,6 +64,9 @@ pub struct Scenario {
     /// whole plant steps (a DAQ's or PLC's I/O latency; the HIL rig's is up to 1 ms). Until then
     /// the previous command holds. Default 0: at the instant, as the thesis's simulator.
     pub command_delay_s: f64,
+    /// The operator's pay-out command, superposed on the compensation ([`OperatorCommand`]).
+    /// Default none.
+    pub operator: Option<OperatorCommand>,
 }
 
 impl Default for Scenario {
@@ -81,6 +85,7 @@ impl Default for Scenario {
             record_dt_s: None,
             motion: MotionSensor::default(),
             command_delay_s: 0.0,
+            operator: None,
         }
     }
 }
