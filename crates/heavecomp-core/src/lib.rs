@@ -11,7 +11,8 @@
 //! * [`valve`] — the §4.3.1 valve corrections (non-linear gain, deadband, dither, signal clamp);
 //! * [`best`] — the project's recommended controller, a recipe on the thesis MPC;
 //! * [`preview`] — the set-point preview the controller sees (exact, held, or predicted);
-//! * [`pipeline`] — [`pipeline::ControlLoop`]: measurement → controller → valve command, per sample.
+//! * [`pipeline`] — [`pipeline::ControlLoop`]: measurement → controller → valve command, per sample;
+//! * [`operator`] — the operator's pay-out command superposed on the compensation, previewed held.
 //!
 //! Rules: SI units inside (the thesis's motor revolutions and volts are kept where the thesis's
 //! models are written in them, and every such field says so in its name); configuration is validated
@@ -30,6 +31,7 @@ pub mod error;
 pub mod model;
 pub mod mpc;
 pub mod mru;
+pub mod operator;
 pub mod pid;
 pub mod pipeline;
 pub mod predict;

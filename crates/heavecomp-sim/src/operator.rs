@@ -12,7 +12,8 @@
 //!
 //! The winch's drum is the testbed's fixed 0.4064 m (no layers yet). The heave part is previewed
 //! (exactly, held or predicted); the operator's part never is: a controller cannot know where the
-//! joystick will go, so it extrapolates the command it has.
+//! joystick will go, so it extrapolates the command it has ([`heavecomp_core::operator`], the code
+//! a runtime shares).
 
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_core::ConfigError;
@@ -67,19 +68,11 @@ impl OperatorCommand {
             .map_or(0.0, |[_, v]| *v)
     }
 
-    /// The commanded line ℓ(k) and speed v(k) at the `n` controller instants `k·ts`, both in
-    /// revolutions of the drum (per second for the speed).
-    pub fn at_samples(&self, ts_s: f64, n: usize) -> (Vec<f64>, Vec<f64>) {
-        let speed: Vec<f64> = (0..n)
+    /// The commanded speed at the `n` controller instants `k·ts` [rev of drum per s].
+    pub fn speeds_rps(&self, ts_s: f64, n: usize) -> Vec<f64> {
+        (0..n)
             .map(|k| self.speed_mps(k as f64 * ts_s) / M_PER_REV)
-            .collect();
-        let mut line = Vec::with_capacity(n);
-        let mut l = 0.0;
-        for v in &speed {
-            line.push(l);
-            l += v * ts_s;
-        }
-        (line, speed)
+            .collect()
     }
 }
 
@@ -88,7 +81,7 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_line_integrates_the_held_speed() {
+    fn the_speed_steps_hold_until_the_next() {
         let op = OperatorCommand {
             pay_out_mps: vec![[1.0, 0.2], [2.0, -0.1]],
         };
@@ -96,11 +89,10 @@ mod tests {
         assert_eq!(op.speed_mps(0.5), 0.0);
         assert_eq!(op.speed_mps(1.0), 0.2);
         assert_eq!(op.speed_mps(3.0), -0.1);
-        let (line, speed) = op.at_samples(0.05, 61);
-        assert_eq!(line[20], 0.0); // nothing before 1 s
-        assert!((line[40] * M_PER_REV - 0.2).abs() < 1e-12); // 1 s at 0.2 m/s
-        assert!((line[60] * M_PER_REV - 0.1).abs() < 1e-12); // then 1 s at −0.1 m/s
-        assert!((speed[60] * M_PER_REV + 0.1).abs() < 1e-12);
+        let v = op.speeds_rps(0.05, 61);
+        assert_eq!(v[19], 0.0);
+        assert!((v[20] * M_PER_REV - 0.2).abs() < 1e-12);
+        assert!((v[60] * M_PER_REV + 0.1).abs() < 1e-12);
     }
 
     #[test]

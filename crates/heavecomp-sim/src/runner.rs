@@ -21,6 +21,7 @@ use crate::scenario::Scenario;
 use crate::sensor::Sensed;
 use crate::trace::Trace;
 use crate::winch;
+use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
 use heavecomp_core::preview::Previewer;
 use heavecomp_core::signals::Observation;
@@ -140,7 +141,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         }
         (Some(op), _) => {
             op.validate()?;
-            Some(op.at_samples(ts, n + lp.controller().preview_len()))
+            Some(op.speeds_rps(ts, n))
         }
     };
     let timing = Timing {
@@ -178,9 +179,12 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     };
     let true_metrics = match &clean {
         Some(Drive::SetPoint(r)) => {
-            let with_operator: Vec<f64> = match &operator {
-                Some((line, _)) => r.iter().zip(line).map(|(r, l)| r + l).collect(),
-                None => r.clone(),
+            // the true set-point plus the commanded line (the trace's reference less the sensed)
+            let with_operator: Vec<f64> = match (&drive, &operator) {
+                (Drive::SetPoint(sensed), Some(_)) => (0..trace.len())
+                    .map(|k| r[k] + trace.reference_rev[k] - sensed[k])
+                    .collect(),
+                _ => r.clone(),
             };
             Some(metrics::tracking_against(&trace, &with_operator, from, to))
         }
@@ -204,9 +208,9 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     })
 }
 
-/// The operator's commanded line and speed per controller sample [rev, rev/s]
-/// ([`crate::operator::OperatorCommand::at_samples`]).
-type Operator = (Vec<f64>, Vec<f64>);
+/// The operator's commanded speed per controller sample [rev of drum per s]
+/// ([`crate::operator::OperatorCommand::speeds_rps`]).
+type Operator = Vec<f64>;
 
 /// The fixed-step loop for one plant type. Stops early if the plant reports a fault.
 ///
@@ -237,9 +241,13 @@ fn simulate<P: Plant, C: Controller>(
     let mut tr = Trace::with_capacity(n);
     let preview_len = lp.controller().preview_len();
     let mut combined = vec![0.0; preview_len];
+    let mut commanded = CommandedLine::default();
     for k in 0..n {
-        // the commanded line now, and its speed (held over the preview)
-        let (line, speed) = operator.map_or((0.0, 0.0), |(l, v)| (l[k], v[k]));
+        // the joystick now: the line so far, previewed at this speed
+        if let Some(v) = operator {
+            commanded.command(v[k]);
+        }
+        let line = commanded.line_rev();
         let t_k = k as f64 * ts;
         if stop.load(Ordering::Relaxed) {
             return Err(SimError::Interrupted { time_s: t_k });
@@ -256,9 +264,7 @@ fn simulate<P: Plant, C: Controller>(
             Drive::SetPoint(r) => {
                 let mut window = preview.window(&r[k..k + preview_len]);
                 if operator.is_some() {
-                    for (i, (c, w)) in combined.iter_mut().zip(window).enumerate() {
-                        *c = w + line + i as f64 * speed * ts;
-                    }
+                    commanded.add_to(window, ts, &mut combined);
                     window = &combined;
                 }
                 let t0 = Instant::now();
@@ -316,6 +322,7 @@ fn simulate<P: Plant, C: Controller>(
             plant.step(&mut x, lp.valve_output(v, t), dt);
         }
         previous_v = valve_v;
+        commanded.advance(ts);
         if let Some(f) = plant.fault(&x) {
             fault = Some(RunFault {
                 time_s: t_k,
