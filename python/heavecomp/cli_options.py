@@ -240,6 +240,15 @@ OPTIONS: tuple[Opt, ...] = (
         fields=("command_delay_s",),
         default=("default", "command_delay_s"),
     ),
+    _opt(
+        "pay_out_mps",
+        "--pay-out-mps",
+        str,
+        "The operator's command on top of the compensation: TIME:SPEED steps [s:m/s of line, + pays out], "
+        "comma-separated, e.g. 20:0.2,80:0 (lower at 0.2 m/s from 20 s, stop at 80 s).",
+        "scenario",
+        fields=("operator.pay_out_mps",),
+    ),
     # the motion sensor
     _opt(
         "motion_resolution_m",
@@ -458,6 +467,14 @@ def reference_options(given: dict[str, Any], base: dict[str, Any]) -> tuple[str 
     return ref, opts
 
 
+def _steps(flag: str, text: str) -> list[tuple[float, float]]:
+    """``"20:0.2,80:0"`` → ``[(20.0, 0.2), (80.0, 0.0)]``."""
+    try:
+        return [(float(t), float(v)) for t, v in (step.split(":") for step in text.split(","))]
+    except ValueError:
+        raise typer.BadParameter(f"{flag} {text!r}: expected TIME:SPEED steps, e.g. 20:0.2,80:0") from None
+
+
 def scenario_keywords(given: dict[str, Any]) -> dict[str, Any]:
     """The :func:`heavecomp.scenario` keywords of the command's non-reference options."""
     out: dict[str, Any] = {}
@@ -467,6 +484,8 @@ def scenario_keywords(given: dict[str, Any]) -> dict[str, Any]:
             continue
         v = given[o.name]
         v = v.value if isinstance(v, Enum) else v
+        if o.name == "pay_out_mps":
+            v = _steps(o.flag, v)
         if o.api.startswith("motion."):
             motion[o.api.removeprefix("motion.")] = v
         else:

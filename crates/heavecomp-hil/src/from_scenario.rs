@@ -56,6 +56,11 @@ pub fn rt_config(
     let s = scenario
         .resolve()
         .map_err(|e| RtError::Control(e.to_string()))?;
+    if s.operator.is_some() {
+        return Err(RtError::Control(
+            "operator: the runtime takes no operator's command yet (the simulator does)".into(),
+        ));
+    }
     if s.preview == PreviewMode::Exact {
         return Err(RtError::Control(
             "preview: exact needs the future, which a runtime does not have: use hold or a predictor \
