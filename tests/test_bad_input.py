@@ -144,7 +144,6 @@ CLI: list[tuple[list[str], str, int]] = [
     (["identify", "--data", "FILE:record.csv", "--experiment", "step"], "record.csv", 1),
     (["scenario", "export", "--reference", "voltage-ramp", "--out", "x.csv"], "open-loop", 1),
     (["rt-config", "--controller", "mpc", "--out", "rt.toml"], "preview: exact", 1),
-    (["rt-config", "--preview", "hold", "--pay-out-mps", "1:0.1", "--out", "rt.toml"], "operator: the runtime", 1),
     (["run", "--pay-out-mps", "5-9"], "expected TIME:SPEED steps", 2),
     (["run", "--pay-out-mps", "5:9"], "--pay-out-mps (operator.pay_out_mps) = 9 is out of range", 1),
 ]

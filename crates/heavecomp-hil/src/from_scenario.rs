@@ -56,11 +56,6 @@ pub fn rt_config(
     let s = scenario
         .resolve()
         .map_err(|e| RtError::Control(e.to_string()))?;
-    if s.operator.is_some() {
-        return Err(RtError::Control(
-            "operator: the runtime takes no operator's command yet (the simulator does)".into(),
-        ));
-    }
     if s.preview == PreviewMode::Exact {
         return Err(RtError::Control(
             "preview: exact needs the future, which a runtime does not have: use hold or a predictor \
@@ -99,7 +94,8 @@ pub fn rt_config(
 
 /// The HIL plant configuration for `scenario`: its plant, the valve whose dither the driver adds,
 /// and the ship sending its reference as `sensor` datagrams over its duration and scoring window,
-/// the plant protocol authenticated with `key_file`.
+/// the plant protocol authenticated with `key_file`, and the scenario's operator's command relayed
+/// in its feedback (the runtime takes it from there: nothing in its own configuration).
 pub fn hil_config(
     scenario: &Scenario,
     sensor: Sensor,
@@ -121,6 +117,7 @@ pub fn hil_config(
             score_to_s: s.score_to_s,
         }),
         key_file: Some(key_file.into()),
+        operator: s.operator.clone(),
         ..Default::default()
     })
 }

@@ -17,9 +17,10 @@
 //! for 0.5 s).
 
 use crate::ship::{HeaveConfig, HeaveSummary, ShipMotion};
+use heavecomp_core::units::M_PER_REV;
 use heavecomp_core::units::VALVE_NEUTRAL_V;
 use heavecomp_core::valve::{ValveCorrection, ValveCorrectionConfig};
-use heavecomp_rt::auth::{self, Key, FEEDBACK_V3_LEN};
+use heavecomp_rt::auth::{self, Key, FEEDBACK_V4_LEN};
 use heavecomp_rt::config::address;
 use heavecomp_rt::protocol::{Command, Feedback, FEEDBACK_LEN};
 use heavecomp_rt::runtime::{sender, RtError};
@@ -77,6 +78,10 @@ pub struct HilConfig {
     /// The plant's first epoch (raised by one at each restart), the authenticated protocol's; a
     /// real plant takes its boot count or start time. Default 1.
     pub epoch: u32,
+    /// The operator's joystick, relayed in every feedback (version 4: the authenticated protocol
+    /// only): a scenario's `operator` ([`heavecomp_sim::operator::OperatorCommand`]). The ship's
+    /// scores are then about the commanded line. Default none.
+    pub operator: Option<heavecomp_sim::operator::OperatorCommand>,
     /// The ship's heave: MRU datagrams to the runtime and the winch's motion, until `duration_s`,
     /// else the end of the reference's scored span (a thesis case's 240 s) or its own length.
     /// Default none: the winch stands still and the motion comes from elsewhere (`replay`).
@@ -97,6 +102,7 @@ impl Default for HilConfig {
             key_file: None,
             insecure_v1: false,
             epoch: 1,
+            operator: None,
             heave: None,
         }
     }
@@ -199,6 +205,16 @@ fn prepare(
         "heavecomp-rt keygen --out plant.key",
     )
     .map_err(|e| RtError::Control(e.to_string()))?;
+    if let Some(o) = &cfg.operator {
+        o.validate().map_err(|e| RtError::Control(e.to_string()))?;
+        if cfg.key_file.is_none() {
+            return Err(RtError::Control(
+                "operator: the operator's command travels in the authenticated feedback (version \
+                 4): give key_file"
+                    .into(),
+            ));
+        }
+    }
     let key = cfg
         .key_file
         .as_deref()
@@ -267,9 +283,11 @@ pub struct HilWorld<P: Plant> {
     frozen: Option<f64>,
     i: u64,
     n_max: Option<u64>,
-    feedback: [u8; FEEDBACK_V3_LEN],
+    feedback: [u8; FEEDBACK_V4_LEN],
     key: Option<Key>,
     epoch: u32,
+    /// The line the operator has paid out so far [m] ([`HilConfig::operator`]).
+    line_m: f64,
 }
 
 impl<P: Plant> HilWorld<P> {
@@ -303,9 +321,10 @@ impl<P: Plant> HilWorld<P> {
             frozen: None,
             i: 0,
             n_max,
-            feedback: [0u8; FEEDBACK_V3_LEN],
+            feedback: [0u8; FEEDBACK_V4_LEN],
             key,
             epoch: first_epoch,
+            line_m: 0.0,
         }
     }
 
@@ -322,11 +341,12 @@ impl<P: Plant> HilWorld<P> {
         if let Some(ship) = self.ship.as_mut() {
             if let Some(j) = ship.due(t, Self::DT_S) {
                 send(Wire::Motion, ship.datagram(j));
-                let p = self.plant.measured_position_rev(&self.x);
+                // scored about the operator's commanded line, as offline
+                let p = self.plant.measured_position_rev(&self.x) - self.line_m / M_PER_REV;
                 ship.score(
                     j,
                     p,
-                    self.plant.payload_m(&self.x),
+                    self.plant.payload_m(&self.x) + self.line_m,
                     self.plant.tension_n(&self.x),
                 );
             }
@@ -391,6 +411,9 @@ impl<P: Plant> HilWorld<P> {
         }
         self.plant
             .step(&mut self.x, self.valve.with_dither(v, t), Self::DT_S);
+        if let Some(o) = &self.cfg.operator {
+            self.line_m += o.speed_mps(t) * Self::DT_S;
+        }
         if self.i.is_multiple_of(self.cfg.feedback_every_ms as u64) {
             let measured = self.plant.measured_position_rev(&self.x);
             let tension = self.plant.tension_n(&self.x);
@@ -409,11 +432,12 @@ impl<P: Plant> HilWorld<P> {
                 position_rev: pos,
                 tension_n: (tension.is_finite() && !within(faults.tension_lost_s, t))
                     .then_some(tension),
+                operator_mps: self.cfg.operator.as_ref().map(|o| o.speed_mps(t)),
             };
             match &self.key {
                 Some(k) => {
-                    auth::encode_feedback(&fb, self.epoch, k, &mut self.feedback);
-                    send(Wire::Feedback, &self.feedback);
+                    let n = auth::encode_feedback(&fb, self.epoch, k, &mut self.feedback);
+                    send(Wire::Feedback, &self.feedback[..n]);
                 }
                 None => {
                     let v2: &mut [u8; FEEDBACK_LEN] = (&mut self.feedback[..FEEDBACK_LEN])

@@ -90,6 +90,7 @@ fn feedback(seq: u32, time_s: f64, position_rev: f64) -> Vec<u8> {
         time_s,
         position_rev,
         tension_n: None,
+        operator_mps: None,
     }
     .encode(&mut fb);
     fb.to_vec()
@@ -321,7 +322,7 @@ fn run_keyed(
 
 #[test]
 fn the_authenticated_protocol_runs_as_the_plain_one_and_refuses_forgeries() {
-    use heavecomp_rt::auth::{encode_feedback, Key, FEEDBACK_V3_LEN};
+    use heavecomp_rt::auth::{encode_feedback, Key, FEEDBACK_V3_LEN, FEEDBACK_V4_LEN};
     let hex = "0f".repeat(32);
     let key = key_file("plant.key", &hex);
     let k = Some(key.as_path());
@@ -339,21 +340,24 @@ fn the_authenticated_protocol_runs_as_the_plain_one_and_refuses_forgeries() {
         time_s: AT,
         position_rev: 99.0,
         tension_n: None,
+        operator_mps: None,
     };
-    let mut other = [0u8; FEEDBACK_V3_LEN];
+    let mut other = [0u8; FEEDBACK_V4_LEN];
     encode_feedback(
         &fb,
         2,
         &Key::from_hex(&"ab".repeat(32)).unwrap(),
         &mut other,
     );
-    let mut stale = [0u8; FEEDBACK_V3_LEN];
+    let other = &other[..FEEDBACK_V3_LEN];
+    let mut stale = [0u8; FEEDBACK_V4_LEN];
     encode_feedback(&fb, 0, &Key::from_hex(&hex).unwrap(), &mut stale);
+    let stale = &stale[..FEEDBACK_V3_LEN];
     let plain_v2 = feedback(9_000, AT, 99.0);
     let (s, cmds, _) = run_keyed(k, k, HilFaults::default(), |r| {
-        r.inject(AT, Port::Feedback, addr(PLANT), &other);
+        r.inject(AT, Port::Feedback, addr(PLANT), other);
         r.inject(AT + 0.05, Port::Feedback, addr(PLANT), &plain_v2);
-        r.inject(AT + 0.1, Port::Feedback, addr(PLANT), &stale);
+        r.inject(AT + 0.1, Port::Feedback, addr(PLANT), stale);
     });
     for reason in ["feedback.auth", "feedback.length", "feedback.stale_epoch"] {
         assert_eq!(

@@ -127,3 +127,35 @@ fn the_runtime_damps_the_payload_as_offline_and_falls_back_without_a_load_cell()
         "{rt_lost:?}"
     );
 }
+
+/// The operator lowers the line at 0.2 m/s from 10 s to 40 s while the winch compensates a
+/// 0.1 Hz, 0.5 m heave (identified plant, thesis MPC, hold preview, TSS1 at 20 Hz): the plant relays
+/// the joystick in its feedback (version 4), the runtime adds it to the set-point, previewed held,
+/// and its tracking about the commanded line agrees with the offline run of the same scenario.
+#[test]
+fn the_runtime_pays_out_the_operators_command_as_offline() {
+    let s: Scenario = serde_json::from_str(
+        r#"{"controller": {"kind": "mpc"}, "preview": "hold",
+            "reference": {"kind": "sine", "freq_hz": 0.1, "amplitude_rev": 0.3916},
+            "duration_s": 60.0, "score_from_s": 5.0, "motion": {"resolution_m": 0.01},
+            "operator": {"pay_out_mps": [[10.0, 0.2], [40.0, 0.0]]}}"#,
+    )
+    .unwrap();
+    let (rt, hil) = (
+        rt_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
+        hil_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
+    );
+    assert!(hil.operator.is_some());
+    let (summary, plant) = sim::run(&rt, &hil).unwrap();
+    let on_the_machine = plant.heave.unwrap().error_std_rev;
+    let offline = heavecomp_sim::run(&s).unwrap();
+    let offline_true = offline.true_metrics.unwrap().error_std_rev;
+    // the line really was paid out: 6 m in 30 s
+    let paid_m = (offline.trace.reference_rev[1199] - offline.trace.reference_rev[0])
+        * heavecomp_core::units::M_PER_REV;
+    assert!((paid_m - 6.0).abs() < 0.6, "{paid_m} m");
+    let ratio = on_the_machine / offline_true;
+    eprintln!("operator: runtime {on_the_machine:.6} rev, offline {offline_true:.6} rev, ratio {ratio:.4}");
+    assert!((0.9..=1.1).contains(&ratio), "{ratio}: {summary:?}");
+    assert!(summary.rejected.is_empty() || !summary.rejected.contains_key("feedback.field"));
+}

@@ -52,6 +52,7 @@ fn seeds() -> Vec<Vec<u8>> {
         time_s: 1.5,
         position_rev: 0.25,
         tension_n: Some(9000.0),
+        operator_mps: None,
     }
     .encode(&mut fb);
     out.push(fb.to_vec());

@@ -16,6 +16,9 @@
  *   - Put the valve to neutral (6 V) after 0.2 s without a valid command.
  *   - Send the load cell's tension with HC_FLAG_TENSION_VALID, and clear the flag when the
  *     reading is not valid.
+ *   - A plant that relays the operator's joystick sends version 4 with HC_FLAG_OPERATOR_VALID
+ *     and the pay-out speed; the runtime adds the line it commands to the heave's set-point
+ *     while it controls (never while it holds).
  */
 #ifndef HEAVECOMP_PLANT_H
 #define HEAVECOMP_PLANT_H
@@ -39,6 +42,15 @@
 #define HC_FLAG_RESTARTED 1
 #define HC_FLAG_TENSION_VALID 2
 
+/* Feedback with the operator's command, for a plant that relays the joystick (authenticated:
+ * version 4, 64 bytes): version 3's fields at the same offsets, then the command, then the tag. */
+#define HC_FEEDBACK_V4_VERSION 4
+#define HC_FEEDBACK_V4_LEN 64
+#define HC_FB_OFF_OPERATOR 40     /* f64: the operator's pay-out command [m/s of line, + pays out] */
+#define HC_FB4_OFF_TAG 48         /* 16 bytes: HMAC-SHA256(key, bytes 0..48)[0..16] */
+#define HC_FLAG_OPERATOR_VALID 4  /* set in version 4 only */
+#define HC_MAX_OPERATOR_MPS 5     /* |command| above this is refused */
+
 /* Command, runtime -> plant (authenticated: version 2, 40 bytes). */
 #define HC_COMMAND_VERSION 2
 #define HC_COMMAND_LEN 40
@@ -55,6 +67,8 @@
 /* The test vector: key 00 01 02 ... 1f (the bytes 0 to 31); feedback epoch 42, seq 7, time 1.5 s,
  * position 0.25 rev, tension 9000 N (flags 2); command epoch 42, seq 9, control, 7.5 V. */
 #define HC_TEST_FEEDBACK_HEX "48434642030200002a00000007000000000000000000f83f000000000000d03f000000000094c140afaaa35f50bf5a5b9bcb3c44291d530d"
+/* and version 4: the same feedback with an operator's command of 0.2 m/s (flags 6) */
+#define HC_TEST_FEEDBACK_V4_HEX "48434642040600002a00000007000000000000000000f83f000000000000d03f000000000094c1409a9999999999c93ff4da3a8f6347bbf95f79d199762d236a"
 #define HC_TEST_COMMAND_HEX "4843434d020000002a000000090000000000000000001e40fec8bf4e64b34d3f40e69e0f905f6364"
 
 #endif /* HEAVECOMP_PLANT_H */

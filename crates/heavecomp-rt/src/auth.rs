@@ -19,6 +19,10 @@
 //! 40 16  HMAC-SHA256(key, bytes 0..40)[0..16]
 //! ```
 //!
+//! Feedback version 4 (64 bytes) is version 3 with the operator's pay-out command, for a plant that
+//! relays the joystick: flag bit 2 set, bytes 40..48 the speed [m/s of line, + pays out] f64 within
+//! ±5 m/s, the tag over bytes 0..48 in 48..64. The runtime takes either version.
+//!
 //! The plant takes a command only with a valid tag and its own current epoch. HMAC-SHA256 is the
 //! choice because PLC and DAQ runtimes have it (IEC 62443 devices, OpenSSL, mbedTLS, wolfSSL), its
 //! truncation to 128 bits is standard (RFC 2104 §5), and RustCrypto's `hmac` verifies in constant
@@ -32,11 +36,16 @@ use std::path::Path;
 
 /// Authenticated feedback length [bytes].
 pub const FEEDBACK_V3_LEN: usize = 56;
+/// Authenticated feedback length with the operator's command (version 4) [bytes].
+pub const FEEDBACK_V4_LEN: usize = 64;
+/// The fastest operator's command a feedback may carry [m/s of line].
+pub const MAX_OPERATOR_MPS: f64 = 5.0;
 /// Authenticated command length [bytes].
 pub const COMMAND_V2_LEN: usize = 40;
 const TAG_LEN: usize = 16;
 const RESTARTED: u8 = 1;
 const TENSION_VALID: u8 = 2;
+const OPERATOR_VALID: u8 = 4;
 
 /// A pre-shared 32-byte key.
 #[derive(Clone, PartialEq, Eq)]
@@ -133,31 +142,58 @@ impl Key {
     }
 }
 
-/// Encodes feedback of plant epoch `epoch` (version 3).
-pub fn encode_feedback(fb: &Feedback, epoch: u32, key: &Key, out: &mut [u8; FEEDBACK_V3_LEN]) {
-    let flags =
-        u8::from(fb.restarted) * RESTARTED + u8::from(fb.tension_n.is_some()) * TENSION_VALID;
-    put_header(out, b"HCFB", 3, flags, epoch, fb.seq);
+/// Encodes feedback of plant epoch `epoch` into `out`: version 4 if it carries the operator's
+/// command, else version 3; the datagram's length.
+pub fn encode_feedback(
+    fb: &Feedback,
+    epoch: u32,
+    key: &Key,
+    out: &mut [u8; FEEDBACK_V4_LEN],
+) -> usize {
+    let flags = u8::from(fb.restarted) * RESTARTED
+        + u8::from(fb.tension_n.is_some()) * TENSION_VALID
+        + u8::from(fb.operator_mps.is_some()) * OPERATOR_VALID;
+    let (version, len) = match fb.operator_mps {
+        Some(_) => (4, FEEDBACK_V4_LEN),
+        None => (3, FEEDBACK_V3_LEN),
+    };
+    put_header(out, b"HCFB", version, flags, epoch, fb.seq);
     out[16..24].copy_from_slice(&fb.time_s.to_le_bytes());
     out[24..32].copy_from_slice(&fb.position_rev.to_le_bytes());
     out[32..40].copy_from_slice(&fb.tension_n.unwrap_or(0.0).to_le_bytes());
-    sign(out, key);
+    if let Some(v) = fb.operator_mps {
+        out[40..48].copy_from_slice(&v.to_le_bytes());
+    }
+    sign(&mut out[..len], key);
+    len
 }
 
-/// Decodes and authenticates feedback (version 3 only): the feedback and the plant's epoch.
+/// Decodes and authenticates feedback (version 3 or 4): the feedback and the plant's epoch.
 pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
-    open(b, FEEDBACK_V3_LEN, b"HCFB", 3, key)?;
+    let (version, len, flags) = match b.len() {
+        FEEDBACK_V4_LEN => (
+            4,
+            FEEDBACK_V4_LEN,
+            RESTARTED | TENSION_VALID | OPERATOR_VALID,
+        ),
+        _ => (3, FEEDBACK_V3_LEN, RESTARTED | TENSION_VALID),
+    };
+    open(b, len, b"HCFB", version, key)?;
     let fb = Feedback {
         restarted: b[5] & RESTARTED != 0,
         seq: u32_at(b, 12),
         time_s: f64_at(b, 16),
         position_rev: f64_at(b, 24),
         tension_n: (b[5] & TENSION_VALID != 0).then(|| f64_at(b, 32)),
+        operator_mps: (b[5] & OPERATOR_VALID != 0).then(|| f64_at(b, 40)),
     };
     let finite = fb.time_s.is_finite() && fb.position_rev.is_finite();
-    if b[5] & !(RESTARTED | TENSION_VALID) != 0
+    if b[5] & !flags != 0
         || !finite
         || fb.tension_n.is_some_and(|t| !t.is_finite())
+        || fb
+            .operator_mps
+            .is_some_and(|v| !(v.is_finite() && v.abs() <= MAX_OPERATOR_MPS))
     {
         return Err(Bad::Field);
     }
@@ -244,6 +280,7 @@ mod tests {
             time_s: 1.5,
             position_rev: 0.25,
             tension_n: Some(9000.0),
+            operator_mps: None,
         }
     }
 
@@ -255,10 +292,11 @@ mod tests {
     /// `hmac.new(bytes(range(32)), datagram[:40], hashlib.sha256).digest()[:16]`.
     #[test]
     fn the_test_vector_of_docs_runtime_md() {
-        let mut out = [0u8; FEEDBACK_V3_LEN];
-        encode_feedback(&fb(), 42, &key(), &mut out);
+        let mut out = [0u8; FEEDBACK_V4_LEN];
+        let n = encode_feedback(&fb(), 42, &key(), &mut out);
+        assert_eq!(n, FEEDBACK_V3_LEN);
         assert_eq!(
-            hex(&out),
+            hex(&out[..n]),
             "4843464203020000\
              2a00000007000000\
              000000000000f83f\
@@ -283,8 +321,9 @@ mod tests {
     #[test]
     fn round_trip_and_every_forgery_is_refused() {
         let (k, other) = (key(), Key::from_hex(&"ab".repeat(32)).unwrap());
-        let mut out = [0u8; FEEDBACK_V3_LEN];
-        encode_feedback(&fb(), 42, &k, &mut out);
+        let mut buf = [0u8; FEEDBACK_V4_LEN];
+        encode_feedback(&fb(), 42, &k, &mut buf);
+        let out: [u8; FEEDBACK_V3_LEN] = buf[..FEEDBACK_V3_LEN].try_into().unwrap();
         assert_eq!(decode_feedback(&out, &k), Ok((fb(), 42)));
         assert_eq!(decode_feedback(&out, &other), Err(Bad::Auth));
         for i in 0..FEEDBACK_V3_LEN * 8 {
@@ -305,6 +344,38 @@ mod tests {
         let mut v2 = [0u8; crate::protocol::FEEDBACK_LEN];
         fb().encode(&mut v2);
         assert_eq!(decode_feedback(&v2, &k), Err(Bad::Length));
+    }
+
+    #[test]
+    fn the_operators_command_travels_in_version_4() {
+        let k = key();
+        let with = Feedback {
+            operator_mps: Some(-0.25),
+            ..fb()
+        };
+        let mut out = [0u8; FEEDBACK_V4_LEN];
+        assert_eq!(encode_feedback(&with, 42, &k, &mut out), FEEDBACK_V4_LEN);
+        assert_eq!((out[4], out[5]), (4, TENSION_VALID | OPERATOR_VALID));
+        assert_eq!(decode_feedback(&out, &k), Ok((with, 42)));
+        for i in 0..FEEDBACK_V4_LEN * 8 {
+            let mut flipped = out;
+            flipped[i / 8] ^= 1 << (i % 8);
+            assert!(decode_feedback(&flipped, &k).is_err(), "bit {i}");
+        }
+        // a command beyond ±5 m/s, signed or not, is refused
+        let fast = Feedback {
+            operator_mps: Some(9.0),
+            ..fb()
+        };
+        encode_feedback(&fast, 42, &k, &mut out);
+        assert_eq!(decode_feedback(&out, &k), Err(Bad::Field));
+        // the operator's flag in version 3 is a bad field; another length is a bad length
+        let mut v3 = [0u8; FEEDBACK_V4_LEN];
+        encode_feedback(&fb(), 42, &k, &mut v3);
+        v3[5] |= OPERATOR_VALID;
+        sign(&mut v3[..FEEDBACK_V3_LEN], &k);
+        assert_eq!(decode_feedback(&v3[..FEEDBACK_V3_LEN], &k), Err(Bad::Field));
+        assert_eq!(decode_feedback(&[0u8; 100], &k), Err(Bad::Length));
     }
 
     #[test]

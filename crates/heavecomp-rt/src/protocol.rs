@@ -51,6 +51,9 @@ pub struct Feedback {
     pub position_rev: f64,
     /// Cable tension [N], if the plant has a load cell and its reading is valid.
     pub tension_n: Option<f64>,
+    /// The operator's pay-out command [m/s of line, + pays out], if the plant relays a joystick
+    /// (authenticated feedback version 4 only, [`crate::auth`]).
+    pub operator_mps: Option<f64>,
 }
 
 /// Runtime → plant.
@@ -165,6 +168,7 @@ impl Feedback {
             time_s: f64_at(b, 12),
             position_rev: f64_at(b, 20),
             tension_n: (b[5] & TENSION_VALID != 0 && version >= 2).then(|| f64_at(b, 28)),
+            operator_mps: None,
         };
         if b[5] & !flags != 0
             || !f.time_s.is_finite()
@@ -311,6 +315,7 @@ mod tests {
             time_s: 0.0,
             position_rev: 0.0,
             tension_n: None,
+            operator_mps: None,
         };
         assert_eq!(s.judge(&at(500, false), 7, 0.0, 0.1), Order::Next);
         // a new epoch without the flag: refused; with it: a restart, its sequence from 0
@@ -329,6 +334,7 @@ mod tests {
             time_s: 0.0,
             position_rev: 0.0,
             tension_n: None,
+            operator_mps: None,
         }
     }
 
@@ -379,6 +385,7 @@ mod tests {
             time_s: 0.0,
             position_rev,
             tension_n,
+            operator_mps: None,
         }
         .encode(&mut b);
         b
@@ -407,6 +414,7 @@ mod tests {
                 time_s: 1.25,
                 position_rev: -3.5,
                 tension_n,
+                operator_mps: None,
             };
             let mut b = [0u8; FEEDBACK_LEN];
             f.encode(&mut b);
@@ -432,6 +440,7 @@ mod tests {
                 time_s: 0.5,
                 position_rev: 2.5,
                 tension_n: None,
+                operator_mps: None,
             })
         );
         // version 1 has no tension flag

@@ -42,6 +42,7 @@ use crate::motion::{Motion, MotionInput, Plausibility};
 use crate::protocol::{Command, Feedback, Order, Sequence, COMMAND_LEN};
 use crate::stats::{Counts, Percentiles, RunningStd};
 use heavecomp_core::mru::smoothing::LineFit;
+use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::pipeline::ControlLoop;
 use heavecomp_core::preview::Previewer;
 use heavecomp_core::signals::Observation;
@@ -85,6 +86,9 @@ struct Tick {
     position_rev: Option<f64>,
     error_rev: Option<f64>,
     tension_n: Option<f64>,
+    /// The operator's pay-out command the plant relayed [m/s], and the line commanded so far [rev].
+    operator_mps: Option<f64>,
+    line_rev: f64,
     /// The heave predictor's state (`warming_up`, `ready`, ...), with a predicted preview.
     preview: Option<&'static str>,
     model_v: Option<f64>,
@@ -345,6 +349,12 @@ fn run_loop(
     let mut feedback_at: Option<f64> = None;
     let mut position: Option<f64> = None;
     let mut tension: Option<f64> = None;
+    // the operator's command the plant relays (feedback version 4), superposed on the heave's
+    // set-point and previewed held (heavecomp_core::operator)
+    let mut operator: Option<f64> = None;
+    let mut commanded = CommandedLine::default();
+    let mut with_operator =
+        vec![0.0; heavecomp_core::pipeline::Controller::preview_len(lp.controller())];
     // the motion stream broke since the predictor last ran (it starts with nothing)
     let mut motion_broke = false;
     let damping = cfg.control.payload.is_some();
@@ -435,6 +445,7 @@ fn run_loop(
                     }
                     position = Some(f.position_rev);
                     tension = f.tension_n;
+                    operator = f.operator_mps;
                     plant_time = f.time_s;
                     feedback_at = Some(now);
                     new_feedback = true;
@@ -486,10 +497,12 @@ fn run_loop(
             work_us: 0.0,
             mode: failsafe.mode(),
             heave_m: heave,
-            setpoint_rev: heave.map(|h| h / M_PER_REV),
+            setpoint_rev: heave.map(|h| h / M_PER_REV + commanded.line_rev()),
             position_rev: position,
             error_rev: None,
             tension_n: tension,
+            operator_mps: operator,
+            line_rev: commanded.line_rev(),
             preview: None,
             model_v: None,
             valve_v: VALVE_NEUTRAL_V,
@@ -497,11 +510,14 @@ fn run_loop(
         };
         let cmd = match (failsafe.mode(), heave, position) {
             (Mode::Run, Some(h), Some(p)) => {
+                commanded.command(operator.unwrap_or(0.0) / M_PER_REV);
                 let r = [h / M_PER_REV];
                 let window = preview.window_ahead(&r, cfg.motion.latency_s / period);
+                commanded.add_to(window, period, &mut with_operator);
+                let r = [r[0] + commanded.line_rev()];
                 let obs = Observation {
                     position_rev: p,
-                    reference_rev: window,
+                    reference_rev: &with_operator[..window.len()],
                 };
                 let out = lp.step_with_tension(&obs, tension.unwrap_or(f64::NAN));
                 if damping {
@@ -522,6 +538,8 @@ fn run_loop(
                 tick.model_v = Some(out.model_v);
                 tick.status = Some(out.status.code());
                 error.push(p - r[0]);
+                // the line grows while the winch is controlled, never while it holds
+                commanded.advance(period);
                 out.valve_v
             }
             (_, h, _) => {

@@ -11,7 +11,7 @@
 #![allow(unsafe_code)] // the counting allocator only
 use heavecomp_core::mru::tss1;
 use heavecomp_core::pipeline::PayloadCompensation;
-use heavecomp_rt::auth::{self, Key, FEEDBACK_V3_LEN};
+use heavecomp_rt::auth::{self, Key, FEEDBACK_V3_LEN, FEEDBACK_V4_LEN};
 use heavecomp_rt::config::RtConfig;
 use heavecomp_rt::io::Io;
 use heavecomp_rt::protocol::Feedback;
@@ -117,13 +117,14 @@ impl World {
     /// The `i`-th feedback datagram of this period into `buf`.
     fn feedback(&mut self, i: usize, buf: &mut [u8]) -> Option<(usize, SocketAddr)> {
         let phase = self.k % 50;
-        let mut out = [0u8; FEEDBACK_V3_LEN];
+        let mut out = [0u8; FEEDBACK_V4_LEN];
         let fb = |seq, restarted| Feedback {
             restarted,
             seq,
             time_s: self.now_s,
             position_rev: self.position_rev,
             tension_n: Some(8856.0 + 300.0 * (self.now_s * 4.0).sin()),
+            operator_mps: None,
         };
         let from = match (i, phase) {
             (0, _) => {
@@ -152,7 +153,7 @@ impl World {
             }
             _ => return None,
         };
-        buf[..FEEDBACK_V3_LEN].copy_from_slice(&out);
+        buf[..FEEDBACK_V3_LEN].copy_from_slice(&out[..FEEDBACK_V3_LEN]);
         Some((FEEDBACK_V3_LEN, at(from.0, from.1)))
     }
 }

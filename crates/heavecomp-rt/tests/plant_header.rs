@@ -43,9 +43,11 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
         time_s: 12.5,
         position_rev: -3.25,
         tension_n: Some(9000.0),
+        operator_mps: None,
     };
-    let mut f = [0u8; auth::FEEDBACK_V3_LEN];
-    auth::encode_feedback(&fb, 0x0a0b_0c0d, &key(), &mut f);
+    let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
+    let n = auth::encode_feedback(&fb, 0x0a0b_0c0d, &key(), &mut buf);
+    let f = &buf[..n];
     assert_eq!(num(&h, "HC_FEEDBACK_LEN"), f.len());
     assert_eq!(&f[..4], h["HC_FEEDBACK_MAGIC"].as_bytes());
     assert_eq!(
@@ -59,11 +61,11 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
     );
     let u32_at = |b: &[u8], o: usize| u32::from_le_bytes(b[o..o + 4].try_into().unwrap());
     let f64_at = |b: &[u8], o: usize| f64::from_le_bytes(b[o..o + 8].try_into().unwrap());
-    assert_eq!(u32_at(&f, num(&h, "HC_FB_OFF_EPOCH")), 0x0a0b_0c0d);
-    assert_eq!(u32_at(&f, num(&h, "HC_FB_OFF_SEQ")), 0x0102_0304);
-    assert_eq!(f64_at(&f, num(&h, "HC_FB_OFF_TIME")), 12.5);
-    assert_eq!(f64_at(&f, num(&h, "HC_FB_OFF_POSITION")), -3.25);
-    assert_eq!(f64_at(&f, num(&h, "HC_FB_OFF_TENSION")), 9000.0);
+    assert_eq!(u32_at(f, num(&h, "HC_FB_OFF_EPOCH")), 0x0a0b_0c0d);
+    assert_eq!(u32_at(f, num(&h, "HC_FB_OFF_SEQ")), 0x0102_0304);
+    assert_eq!(f64_at(f, num(&h, "HC_FB_OFF_TIME")), 12.5);
+    assert_eq!(f64_at(f, num(&h, "HC_FB_OFF_POSITION")), -3.25);
+    assert_eq!(f64_at(f, num(&h, "HC_FB_OFF_TENSION")), 9000.0);
     assert_eq!(num(&h, "HC_FB_OFF_TAG") + num(&h, "HC_TAG_LEN"), f.len());
 
     let c = Command {
@@ -88,18 +90,46 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
 }
 
 #[test]
-fn the_headers_test_vector_is_the_runtimes() {
+fn the_header_describes_version_4_with_the_operators_command() {
     let h = header();
-    let mut f = [0u8; auth::FEEDBACK_V3_LEN];
     let fb = Feedback {
         restarted: false,
         seq: 7,
         time_s: 1.5,
         position_rev: 0.25,
         tension_n: Some(9000.0),
+        operator_mps: Some(0.2),
     };
-    auth::encode_feedback(&fb, 42, &key(), &mut f);
-    assert_eq!(hex(&f), h["HC_TEST_FEEDBACK_HEX"]);
+    let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
+    let n = auth::encode_feedback(&fb, 42, &key(), &mut buf);
+    assert_eq!(n, num(&h, "HC_FEEDBACK_V4_LEN"));
+    assert_eq!(buf[4] as usize, num(&h, "HC_FEEDBACK_V4_VERSION"));
+    assert_ne!(buf[5] as usize & num(&h, "HC_FLAG_OPERATOR_VALID"), 0);
+    let at = num(&h, "HC_FB_OFF_OPERATOR");
+    assert_eq!(f64::from_le_bytes(buf[at..at + 8].try_into().unwrap()), 0.2);
+    assert_eq!(num(&h, "HC_FB4_OFF_TAG") + num(&h, "HC_TAG_LEN"), n);
+    assert_eq!(
+        num(&h, "HC_MAX_OPERATOR_MPS") as f64,
+        auth::MAX_OPERATOR_MPS
+    );
+    // the tag was computed independently, with Python's hmac
+    assert_eq!(hex(&buf[..n]), h["HC_TEST_FEEDBACK_V4_HEX"]);
+}
+
+#[test]
+fn the_headers_test_vector_is_the_runtimes() {
+    let h = header();
+    let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
+    let fb = Feedback {
+        restarted: false,
+        seq: 7,
+        time_s: 1.5,
+        position_rev: 0.25,
+        tension_n: Some(9000.0),
+        operator_mps: None,
+    };
+    let n = auth::encode_feedback(&fb, 42, &key(), &mut buf);
+    assert_eq!(hex(&buf[..n]), h["HC_TEST_FEEDBACK_HEX"]);
     let mut m = [0u8; auth::COMMAND_V2_LEN];
     let c = Command {
         hold: false,

@@ -264,8 +264,9 @@ fn simulate<P: Plant, C: Controller>(
             Drive::SetPoint(r) => {
                 let mut window = preview.window(&r[k..k + preview_len]);
                 if operator.is_some() {
+                    // (a held preview is one sample long)
                     commanded.add_to(window, ts, &mut combined);
-                    window = &combined;
+                    window = &combined[..window.len()];
                 }
                 let t0 = Instant::now();
                 let out = lp.step_with_tension(
@@ -553,8 +554,8 @@ mod operator_tests {
 
     /// A still sea (a sine of no amplitude), the thesis MPC with the exact preview, the operator
     /// paying out as given.
-    fn paying_out(steps: Vec<[f64; 2]>) -> RunResult {
-        run(&Scenario {
+    fn paying_out_scenario(steps: Vec<[f64; 2]>) -> Scenario {
+        Scenario {
             reference: ReferenceConfig::Sine {
                 freq_hz: 0.1,
                 amplitude_rev: 0.0,
@@ -564,8 +565,11 @@ mod operator_tests {
             score_from_s: Some(5.0),
             operator: Some(OperatorCommand { pay_out_mps: steps }),
             ..Default::default()
-        })
-        .unwrap()
+        }
+    }
+
+    fn paying_out(steps: Vec<[f64; 2]>) -> RunResult {
+        run(&paying_out_scenario(steps)).unwrap()
     }
 
     #[test]
@@ -609,6 +613,20 @@ mod operator_tests {
         };
         let (a, b) = (step(10.0), step(30.0));
         assert_ne!(a.trace.valve_v[k - 2], b.trace.valve_v[k - 2]);
+    }
+
+    #[test]
+    fn a_held_preview_tracks_the_operators_command_too() {
+        let r = run(&Scenario {
+            preview: crate::scenario::PreviewMode::Hold,
+            ..paying_out_scenario(vec![[2.0, 0.2]])
+        })
+        .unwrap();
+        assert!(
+            r.metrics.error_std_rev * M_PER_REV < 0.01,
+            "{:?}",
+            r.metrics
+        );
     }
 
     #[test]
