@@ -1,4 +1,5 @@
-//! Fuzzes every decoder a datagram reaches — TSS1, `$PSXN,23`, the plant's feedback and command —
+//! Fuzzes every decoder a datagram reaches — TSS1, `$PSXN,23`, the plant's feedback and command,
+//! plain and authenticated (feedback versions 3 and 4, command version 2, under a fixed key) —
 //! with random bytes and with valid messages mutated (bit flips, byte changes, truncation,
 //! extension, splices), and the motion path behind them (the plausibility check) with what they
 //! decode to. Counts panics (there must be none) and what the decoders made of the inputs.
@@ -11,6 +12,7 @@
 //! statistical quality).
 
 use heavecomp_core::mru::{nmea, tss1};
+use heavecomp_rt::auth::{self, Key, COMMAND_V2_LEN, FEEDBACK_V4_LEN};
 use heavecomp_rt::config::{MotionConfig, MotionFormat, MotionLimits};
 use heavecomp_rt::motion::{Motion, MotionInput, Plausibility};
 use heavecomp_rt::protocol::{Command, Feedback, COMMAND_LEN, FEEDBACK_LEN};
@@ -32,6 +34,12 @@ impl XorShift {
 }
 
 /// Valid messages of every kind, to mutate.
+/// The fuzzer's key: 00 01 … 1f.
+fn key() -> Key {
+    Key::from_hex(&(0u8..32).map(|b| format!("{b:02x}")).collect::<String>())
+        .unwrap_or_else(|e| unreachable!("{e}"))
+}
+
 fn seeds() -> Vec<Vec<u8>> {
     let mut out = Vec::new();
     for (h, r, p, ok) in [
@@ -56,6 +64,28 @@ fn seeds() -> Vec<Vec<u8>> {
     }
     .encode(&mut fb);
     out.push(fb.to_vec());
+    // the authenticated versions, valid under the fuzzer's key
+    for operator_mps in [None, Some(0.2)] {
+        let mut signed = [0u8; FEEDBACK_V4_LEN];
+        let feedback = Feedback {
+            restarted: false,
+            seq: 7,
+            time_s: 1.5,
+            position_rev: 0.25,
+            tension_n: Some(9000.0),
+            operator_mps,
+        };
+        let n = auth::encode_feedback(&feedback, 42, &key(), &mut signed);
+        out.push(signed[..n].to_vec());
+    }
+    let mut signed_cmd = [0u8; COMMAND_V2_LEN];
+    let c = Command {
+        hold: false,
+        seq: 9,
+        valve_v: 7.5,
+    };
+    auth::encode_command(&c, 42, &key(), &mut signed_cmd);
+    out.push(signed_cmd.to_vec());
     let mut cmd = [0u8; COMMAND_LEN];
     Command {
         hold: false,
@@ -111,6 +141,7 @@ fn main() {
     let tss1_in = MotionInput::new(&MotionConfig::of_format(MotionFormat::Tss1));
     let psxn_in = MotionInput::new(&MotionConfig::of_format(MotionFormat::Psxn23));
     let mut plausible = Plausibility::new(MotionLimits::default(), 200.0);
+    let key = key();
     let mut counts = [0u64; 5]; // panics, heaves, implausible, feedbacks, commands
     let mut buf = Vec::with_capacity(128);
     let t0 = Instant::now();
@@ -128,7 +159,9 @@ fn main() {
                 }
             }
             out[2] += u64::from(Feedback::decode(&buf).is_ok());
+            out[2] += u64::from(auth::decode_feedback(&buf, &key).is_ok());
             out[3] += u64::from(Command::decode(&buf).is_ok());
+            out[3] += u64::from(auth::decode_command(&buf, &key).is_ok());
             out
         }));
         match r {
