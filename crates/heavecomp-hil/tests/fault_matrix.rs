@@ -16,17 +16,15 @@
 
 use heavecomp_core::mru::tss1;
 use heavecomp_hil::plant::{HilConfig, HilFaults};
-use heavecomp_hil::ship::HeaveConfig;
 use heavecomp_hil::sim::{Port, SimRig};
-use heavecomp_rt::config::{MotionFormat, RtConfig};
+use heavecomp_rt::config::RtConfig;
 use heavecomp_rt::protocol::{Feedback, FEEDBACK_LEN};
 use heavecomp_rt::runtime::{self, Summary};
-use heavecomp_sim::reference::ReferenceConfig;
 use std::net::SocketAddr;
 use std::sync::atomic::AtomicBool;
 
 mod common;
-use common::key_file;
+use common::{key_file, sine_ship};
 
 const RUN_S: f64 = 20.0;
 const AT: f64 = 5.0;
@@ -41,18 +39,7 @@ fn configs(faults: HilFaults) -> (RtConfig, HilConfig) {
         duration_s: Some(RUN_S + 0.1),
         faults,
         insecure_v1: true,
-        heave: Some(HeaveConfig {
-            reference: ReferenceConfig::Sine {
-                freq_hz: 0.1,
-                amplitude_rev: 0.6 / heavecomp_core::units::M_PER_REV,
-                offset_rev: 0.0,
-            },
-            send_to: "127.0.0.1:5600".into(),
-            format: MotionFormat::Tss1,
-            rate_hz: 20.0,
-            score_from_s: None,
-            score_to_s: None,
-        }),
+        heave: Some(sine_ship()),
         ..Default::default()
     };
     (rt, hil)

@@ -7,18 +7,16 @@
 
 use heavecomp_core::mru::tss1;
 use heavecomp_hil::plant::{HilConfig, HilFaults};
-use heavecomp_hil::ship::HeaveConfig;
 use heavecomp_hil::sim::{Port, SimRig};
-use heavecomp_rt::config::{MotionFormat, RtConfig};
+use heavecomp_rt::config::RtConfig;
 use heavecomp_rt::runtime::{self, Summary};
-use heavecomp_sim::reference::ReferenceConfig;
 use serde_json::Value;
 use std::net::SocketAddr;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 mod common;
-use common::rig_key;
+use common::{rig_key, sine_ship};
 
 /// The faulty sensor's address: the runtime pins 127.0.0.1, any port, and the rig's ship sends from
 /// port 40000, whose datagrams a lost window drops.
@@ -44,18 +42,7 @@ fn configs(run_s: f64, extra: &str, telemetry: &Path, ship: bool) -> (RtConfig, 
     let hil = HilConfig {
         duration_s: Some(run_s + 0.1),
         key_file: Some(rig_key()),
-        heave: ship.then(|| HeaveConfig {
-            reference: ReferenceConfig::Sine {
-                freq_hz: 0.1,
-                amplitude_rev: 0.6 / heavecomp_core::units::M_PER_REV,
-                offset_rev: 0.0,
-            },
-            send_to: "127.0.0.1:5600".into(),
-            format: MotionFormat::Tss1,
-            rate_hz: 20.0,
-            score_from_s: None,
-            score_to_s: None,
-        }),
+        heave: ship.then(sine_ship),
         ..Default::default()
     };
     (rt, hil)

@@ -1,6 +1,27 @@
-//! What the rig tests share: a key file for the authenticated plant protocol.
+//! What the rig tests share: a key file for the authenticated plant protocol, and the ship.
 
+use heavecomp_hil::ship::HeaveConfig;
+use heavecomp_rt::config::MotionFormat;
+use heavecomp_sim::reference::ReferenceConfig;
 use std::path::PathBuf;
+
+/// The ship of the fault and telemetry tests: a 0.6 m heave at 0.1 Hz, TSS1 at 20 Hz to the
+/// runtime's default motion port.
+#[allow(dead_code)] // (not every test binary uses it)
+pub fn sine_ship() -> HeaveConfig {
+    HeaveConfig {
+        reference: ReferenceConfig::Sine {
+            freq_hz: 0.1,
+            amplitude_rev: 0.6 / heavecomp_core::units::M_PER_REV,
+            offset_rev: 0.0,
+        },
+        send_to: "127.0.0.1:5600".into(),
+        format: MotionFormat::Tss1,
+        rate_hz: 20.0,
+        score_from_s: None,
+        score_to_s: None,
+    }
+}
 
 /// A key file holding `hex`, readable by its owner only, in a directory of this test process.
 pub fn key_file(name: &str, hex: &str) -> PathBuf {
