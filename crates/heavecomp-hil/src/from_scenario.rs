@@ -87,6 +87,9 @@ pub fn rt_config(
         preview: s.preview.clone(),
         failsafe: Default::default(),
         telemetry: Default::default(),
+        operator: heavecomp_rt::config::OperatorConfig {
+            limits: s.operator.as_ref().and_then(|o| o.limits),
+        },
     };
     cfg.check()?;
     Ok(cfg)

@@ -17,6 +17,7 @@
 //! for 0.5 s).
 
 use crate::ship::{HeaveConfig, HeaveSummary, ShipMotion};
+use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_core::units::VALVE_NEUTRAL_V;
 use heavecomp_core::valve::{ValveCorrection, ValveCorrectionConfig};
@@ -286,8 +287,9 @@ pub struct HilWorld<P: Plant> {
     feedback: [u8; FEEDBACK_V4_LEN],
     key: Option<Key>,
     epoch: u32,
-    /// The line the operator has paid out so far [m] ([`HilConfig::operator`]).
-    line_m: f64,
+    /// The line the operator has commanded so far, within its limits ([`HilConfig::operator`]):
+    /// what the ship scores the drum about.
+    line: CommandedLine,
 }
 
 impl<P: Plant> HilWorld<P> {
@@ -305,6 +307,10 @@ impl<P: Plant> HilWorld<P> {
         let n_max = cfg.duration_s.map(|d| (d / Self::DT_S).round() as u64);
         let first_seq = cfg.faults.first_seq;
         let first_epoch = cfg.epoch;
+        let cfg_line = cfg
+            .operator
+            .as_ref()
+            .map_or_else(CommandedLine::default, |o| o.line());
         Self {
             plant,
             x,
@@ -324,7 +330,7 @@ impl<P: Plant> HilWorld<P> {
             feedback: [0u8; FEEDBACK_V4_LEN],
             key,
             epoch: first_epoch,
-            line_m: 0.0,
+            line: cfg_line,
         }
     }
 
@@ -342,11 +348,12 @@ impl<P: Plant> HilWorld<P> {
             if let Some(j) = ship.due(t, Self::DT_S) {
                 send(Wire::Motion, ship.datagram(j));
                 // scored about the operator's commanded line, as offline
-                let p = self.plant.measured_position_rev(&self.x) - self.line_m / M_PER_REV;
+                let line_rev = self.line.line_rev();
+                let p = self.plant.measured_position_rev(&self.x) - line_rev;
                 ship.score(
                     j,
                     p,
-                    self.plant.payload_m(&self.x) + self.line_m,
+                    self.plant.payload_m(&self.x) + line_rev * M_PER_REV,
                     self.plant.tension_n(&self.x),
                 );
             }
@@ -412,7 +419,8 @@ impl<P: Plant> HilWorld<P> {
         self.plant
             .step(&mut self.x, self.valve.with_dither(v, t), Self::DT_S);
         if let Some(o) = &self.cfg.operator {
-            self.line_m += o.speed_mps(t) * Self::DT_S;
+            self.line.command(o.speed_mps(t) / M_PER_REV);
+            self.line.advance(Self::DT_S);
         }
         if self.i.is_multiple_of(self.cfg.feedback_every_ms as u64) {
             let measured = self.plant.measured_position_rev(&self.x);

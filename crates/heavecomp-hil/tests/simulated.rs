@@ -158,4 +158,21 @@ fn the_runtime_pays_out_the_operators_command_as_offline() {
     eprintln!("operator: runtime {on_the_machine:.6} rev, offline {offline_true:.6} rev, ratio {ratio:.4}");
     assert!((0.9..=1.1).contains(&ratio), "{ratio}: {summary:?}");
     assert!(summary.rejected.is_empty() || !summary.rejected.contains_key("feedback.field"));
+    // with the line limited to 2 m the runtime slows and stops there, as offline does
+    let mut limited = s.clone();
+    limited.operator.as_mut().unwrap().limits = Some(heavecomp_core::operator::LineLimits {
+        min_m: 0.0,
+        max_m: 2.0,
+        slow_down_m: 0.5,
+    });
+    let rt = rt_config(&limited, TSS1_20HZ, &rig_key()).unwrap();
+    assert!(rt.operator.limits.is_some());
+    let hil = hil_config(&limited, TSS1_20HZ, &rig_key()).unwrap();
+    let (_, plant) = sim::run(&rt, &hil).unwrap();
+    let offline = heavecomp_sim::run(&limited).unwrap();
+    let paid_m = (offline.trace.reference_rev[1199] - offline.trace.reference_rev[0])
+        * heavecomp_core::units::M_PER_REV;
+    assert!(paid_m < 2.1, "{paid_m} m");
+    let ratio = plant.heave.unwrap().error_std_rev / offline.true_metrics.unwrap().error_std_rev;
+    assert!((0.9..=1.1).contains(&ratio), "limited: {ratio}");
 }

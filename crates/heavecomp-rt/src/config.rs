@@ -231,6 +231,18 @@ pub struct RtConfig {
     /// Telemetry.
     #[serde(default)]
     pub telemetry: TelemetryConfig,
+    /// The operator's command the plant relays (feedback version 4).
+    #[serde(default)]
+    pub operator: OperatorConfig,
+}
+
+/// The operator's command (a joystick the plant relays in its feedback, version 4).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct OperatorConfig {
+    /// Where the operator's line must stay [m from where it was at start], slowing before each
+    /// end ([`heavecomp_core::operator::LineLimits`]). Default none.
+    pub limits: Option<heavecomp_core::operator::LineLimits>,
 }
 
 fn default_motion_bind() -> String {
@@ -513,6 +525,9 @@ impl RtConfig {
         self.check_plant_link()?;
         if let Some(u) = &self.telemetry.udp {
             address("telemetry.udp", u)?;
+        }
+        if let Some(l) = &self.operator.limits {
+            l.validate()?;
         }
         let ts = self.control.controller.ts_s();
         if (ts * self.rate_hz - 1.0).abs() > 1e-9 {

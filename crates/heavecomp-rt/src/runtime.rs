@@ -352,7 +352,13 @@ fn run_loop(
     // the operator's command the plant relays (feedback version 4), superposed on the heave's
     // set-point and previewed held (heavecomp_core::operator)
     let mut operator: Option<f64> = None;
-    let mut commanded = CommandedLine::default();
+    let mut commanded = cfg
+        .operator
+        .limits
+        .as_ref()
+        .map_or_else(CommandedLine::default, |l| {
+            CommandedLine::limited(l, M_PER_REV)
+        });
     let mut with_operator =
         vec![0.0; heavecomp_core::pipeline::Controller::preview_len(lp.controller())];
     // the motion stream broke since the predictor last ran (it starts with nothing)

@@ -15,6 +15,7 @@
 //! joystick will go, so it extrapolates the command it has ([`heavecomp_core::operator`], the code
 //! a runtime shares).
 
+use heavecomp_core::operator::{CommandedLine, LineLimits};
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_core::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -29,6 +30,10 @@ pub struct OperatorCommand {
     /// `[time_s, speed_mps]` steps: from each time on, the line is paid out at that speed (negative
     /// hauls in) until the next; 0 before the first. Times increasing, speeds within ±5 m/s.
     pub pay_out_mps: Vec<[f64; 2]>,
+    /// Where the operator's line must stay, with a slow-down before each end
+    /// ([`heavecomp_core::operator::LineLimits`]). Default none.
+    #[serde(default)]
+    pub limits: Option<LineLimits>,
 }
 
 impl OperatorCommand {
@@ -56,7 +61,19 @@ impl OperatorCommand {
                 });
             }
         }
+        if let Some(l) = &self.limits {
+            l.validate()?;
+        }
         Ok(())
+    }
+
+    /// The commanded line of this command, within its limits if it has them.
+    pub fn line(&self) -> CommandedLine {
+        self.limits
+            .as_ref()
+            .map_or_else(CommandedLine::default, |l| {
+                CommandedLine::limited(l, M_PER_REV)
+            })
     }
 
     /// The commanded speed at `t_s` [m/s].
@@ -84,6 +101,7 @@ mod tests {
     fn the_speed_steps_hold_until_the_next() {
         let op = OperatorCommand {
             pay_out_mps: vec![[1.0, 0.2], [2.0, -0.1]],
+            limits: None,
         };
         op.validate().unwrap();
         assert_eq!(op.speed_mps(0.5), 0.0);
@@ -103,10 +121,13 @@ mod tests {
             vec![[f64::NAN, 0.1]],
             vec![[2.0, 0.1], [1.0, 0.2]],
         ] {
-            let e = OperatorCommand { pay_out_mps: steps }
-                .validate()
-                .unwrap_err()
-                .to_string();
+            let e = OperatorCommand {
+                pay_out_mps: steps,
+                limits: None,
+            }
+            .validate()
+            .unwrap_err()
+            .to_string();
             assert!(e.starts_with("operator.pay_out_mps"), "{e}");
         }
     }

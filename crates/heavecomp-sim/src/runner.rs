@@ -141,7 +141,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         }
         (Some(op), _) => {
             op.validate()?;
-            Some(op.speeds_rps(ts, n))
+            Some((op.speeds_rps(ts, n), op.line()))
         }
     };
     let timing = Timing {
@@ -209,8 +209,8 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
 }
 
 /// The operator's commanded speed per controller sample [rev of drum per s]
-/// ([`crate::operator::OperatorCommand::speeds_rps`]).
-type Operator = Vec<f64>;
+/// ([`crate::operator::OperatorCommand::speeds_rps`]) and the line it moves, with its limits.
+type Operator = (Vec<f64>, CommandedLine);
 
 /// The fixed-step loop for one plant type. Stops early if the plant reports a fault.
 ///
@@ -241,10 +241,10 @@ fn simulate<P: Plant, C: Controller>(
     let mut tr = Trace::with_capacity(n);
     let preview_len = lp.controller().preview_len();
     let mut combined = vec![0.0; preview_len];
-    let mut commanded = CommandedLine::default();
+    let mut commanded = operator.map_or_else(CommandedLine::default, |(_, line)| *line);
     for k in 0..n {
         // the joystick now: the line so far, previewed at this speed
-        if let Some(v) = operator {
+        if let Some((v, _)) = operator {
             commanded.command(v[k]);
         }
         let line = commanded.line_rev();
@@ -563,7 +563,10 @@ mod operator_tests {
             },
             duration_s: Some(20.0),
             score_from_s: Some(5.0),
-            operator: Some(OperatorCommand { pay_out_mps: steps }),
+            operator: Some(OperatorCommand {
+                pay_out_mps: steps,
+                limits: None,
+            }),
             ..Default::default()
         }
     }
@@ -616,6 +619,29 @@ mod operator_tests {
     }
 
     #[test]
+    fn the_operators_line_slows_and_stops_at_its_limit() {
+        let mut s = paying_out_scenario(vec![[2.0, 0.2]]);
+        s.operator.as_mut().unwrap().limits = Some(heavecomp_core::operator::LineLimits {
+            min_m: 0.0,
+            max_m: 2.0,
+            slow_down_m: 0.5,
+        });
+        let r = run(&s).unwrap();
+        let line_m: Vec<f64> = r
+            .trace
+            .reference_rev
+            .iter()
+            .map(|x| x * M_PER_REV)
+            .collect();
+        // 2 m at 0.2 m/s would take 10 s; the slow-down stretches the last 0.5 m
+        assert!(line_m[400] <= 2.0 && line_m[400] > 1.95, "{}", line_m[400]);
+        assert!(line_m[200] < 1.6, "{}", line_m[200]); // at 10 s: still slowing
+                                                       // and the speed never steps: each sample's change shrinks towards the limit
+        let steps: Vec<f64> = line_m.windows(2).map(|w| w[1] - w[0]).collect();
+        assert!(steps[100..].windows(2).all(|w| w[1] <= w[0] + 1e-12));
+    }
+
+    #[test]
     fn a_held_preview_tracks_the_operators_command_too() {
         let r = run(&Scenario {
             preview: crate::scenario::PreviewMode::Hold,
@@ -635,6 +661,7 @@ mod operator_tests {
             reference: serde_json::from_str(r#"{"kind": "voltage_ramp"}"#).unwrap(),
             operator: Some(OperatorCommand {
                 pay_out_mps: vec![[0.0, 0.1]],
+                limits: None,
             }),
             ..Default::default()
         })
