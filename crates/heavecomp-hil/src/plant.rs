@@ -43,6 +43,9 @@ pub struct HilFaults {
     pub restart_at_s: Option<f64>,
     /// Send no valid tension over [from, to] s (a failed load cell).
     pub tension_lost_s: Option<[f64; 2]>,
+    /// Press the emergency stop over [from, to] s: the feedback says so (authenticated protocol)
+    /// and the valve driver holds neutral itself, as a PLC's e-stop does.
+    pub emergency_stop_s: Option<[f64; 2]>,
     /// The first feedback sequence number (to test the 32-bit wrap: `4294967295 - 2500` wraps
     /// 2.5 s in). Default 0.
     pub first_seq: u32,
@@ -405,7 +408,9 @@ impl<P: Plant> HilWorld<P> {
                 _ => self.summary.rejected += 1,
             }
         }
-        let v = if t - self.cmd_at > self.cfg.command_timeout_s {
+        let v = if within(faults.emergency_stop_s, t) {
+            VALVE_NEUTRAL_V
+        } else if t - self.cmd_at > self.cfg.command_timeout_s {
             self.summary.timed_out_steps += 1;
             VALVE_NEUTRAL_V
         } else {
@@ -441,6 +446,7 @@ impl<P: Plant> HilWorld<P> {
                 tension_n: (tension.is_finite() && !within(faults.tension_lost_s, t))
                     .then_some(tension),
                 operator_mps: self.cfg.operator.as_ref().map(|o| o.speed_mps(t)),
+                emergency_stop: within(faults.emergency_stop_s, t),
             };
             match &self.key {
                 Some(k) => {

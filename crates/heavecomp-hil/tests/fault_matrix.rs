@@ -78,6 +78,7 @@ fn feedback(seq: u32, time_s: f64, position_rev: f64) -> Vec<u8> {
         position_rev,
         tension_n: None,
         operator_mps: None,
+        emergency_stop: false,
     }
     .encode(&mut fb);
     fb.to_vec()
@@ -328,6 +329,7 @@ fn the_authenticated_protocol_runs_as_the_plain_one_and_refuses_forgeries() {
         position_rev: 99.0,
         tension_n: None,
         operator_mps: None,
+        emergency_stop: false,
     };
     let mut other = [0u8; FEEDBACK_V4_LEN];
     encode_feedback(
@@ -367,5 +369,36 @@ fn the_authenticated_protocol_runs_as_the_plain_one_and_refuses_forgeries() {
     let (_, _, deaf) = run_keyed(None, k, HilFaults::default(), |_| {});
     assert_eq!(deaf.commands, 0, "{deaf:?}");
     assert!(deaf.rejected > 300, "{deaf:?}");
+    std::fs::remove_file(&key).ok();
+}
+
+#[test]
+fn the_emergency_stop_holds_neutral_in_its_first_period_and_control_resumes_after_release() {
+    let key = key_file("estop.key", &"0f".repeat(32));
+    let k = Some(key.as_path());
+    let faults = HilFaults {
+        emergency_stop_s: Some([AT, AT + 1.0]),
+        ..Default::default()
+    };
+    let (s, cmds, _) = run_keyed(k, k, faults, |_| {});
+    assert_eq!(
+        s.transitions.get("hold.emergency_stop"),
+        Some(&1),
+        "{:?}",
+        s.transitions
+    );
+    // seen with the first feedback that says so: the period at or after AT
+    let (held_at, v) = first(&cmds, AT, true);
+    assert!(
+        held_at <= AT + 0.05 + 1e-9 && v == 6.0,
+        "{held_at} s, {v} V"
+    );
+    // no control while pressed, control again after the release and the clean wait
+    let (resumed, _) = first(&cmds, held_at, false);
+    assert!(
+        (AT + 1.0 - 1e-9..=AT + 1.0 + 0.6).contains(&resumed),
+        "{resumed} s"
+    );
+    eprintln!("| emergency stop 1 s (authenticated feedback, flag bit 3) | hold `emergency_stop` at {held_at:.2} s, 6 V | control again {:.2} s after the release |", resumed - AT - 1.0);
     std::fs::remove_file(&key).ok();
 }

@@ -61,6 +61,7 @@ fn seeds() -> Vec<Vec<u8>> {
         position_rev: 0.25,
         tension_n: Some(9000.0),
         operator_mps: None,
+        emergency_stop: false,
     }
     .encode(&mut fb);
     out.push(fb.to_vec());
@@ -74,6 +75,7 @@ fn seeds() -> Vec<Vec<u8>> {
             position_rev: 0.25,
             tension_n: Some(9000.0),
             operator_mps,
+            emergency_stop: false,
         };
         let n = auth::encode_feedback(&feedback, 42, &key(), &mut signed);
         out.push(signed[..n].to_vec());

@@ -16,6 +16,9 @@
  *   - Put the valve to neutral (6 V) after 0.2 s without a valid command.
  *   - Send the load cell's tension with HC_FLAG_TENSION_VALID, and clear the flag when the
  *     reading is not valid.
+ *   - While its emergency stop is pressed, set HC_FLAG_EMERGENCY_STOP (and put the valve to
+ *     neutral and apply the brake yourself): the runtime holds neutral from the first feedback
+ *     that says so until one that does not, then waits its usual clean time before control.
  *   - A plant that relays the operator's joystick sends version 4 with HC_FLAG_OPERATOR_VALID
  *     and the pay-out speed; the runtime adds the line it commands to the heave's set-point
  *     while it controls (never while it holds).
@@ -41,6 +44,7 @@
 #define HC_FB_OFF_TAG 40          /* 16 bytes: HMAC-SHA256(key, bytes 0..40)[0..16] */
 #define HC_FLAG_RESTARTED 1
 #define HC_FLAG_TENSION_VALID 2
+#define HC_FLAG_EMERGENCY_STOP 8  /* the e-stop is pressed: the runtime holds neutral until released */
 
 /* Feedback with the operator's command, for a plant that relays the joystick (authenticated:
  * version 4, 64 bytes): version 3's fields at the same offsets, then the command, then the tag. */

@@ -19,6 +19,8 @@
 //! 40 16  HMAC-SHA256(key, bytes 0..40)[0..16]
 //! ```
 //!
+//! In either authenticated version flag bit 3 says the emergency stop is pressed at the plant.
+//!
 //! Feedback version 4 (64 bytes) is version 3 with the operator's pay-out command, for a plant that
 //! relays the joystick: flag bit 2 set, bytes 40..48 the speed [m/s of line, + pays out] f64 within
 //! ±5 m/s, the tag over bytes 0..48 in 48..64. The runtime takes either version.
@@ -46,6 +48,7 @@ const TAG_LEN: usize = 16;
 const RESTARTED: u8 = 1;
 const TENSION_VALID: u8 = 2;
 const OPERATOR_VALID: u8 = 4;
+const EMERGENCY_STOP: u8 = 8;
 
 /// A pre-shared 32-byte key.
 #[derive(Clone, PartialEq, Eq)]
@@ -152,7 +155,8 @@ pub fn encode_feedback(
 ) -> usize {
     let flags = u8::from(fb.restarted) * RESTARTED
         + u8::from(fb.tension_n.is_some()) * TENSION_VALID
-        + u8::from(fb.operator_mps.is_some()) * OPERATOR_VALID;
+        + u8::from(fb.operator_mps.is_some()) * OPERATOR_VALID
+        + u8::from(fb.emergency_stop) * EMERGENCY_STOP;
     let (version, len) = match fb.operator_mps {
         Some(_) => (4, FEEDBACK_V4_LEN),
         None => (3, FEEDBACK_V3_LEN),
@@ -174,9 +178,13 @@ pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
         FEEDBACK_V4_LEN => (
             4,
             FEEDBACK_V4_LEN,
-            RESTARTED | TENSION_VALID | OPERATOR_VALID,
+            RESTARTED | TENSION_VALID | OPERATOR_VALID | EMERGENCY_STOP,
         ),
-        _ => (3, FEEDBACK_V3_LEN, RESTARTED | TENSION_VALID),
+        _ => (
+            3,
+            FEEDBACK_V3_LEN,
+            RESTARTED | TENSION_VALID | EMERGENCY_STOP,
+        ),
     };
     open(b, len, b"HCFB", version, key)?;
     let fb = Feedback {
@@ -186,6 +194,7 @@ pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
         position_rev: f64_at(b, 24),
         tension_n: (b[5] & TENSION_VALID != 0).then(|| f64_at(b, 32)),
         operator_mps: (b[5] & OPERATOR_VALID != 0).then(|| f64_at(b, 40)),
+        emergency_stop: b[5] & EMERGENCY_STOP != 0,
     };
     let finite = fb.time_s.is_finite() && fb.position_rev.is_finite();
     if b[5] & !flags != 0
@@ -281,6 +290,7 @@ mod tests {
             position_rev: 0.25,
             tension_n: Some(9000.0),
             operator_mps: None,
+            emergency_stop: false,
         }
     }
 
@@ -351,6 +361,7 @@ mod tests {
         let k = key();
         let with = Feedback {
             operator_mps: Some(-0.25),
+            emergency_stop: false,
             ..fb()
         };
         let mut out = [0u8; FEEDBACK_V4_LEN];
@@ -365,6 +376,7 @@ mod tests {
         // a command beyond ±5 m/s, signed or not, is refused
         let fast = Feedback {
             operator_mps: Some(9.0),
+            emergency_stop: false,
             ..fb()
         };
         encode_feedback(&fast, 42, &k, &mut out);

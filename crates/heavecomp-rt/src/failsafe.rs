@@ -82,6 +82,9 @@ impl Default for FailsafeConfig {
 pub enum Reason {
     /// No valid motion sample and plant feedback yet.
     StartUp,
+    /// The emergency stop is pressed at the plant: neutral at once (whatever `hold` says), until
+    /// it is released.
+    EmergencyStop,
     /// The plant restarted.
     PlantRestart,
     /// No plant feedback.
@@ -103,6 +106,7 @@ impl Reason {
     pub fn name(self) -> &'static str {
         match self {
             Reason::StartUp => "start_up",
+            Reason::EmergencyStop => "emergency_stop",
             Reason::PlantRestart => "plant_restart",
             Reason::FeedbackSilent => "feedback_silent",
             Reason::EncoderJump => "encoder_jump",
@@ -148,6 +152,8 @@ pub struct Observed {
     pub overrun: bool,
     /// The command last sent was past the deadband (the motor should be moving).
     pub driving: bool,
+    /// The plant's last feedback says its emergency stop is pressed.
+    pub emergency_stop: bool,
 }
 
 /// The state machine.
@@ -201,6 +207,9 @@ impl Failsafe {
     fn fault(&mut self, o: &Observed) -> Option<Reason> {
         let c = &self.cfg;
         let now = o.now_s;
+        if o.emergency_stop {
+            return Some(Reason::EmergencyStop);
+        }
         if o.restarted {
             self.last_pos = None;
             self.frozen_at = None;
@@ -295,6 +304,7 @@ impl Failsafe {
     /// The valve signal while holding, from the last one sent, over a period of `dt_s`.
     pub fn hold_command(&self, last_v: f64, dt_s: f64) -> f64 {
         match self.cfg.hold {
+            _ if self.mode == Mode::Hold(Reason::EmergencyStop) => VALVE_NEUTRAL_V,
             HoldMode::Neutral => VALVE_NEUTRAL_V,
             HoldMode::Ramp { rate_v_per_s } => {
                 let step = rate_v_per_s * dt_s;
@@ -329,6 +339,37 @@ mod tests {
         }
         assert_eq!(f.mode(), Mode::Run);
         f
+    }
+
+    #[test]
+    fn the_emergency_stop_holds_neutral_at_once_until_released() {
+        let mut f = Failsafe::new(&FailsafeConfig {
+            hold: HoldMode::Ramp { rate_v_per_s: 4.0 },
+            ..Default::default()
+        });
+        for k in 0..=10 {
+            f.update(&ok(k as f64 * 0.05, 0.0));
+        }
+        assert_eq!(f.mode(), Mode::Run);
+        let pressed = |now| Observed {
+            emergency_stop: true,
+            // it outranks every other observation, a restart included
+            restarted: true,
+            ..ok(now, 0.0)
+        };
+        f.update(&pressed(0.6));
+        assert_eq!(f.mode(), Mode::Hold(Reason::EmergencyStop));
+        // neutral at once, not ramped, from a valve driven hard
+        assert_eq!(f.hold_command(9.0, 0.05), VALVE_NEUTRAL_V);
+        f.update(&pressed(2.0));
+        assert_eq!(f.mode(), Mode::Hold(Reason::EmergencyStop));
+        // released: the usual clean wait before control
+        f.update(&ok(2.05, 0.0));
+        assert_ne!(f.mode(), Mode::Run);
+        for k in 0..=10 {
+            f.update(&ok(2.1 + k as f64 * 0.05, 0.0));
+        }
+        assert_eq!(f.mode(), Mode::Run);
     }
 
     #[test]

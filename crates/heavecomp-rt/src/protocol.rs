@@ -54,6 +54,9 @@ pub struct Feedback {
     /// The operator's pay-out command [m/s of line, + pays out], if the plant relays a joystick
     /// (authenticated feedback version 4 only, [`crate::auth`]).
     pub operator_mps: Option<f64>,
+    /// The emergency stop is pressed at the plant (authenticated feedback, flag bit 3): the
+    /// runtime holds the valve neutral until it is released ([`crate::failsafe`]).
+    pub emergency_stop: bool,
 }
 
 /// Runtime → plant.
@@ -169,6 +172,7 @@ impl Feedback {
             position_rev: f64_at(b, 20),
             tension_n: (b[5] & TENSION_VALID != 0 && version >= 2).then(|| f64_at(b, 28)),
             operator_mps: None,
+            emergency_stop: false,
         };
         if b[5] & !flags != 0
             || !f.time_s.is_finite()
@@ -316,6 +320,7 @@ mod tests {
             position_rev: 0.0,
             tension_n: None,
             operator_mps: None,
+            emergency_stop: false,
         };
         assert_eq!(s.judge(&at(500, false), 7, 0.0, 0.1), Order::Next);
         // a new epoch without the flag: refused; with it: a restart, its sequence from 0
@@ -335,6 +340,7 @@ mod tests {
             position_rev: 0.0,
             tension_n: None,
             operator_mps: None,
+            emergency_stop: false,
         }
     }
 
@@ -386,6 +392,7 @@ mod tests {
             position_rev,
             tension_n,
             operator_mps: None,
+            emergency_stop: false,
         }
         .encode(&mut b);
         b
@@ -415,6 +422,7 @@ mod tests {
                 position_rev: -3.5,
                 tension_n,
                 operator_mps: None,
+                emergency_stop: false,
             };
             let mut b = [0u8; FEEDBACK_LEN];
             f.encode(&mut b);
@@ -441,6 +449,7 @@ mod tests {
                 position_rev: 2.5,
                 tension_n: None,
                 operator_mps: None,
+                emergency_stop: false,
             })
         );
         // version 1 has no tension flag

@@ -352,6 +352,7 @@ fn run_loop(
     // the operator's command the plant relays (feedback version 4), superposed on the heave's
     // set-point and previewed held (heavecomp_core::operator)
     let mut operator: Option<f64> = None;
+    let mut emergency_stop = false;
     let mut commanded = cfg
         .operator
         .limits
@@ -452,6 +453,7 @@ fn run_loop(
                     position = Some(f.position_rev);
                     tension = f.tension_n;
                     operator = f.operator_mps;
+                    emergency_stop = f.emergency_stop;
                     plant_time = f.time_s;
                     feedback_at = Some(now);
                     new_feedback = true;
@@ -470,6 +472,7 @@ fn run_loop(
             restarted,
             overrun,
             driving,
+            emergency_stop,
         };
         if let Some(tr) = failsafe.update(&obs) {
             let Transition { from, to } = tr;

@@ -125,6 +125,7 @@ impl World {
             position_rev: self.position_rev,
             tension_n: Some(8856.0 + 300.0 * (self.now_s * 4.0).sin()),
             operator_mps: None,
+            emergency_stop: false,
         };
         let from = match (i, phase) {
             (0, _) => {

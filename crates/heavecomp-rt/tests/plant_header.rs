@@ -44,6 +44,7 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
         position_rev: -3.25,
         tension_n: Some(9000.0),
         operator_mps: None,
+        emergency_stop: false,
     };
     let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
     let n = auth::encode_feedback(&fb, 0x0a0b_0c0d, &key(), &mut buf);
@@ -87,6 +88,21 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
     assert_eq!(f64_at(&m, num(&h, "HC_CM_OFF_VALVE")), 6.0);
     assert_eq!(num(&h, "HC_CM_OFF_TAG") + num(&h, "HC_TAG_LEN"), m.len());
     assert_eq!(num(&h, "HC_KEY_LEN"), 32);
+    let pressed = Feedback {
+        emergency_stop: true,
+        ..fb
+    };
+    let n = auth::encode_feedback(&pressed, 1, &key(), &mut buf);
+    assert_ne!(
+        buf[num(&h, "HC_FB_OFF_FLAGS")] as usize & num(&h, "HC_FLAG_EMERGENCY_STOP"),
+        0
+    );
+    assert!(
+        auth::decode_feedback(&buf[..n], &key())
+            .unwrap()
+            .0
+            .emergency_stop
+    );
 }
 
 #[test]
@@ -99,6 +115,7 @@ fn the_header_describes_version_4_with_the_operators_command() {
         position_rev: 0.25,
         tension_n: Some(9000.0),
         operator_mps: Some(0.2),
+        emergency_stop: false,
     };
     let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
     let n = auth::encode_feedback(&fb, 42, &key(), &mut buf);
@@ -127,6 +144,7 @@ fn the_headers_test_vector_is_the_runtimes() {
         position_rev: 0.25,
         tension_n: Some(9000.0),
         operator_mps: None,
+        emergency_stop: false,
     };
     let n = auth::encode_feedback(&fb, 42, &key(), &mut buf);
     assert_eq!(hex(&buf[..n]), h["HC_TEST_FEEDBACK_HEX"]);
