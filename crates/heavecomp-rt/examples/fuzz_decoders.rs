@@ -12,7 +12,8 @@
 //! statistical quality).
 
 use heavecomp_core::mru::{nmea, tss1};
-use heavecomp_rt::auth::{self, Key, COMMAND_V2_LEN, FEEDBACK_V4_LEN};
+use heavecomp_rt::auth::test_vector::{self, key};
+use heavecomp_rt::auth::{self, COMMAND_V2_LEN, FEEDBACK_V4_LEN};
 use heavecomp_rt::config::{MotionConfig, MotionFormat, MotionLimits};
 use heavecomp_rt::motion::{Motion, MotionInput, Plausibility};
 use heavecomp_rt::protocol::{Command, Feedback, COMMAND_LEN, FEEDBACK_LEN};
@@ -34,12 +35,6 @@ impl XorShift {
 }
 
 /// Valid messages of every kind, to mutate.
-/// The fuzzer's key: 00 01 … 1f.
-fn key() -> Key {
-    Key::from_hex(&(0u8..32).map(|b| format!("{b:02x}")).collect::<String>())
-        .unwrap_or_else(|e| unreachable!("{e}"))
-}
-
 fn seeds() -> Vec<Vec<u8>> {
     let mut out = Vec::new();
     for (h, r, p, ok) in [
@@ -54,47 +49,28 @@ fn seeds() -> Vec<Vec<u8>> {
     out.push(b"$PSXN,23,0.35,-1.74,218.26,0.58*13\r\n".to_vec());
     out.push(b"$PSXN,23,-12.50,4.00,0.00,998.99*00".to_vec());
     let mut fb = [0u8; FEEDBACK_LEN];
-    Feedback {
-        restarted: false,
-        seq: 7,
-        time_s: 1.5,
-        position_rev: 0.25,
-        tension_n: Some(9000.0),
-        operator_mps: None,
-        emergency_stop: false,
-    }
-    .encode(&mut fb);
+    test_vector::FEEDBACK.encode(&mut fb);
     out.push(fb.to_vec());
-    // the authenticated versions, valid under the fuzzer's key
+    // the authenticated versions, valid under the vector's key
     for operator_mps in [None, Some(0.2)] {
         let mut signed = [0u8; FEEDBACK_V4_LEN];
         let feedback = Feedback {
-            restarted: false,
-            seq: 7,
-            time_s: 1.5,
-            position_rev: 0.25,
-            tension_n: Some(9000.0),
             operator_mps,
-            emergency_stop: false,
+            ..test_vector::FEEDBACK
         };
-        let n = auth::encode_feedback(&feedback, 42, &key(), &mut signed);
+        let n = auth::encode_feedback(&feedback, test_vector::EPOCH, &key(), &mut signed);
         out.push(signed[..n].to_vec());
     }
     let mut signed_cmd = [0u8; COMMAND_V2_LEN];
-    let c = Command {
-        hold: false,
-        seq: 9,
-        valve_v: 7.5,
-    };
-    auth::encode_command(&c, 42, &key(), &mut signed_cmd);
+    auth::encode_command(
+        &test_vector::COMMAND,
+        test_vector::EPOCH,
+        &key(),
+        &mut signed_cmd,
+    );
     out.push(signed_cmd.to_vec());
     let mut cmd = [0u8; COMMAND_LEN];
-    Command {
-        hold: false,
-        seq: 9,
-        valve_v: 7.5,
-    }
-    .encode(&mut cmd);
+    test_vector::COMMAND.encode(&mut cmd);
     out.push(cmd.to_vec());
     out
 }

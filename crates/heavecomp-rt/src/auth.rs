@@ -273,25 +273,49 @@ fn header(b: &[u8], len: usize, magic: &[u8; 4], version: u8) -> Result<(), Bad>
     Ok(())
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
+/// The documented test vector (docs/runtime.md, `include/heavecomp_plant.h`): what the runtime's
+/// tests, the header's test and the fuzzer's seeds all encode.
+pub mod test_vector {
+    use super::{Command, Feedback, Key};
+
+    /// The plant's epoch in the vector.
+    pub const EPOCH: u32 = 42;
+
+    /// Feedback seq 7, time 1.5 s, position 0.25 rev, tension 9000 N.
+    pub const FEEDBACK: Feedback = Feedback {
+        restarted: false,
+        seq: 7,
+        time_s: 1.5,
+        position_rev: 0.25,
+        tension_n: Some(9000.0),
+        operator_mps: None,
+        emergency_stop: false,
+    };
+
+    /// Command seq 9, control, 7.5 V.
+    pub const COMMAND: Command = Command {
+        hold: false,
+        seq: 9,
+        valve_v: 7.5,
+    };
 
     /// The key 00 01 02 … 1f.
-    fn key() -> Key {
-        Key::from_hex(&(0u8..32).map(|b| format!("{b:02x}")).collect::<String>()).unwrap()
+    pub fn key() -> Key {
+        let mut k = [0u8; 32];
+        for (i, b) in k.iter_mut().enumerate() {
+            *b = i as u8;
+        }
+        Key(k)
     }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::test_vector::{key, COMMAND, EPOCH, FEEDBACK};
+    use super::*;
 
     fn fb() -> Feedback {
-        Feedback {
-            restarted: false,
-            seq: 7,
-            time_s: 1.5,
-            position_rev: 0.25,
-            tension_n: Some(9000.0),
-            operator_mps: None,
-            emergency_stop: false,
-        }
+        FEEDBACK
     }
 
     fn hex(b: &[u8]) -> String {
@@ -303,7 +327,7 @@ mod tests {
     #[test]
     fn the_test_vector_of_docs_runtime_md() {
         let mut out = [0u8; FEEDBACK_V4_LEN];
-        let n = encode_feedback(&fb(), 42, &key(), &mut out);
+        let n = encode_feedback(&fb(), EPOCH, &key(), &mut out);
         assert_eq!(n, FEEDBACK_V3_LEN);
         assert_eq!(
             hex(&out[..n]),
@@ -316,12 +340,7 @@ mod tests {
                 .replace(' ', "")
         );
         let mut cmd = [0u8; COMMAND_V2_LEN];
-        let c = Command {
-            hold: false,
-            seq: 9,
-            valve_v: 7.5,
-        };
-        encode_command(&c, 42, &key(), &mut cmd);
+        encode_command(&COMMAND, EPOCH, &key(), &mut cmd);
         assert_eq!(
             hex(&cmd),
             "4843434d020000002a000000090000000000000000001e40fec8bf4e64b34d3f40e69e0f905f6364"

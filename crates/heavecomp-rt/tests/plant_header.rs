@@ -2,7 +2,7 @@
 //! versions, offsets and flags are read back from datagrams the runtime encodes, and its test
 //! vector is the runtime's own.
 
-use heavecomp_rt::auth::{self, Key};
+use heavecomp_rt::auth::{self, test_vector, Key};
 use heavecomp_rt::protocol::{Command, Feedback};
 use std::collections::HashMap;
 
@@ -31,7 +31,7 @@ fn hex(b: &[u8]) -> String {
 }
 
 fn key() -> Key {
-    Key::from_hex(&(0u8..32).map(|b| format!("{b:02x}")).collect::<String>()).unwrap()
+    test_vector::key()
 }
 
 #[test]
@@ -109,16 +109,11 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
 fn the_header_describes_version_4_with_the_operators_command() {
     let h = header();
     let fb = Feedback {
-        restarted: false,
-        seq: 7,
-        time_s: 1.5,
-        position_rev: 0.25,
-        tension_n: Some(9000.0),
         operator_mps: Some(0.2),
-        emergency_stop: false,
+        ..test_vector::FEEDBACK
     };
     let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
-    let n = auth::encode_feedback(&fb, 42, &key(), &mut buf);
+    let n = auth::encode_feedback(&fb, test_vector::EPOCH, &key(), &mut buf);
     assert_eq!(n, num(&h, "HC_FEEDBACK_V4_LEN"));
     assert_eq!(buf[4] as usize, num(&h, "HC_FEEDBACK_V4_VERSION"));
     assert_ne!(buf[5] as usize & num(&h, "HC_FLAG_OPERATOR_VALID"), 0);
@@ -137,23 +132,9 @@ fn the_header_describes_version_4_with_the_operators_command() {
 fn the_headers_test_vector_is_the_runtimes() {
     let h = header();
     let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
-    let fb = Feedback {
-        restarted: false,
-        seq: 7,
-        time_s: 1.5,
-        position_rev: 0.25,
-        tension_n: Some(9000.0),
-        operator_mps: None,
-        emergency_stop: false,
-    };
-    let n = auth::encode_feedback(&fb, 42, &key(), &mut buf);
+    let n = auth::encode_feedback(&test_vector::FEEDBACK, test_vector::EPOCH, &key(), &mut buf);
     assert_eq!(hex(&buf[..n]), h["HC_TEST_FEEDBACK_HEX"]);
     let mut m = [0u8; auth::COMMAND_V2_LEN];
-    let c = Command {
-        hold: false,
-        seq: 9,
-        valve_v: 7.5,
-    };
-    auth::encode_command(&c, 42, &key(), &mut m);
+    auth::encode_command(&test_vector::COMMAND, test_vector::EPOCH, &key(), &mut m);
     assert_eq!(hex(&m), h["HC_TEST_COMMAND_HEX"]);
 }
