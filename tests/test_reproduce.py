@@ -81,7 +81,12 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
     # the PID's test-case rows are what the cases were calibrated on; the MPC's validate
     tags = {r["label"]: r["tag"] for r in res["experiments"]["test-cases"]["rows"]}
     assert tags["PID a"] == "calibration" and tags["MPC a"] == "validation"
-    assert res["ledger"]["beyond"]["total"] == len(res["experiments"]["best"]["rows"])
+    beyond = [r for e in res["experiments"].values() for r in e["rows"] if r["tag"] == "beyond"]
+    assert res["ledger"]["beyond"]["total"] == len(beyond) > len(res["experiments"]["best"]["rows"])
+    # a layered drum: within 10 % of one layer when the set-point follows the layers, metres off when not
+    drum = {r["label"]: r for r in res["experiments"]["drum-layers"]["rows"]}
+    assert all(r["ratio"] <= r["target"] for r in drum.values() if r["tag"] == "beyond")
+    assert all(r["ratio"] > 10 for label, r in drum.items() if "held fixed" in label)
 
 
 def test_unknown_experiment_is_a_clear_error():

@@ -205,3 +205,24 @@ def test_the_operators_pay_out_is_superposed_on_the_compensation():
     assert lowering.payload_metrics.error_std_rev < 1.5 * still.payload_metrics.error_std_rev
     with pytest.raises(heavecomp.ConfigError, match="operator.pay_out_mps"):
         heavecomp.run_scenario(heavecomp.scenario(**base, pay_out_mps=[(0.0, 9.0)]))
+
+
+def test_a_layered_drum_converts_the_set_point_through_the_layer_the_wire_is_on():
+    """Paying out 150 m from a full 5-layer drum: the set-point in revolutions is the drum's own
+    (more revolutions per metre as the wire comes off inner layers), the error in metres is the
+    line's, and a bad drum names its field; the command line sets the same drum."""
+    from heavecomp import _core
+
+    base = dict(controller="pid", reference="sine", freq_hz=0.1, duration_s=100, pay_out_mps=[(0, 1.5)])
+    r = heavecomp.run_scenario(heavecomp.scenario(**base, drum={"layers": 5}))
+    turns, capacity = _core.drum_turns({"layers": 5}, [150.0])
+    assert 580 < capacity < 590
+    # at 100 s the line is 150 m out (the heave's sine is back at 0)
+    assert r.trace.reference_rev[-1] == pytest.approx(turns[0], rel=1e-9)
+    assert r.metrics.error_std_m == pytest.approx(r.metrics.error_std_rev * 2 * math.pi * 0.23, rel=0.1)
+    with pytest.raises(ConfigError, match="drum.paid_out_m"):
+        heavecomp.run_scenario(heavecomp.scenario(**base, drum={"paid_out_m": 1e4}))
+    p = cli("run", "--controller", "pid", "--reference", "sine", "--duration-s", "100", "--pay-out-mps", "0:1.5",
+            "--drum-layers", "5", "--json")  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout)["error_std_m"] == pytest.approx(r.metrics.error_std_m, rel=1e-12)

@@ -70,6 +70,7 @@ def scenario(
     command_delay_s: float | None = None,
     pay_out_mps: list[tuple[float, float]] | None = None,
     motion: dict[str, Any] | None = None,
+    drum: dict[str, Any] | None = None,
     preview: str | None = None,
     load_nm: float | None = None,
     cbv: bool | None = None,
@@ -101,7 +102,11 @@ def scenario(
     the scores against the true heave are ``true_metrics``. ``command_delay_s`` is the time a command
     takes to reach the valve. ``pay_out_mps`` is the operator's command superposed on the
     compensation: ``[(time_s, speed_mps), ...]`` steps of line speed (+ pays out), which the
-    controller tracks and previews held (the Rust ``OperatorCommand``). ``tuned`` (``controller="best"`` only) replaces
+    controller tracks and previews held (the Rust ``OperatorCommand``). ``drum`` winds the line onto
+    the drum in layers (fields of the Rust ``DrumConfig``: ``layers``, ``width_m``,
+    ``wire_diameter_mm``, ``first_layer_diameter_m``, ``paid_out_m``, ``fixed_radius``; the given
+    ones override the base's): the set-point follows the layer's radius and ``error_std_m`` is in
+    metres of line through it. ``tuned`` (``controller="best"`` only) replaces
     the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
     :data:`heavecomp.tuned.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
     """
@@ -182,9 +187,10 @@ def scenario(
             s[key] = val
     if pay_out_mps is not None:
         s["operator"] = {"pay_out_mps": [list(step) for step in pay_out_mps]}
-    given_motion = {k: v for k, v in (motion or {}).items() if v is not None}
-    if given_motion:
-        s["motion"] = {**s.get("motion", {}), **given_motion}
+    for table, fields in (("motion", motion), ("drum", drum)):
+        given = {k: v for k, v in (fields or {}).items() if v is not None}
+        if given:
+            s[table] = {**(s.get(table) or {}), **given}
     if preview is not None:
         _choice("preview", preview, PREVIEWS)
         s["preview"] = preview if preview in ("exact", "hold") else {"predicted": preview}

@@ -50,7 +50,7 @@ class Opt:
     type: Any  # the value's type (an Enum for choices)
     help: str
     group: str  # "reference" (only with a reference kind), "scenario", or "file"
-    api: str  # the heavecomp.scenario() keyword, "motion.<field>" for the motion sensor's
+    api: str  # the heavecomp.scenario() keyword, "motion.<field>" / "drum.<field>" for a table's field
     fields: tuple[str, ...] = ()  # the Rust field paths an error about it names
     default: tuple[str, str] | None = None  # (probe, path) of the resolved value shown as its default
     flag_only: bool = False  # a switch: --fill-gaps
@@ -289,6 +289,29 @@ OPTIONS: tuple[Opt, ...] = (
         fields=("motion.latency_s",),
         default=("default", "motion.latency_s"),
     ),
+    # the drum's layers
+    *(
+        _opt(name, flag, kind, text, "scenario", f"drum.{field}", fields=(f"drum.{field}",))
+        for name, flag, kind, text, field in (
+            (
+                "drum_layers",
+                "--drum-layers",
+                int,
+                "Wind the line onto the drum in this many layers: the set-point follows the radius of the layer "
+                "the wire is on, and the error is scored in metres through it. [default: one 0.4064 m layer]",
+                "layers",
+            ),
+            ("drum_width_m", "--drum-width-m", float, "The layered drum's width between flanges [m].", "width_m"),
+            ("wire_diameter_mm", "--wire-diameter-mm", float, "The wire's diameter on the drum [mm].", "wire_diameter_mm"),
+            (
+                "drum_paid_out_m",
+                "--drum-paid-out-m",
+                float,
+                "Line already off the layered drum at the start [m] (0: a full drum).",
+                "paid_out_m",
+            ),
+        )
+    ),
     # the reference
     _opt(
         "reference",
@@ -478,7 +501,7 @@ def _steps(flag: str, text: str) -> list[tuple[float, float]]:
 def scenario_keywords(given: dict[str, Any]) -> dict[str, Any]:
     """The :func:`heavecomp.scenario` keywords of the command's non-reference options."""
     out: dict[str, Any] = {}
-    motion: dict[str, Any] = {}
+    tables: dict[str, dict[str, Any]] = {}
     for o in OPTIONS:
         if o.group != "scenario" or given.get(o.name) is None:
             continue
@@ -486,10 +509,9 @@ def scenario_keywords(given: dict[str, Any]) -> dict[str, Any]:
         v = v.value if isinstance(v, Enum) else v
         if o.name == "pay_out_mps":
             v = _steps(o.flag, v)
-        if o.api.startswith("motion."):
-            motion[o.api.removeprefix("motion.")] = v
+        table, dot, field = o.api.partition(".")
+        if dot:
+            tables.setdefault(table, {})[field] = v
         else:
             out[o.api] = v
-    if motion:
-        out["motion"] = motion
-    return out
+    return {**out, **tables}

@@ -13,6 +13,7 @@
 //! * [`preview`] — the set-point preview the controller sees (exact, held, or predicted);
 //! * [`pipeline`] — [`pipeline::ControlLoop`]: measurement → controller → valve command, per sample;
 //! * [`operator`] — the operator's pay-out command superposed on the compensation, previewed held.
+//! * [`drum`] — a layered winch drum: the revolutions that pay out a length of line.
 //!
 //! Rules: SI units inside (the thesis's motor revolutions and volts are kept where the thesis's
 //! models are written in them, and every such field says so in its name); configuration is validated
@@ -27,6 +28,7 @@
 extern crate alloc;
 
 pub mod best;
+pub mod drum;
 pub mod error;
 pub mod model;
 pub mod mpc;

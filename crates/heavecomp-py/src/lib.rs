@@ -386,6 +386,17 @@ fn payload_compensation<'py>(
     }
 }
 
+/// A layered drum's revolutions that pay out each of `lines_m` from its start
+/// (`heavecomp_core::drum::Drum::rev_for_line`), and its capacity [m].
+#[pyfunction]
+fn drum_turns(drum: &Bound<'_, PyAny>, lines_m: Vec<f64>) -> PyResult<(Vec<f64>, f64)> {
+    let d = heavecomp_core::drum::Drum::new(&parse("drum", drum)?).map_err(config_err)?;
+    Ok((
+        lines_m.iter().map(|&l| d.rev_for_line(l)).collect(),
+        d.capacity_m(),
+    ))
+}
+
 /// The scenario as it runs (`Scenario::resolve`: every rule applied, every default filled in), as
 /// a dict.
 #[pyfunction]
@@ -699,6 +710,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
         pythonize::pythonize(py, &heavecomp_core::best::SPACE)?,
     )?;
     m.add_function(wrap_pyfunction!(payload_compensation, m)?)?;
+    m.add_function(wrap_pyfunction!(drum_turns, m)?)?;
     m.add_function(wrap_pyfunction!(discretize_model, m)?)?;
     m.add_function(wrap_pyfunction!(reference_series, m)?)?;
     m.add_function(wrap_pyfunction!(score_prediction, m)?)?;

@@ -12,7 +12,8 @@ use serde::{Deserialize, Serialize};
 pub struct Metrics {
     /// Standard deviation of the error (N − 1 normalisation, as MATLAB's `std`) [rev].
     pub error_std_rev: f64,
-    /// The same in metres of heave [m].
+    /// The same in metres of line [m]: × π · 0.4064 m, or on a layered drum (a scenario's `drum`)
+    /// through the radius of the layer the wire is on.
     pub error_std_m: f64,
     /// Mean error [rev] (the standard deviation ignores it, §4.4).
     pub error_mean_rev: f64,
@@ -44,6 +45,18 @@ pub fn tracking_against(trace: &Trace, r: &[f64], from_s: f64, to_s: f64) -> Met
         .map(|(r, p)| r - p)
         .collect();
     error_stats(&trace.time_s[..e.len()], &e, from_s, to_s)
+}
+
+/// `m` with its metres from the error series `error_m` [m] (on a layered drum, where metres are
+/// not revolutions × π · 0.4064 m), over the same window.
+pub fn with_error_m(m: Metrics, time_s: &[f64], error_m: &[f64]) -> Metrics {
+    let e: Vec<f64> = error_m.iter().map(|e| e / rev_to_m(1.0)).collect();
+    let in_m = error_stats(time_s, &e, m.score_from_s, m.score_to_s);
+    Metrics {
+        error_std_m: in_m.error_std_m,
+        error_max_abs_m: in_m.error_max_abs_m,
+        ..m
+    }
 }
 
 /// Statistics of any per-sample error series [rev] over the window.

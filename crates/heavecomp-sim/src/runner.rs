@@ -21,6 +21,7 @@ use crate::scenario::Scenario;
 use crate::sensor::Sensed;
 use crate::trace::Trace;
 use crate::winch;
+use heavecomp_core::drum::Drum;
 use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
 use heavecomp_core::preview::Previewer;
@@ -73,6 +74,8 @@ pub struct RunFault {
 /// What one simulation produced.
 struct Simulated {
     trace: Trace,
+    /// The commanded line at each sample [rev of the testbed drum] (0 without an operator).
+    lines: Vec<f64>,
     fault: Option<RunFault>,
     hydraulics: Option<HydraulicReport>,
 }
@@ -144,6 +147,17 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
             Some((op.speeds_rps(ts, n), op.line()))
         }
     };
+    let drum = match (&s.drum, &drive) {
+        (None, _) => None,
+        (Some(_), Drive::Valve(_)) => {
+            return Err(heavecomp_core::ConfigError::Inconsistent {
+                field: "drum",
+                reason: "an open-loop run has no set-point to convert through the drum".into(),
+            }
+            .into())
+        }
+        (Some(d), _) => Some(Drum::new(d)?),
+    };
     let timing = Timing {
         n,
         substeps,
@@ -153,13 +167,14 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     };
     let Simulated {
         trace,
+        lines,
         fault,
         hydraulics,
     } = match AnyPlant::new(&s.plant)? {
         AnyPlant::Identified(p) => simulate(
             &p,
             &mut lp,
-            (&drive, heave, operator.as_ref()),
+            (&drive, heave, operator.as_ref(), drum.as_ref()),
             &mut preview,
             timing,
             stop,
@@ -167,7 +182,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         AnyPlant::Hydraulic(p) => simulate(
             p.as_ref(),
             &mut lp,
-            (&drive, heave, operator.as_ref()),
+            (&drive, heave, operator.as_ref(), drum.as_ref()),
             &mut preview,
             timing,
             stop,
@@ -177,16 +192,18 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         Drive::Valve(_) => "open-loop",
         _ => s.controller.name(),
     };
+    let metrics = match (&drive, &drum) {
+        (Drive::SetPoint(r), Some(d)) => line_scored(&trace, &set_points(r, &lines), d, from, to),
+        _ => metrics::tracking(&trace, from, to),
+    };
     let true_metrics = match &clean {
         Some(Drive::SetPoint(r)) => {
-            // the true set-point plus the commanded line (the trace's reference less the sensed)
-            let with_operator: Vec<f64> = match (&drive, &operator) {
-                (Drive::SetPoint(sensed), Some(_)) => (0..trace.len())
-                    .map(|k| r[k] + trace.reference_rev[k] - sensed[k])
-                    .collect(),
-                _ => r.clone(),
-            };
-            Some(metrics::tracking_against(&trace, &with_operator, from, to))
+            // the true set-point plus the commanded line
+            let wanted = set_points(r, &lines);
+            Some(match &drum {
+                Some(d) => line_scored(&trace, &wanted, d, from, to),
+                None => metrics::tracking_against(&trace, &wanted, from, to),
+            })
         }
         _ => None,
     };
@@ -197,7 +214,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     Ok(RunResult {
         fault,
         hydraulics,
-        metrics: metrics::tracking(&trace, from, to),
+        metrics,
         true_metrics,
         payload_metrics,
         solve_time: metrics::solve_time(&trace),
@@ -206,6 +223,26 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         controller,
         plant: s.plant.name(),
     })
+}
+
+/// The set-points the heave `r` and the commanded `lines` ask for, sample by sample [rev of the
+/// testbed drum: metres of line / (π · 0.4064 m)].
+fn set_points(r: &[f64], lines: &[f64]) -> Vec<f64> {
+    lines.iter().zip(r).map(|(l, r)| r + l).collect()
+}
+
+/// The tracking error against the set-points `wanted` [rev of the testbed drum] on a layered drum:
+/// in drum revolutions (θ − θ(ℓ), [`Drum::set_point_rev`]), and in metres of line paid out
+/// (ℓ(θ) − ℓ, [`Drum::line_for_rev`]), the error the payload sees.
+fn line_scored(trace: &Trace, wanted: &[f64], drum: &Drum, from: f64, to: f64) -> Metrics {
+    let rev: Vec<f64> = wanted.iter().map(|&w| drum.set_point_rev(w * M_PER_REV)).collect();
+    let line_m: Vec<f64> = wanted
+        .iter()
+        .zip(&trace.position_rev)
+        .map(|(&w, &p)| drum.line_for_rev(p) - w * M_PER_REV)
+        .collect();
+    let by_rev = metrics::tracking_against(trace, &rev, from, to);
+    metrics::with_error_m(by_rev, &trace.time_s[..line_m.len()], &line_m)
 }
 
 /// The operator's commanded speed per controller sample [rev of drum per s]
@@ -222,7 +259,7 @@ type Operator = (Vec<f64>, CommandedLine);
 fn simulate<P: Plant, C: Controller>(
     plant: &P,
     lp: &mut ControlLoop<C>,
-    (drive, heave, operator): (&Drive, &Drive, Option<&Operator>),
+    (drive, heave, operator, drum): (&Drive, &Drive, Option<&Operator>, Option<&Drum>),
     preview: &mut Previewer,
     timing: Timing,
     stop: &AtomicBool,
@@ -242,6 +279,9 @@ fn simulate<P: Plant, C: Controller>(
     let preview_len = lp.controller().preview_len();
     let mut combined = vec![0.0; preview_len];
     let mut commanded = operator.map_or_else(CommandedLine::default, |(_, line)| *line);
+    let mut lines = Vec::with_capacity(n);
+    // metres of line (as revolutions of the testbed drum) → the drum's revolutions
+    let on_drum = |w: f64| drum.map_or(w, |d| d.set_point_rev(w * M_PER_REV));
     for k in 0..n {
         // the joystick now: the line so far, previewed at this speed
         if let Some((v, _)) = operator {
@@ -263,10 +303,18 @@ fn simulate<P: Plant, C: Controller>(
         ) = match drive {
             Drive::SetPoint(r) => {
                 let mut window = preview.window(&r[k..k + preview_len]);
-                if operator.is_some() {
+                if operator.is_some() || drum.is_some() {
                     // (a held preview is one sample long)
-                    commanded.add_to(window, ts, &mut combined);
-                    window = &combined[..window.len()];
+                    let len = window.len();
+                    if operator.is_some() {
+                        commanded.add_to(window, ts, &mut combined);
+                    } else {
+                        combined[..len].copy_from_slice(window);
+                    }
+                    for w in &mut combined[..len] {
+                        *w = on_drum(*w);
+                    }
+                    window = &combined[..len];
                 }
                 let t0 = Instant::now();
                 let out = lp.step_with_tension(
@@ -278,7 +326,7 @@ fn simulate<P: Plant, C: Controller>(
                 );
                 let ns = t0.elapsed().as_nanos() as f64;
                 (
-                    r[k] + line,
+                    on_drum(r[k] + line),
                     out.model_v,
                     out.valve_v,
                     out.status.code(),
@@ -289,6 +337,7 @@ fn simulate<P: Plant, C: Controller>(
             Drive::Valve(p) => (f64::NAN, f64::NAN, p.at(t_k), 0, f64::NAN, Some(p)),
         };
         tr.time_s.push(t_k);
+        lines.push(line);
         tr.reference_rev.push(r0);
         tr.position_rev.push(theta);
         tr.error_rev.push(theta - r0);
@@ -335,6 +384,7 @@ fn simulate<P: Plant, C: Controller>(
     }
     Ok(Simulated {
         trace: tr,
+        lines,
         fault,
         hydraulics: plant.hydraulic_report(&x),
     })

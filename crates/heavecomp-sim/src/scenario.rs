@@ -12,6 +12,7 @@ use crate::plant::PlantConfig;
 use crate::reference::ReferenceConfig;
 use crate::sensor::MotionSensor;
 use heavecomp_core::best::IdentifiedModel;
+use heavecomp_core::drum::DrumConfig;
 use heavecomp_core::pipeline::{ControllerConfig, LoopConfig, PayloadCompensation};
 pub use heavecomp_core::preview::PreviewMode;
 use heavecomp_core::valve::ValveCorrectionConfig;
@@ -67,6 +68,10 @@ pub struct Scenario {
     /// The operator's pay-out command, superposed on the compensation ([`OperatorCommand`]).
     /// Default none.
     pub operator: Option<OperatorCommand>,
+    /// The winch drum, if its line winds on in layers ([`heavecomp_core::drum`]): the set-point in
+    /// revolutions follows the radius of the layer the wire is on, and the error is also scored in
+    /// metres of line through it. Default none: the testbed's single-layer 0.4064 m drum.
+    pub drum: Option<DrumConfig>,
 }
 
 impl Default for Scenario {
@@ -86,6 +91,7 @@ impl Default for Scenario {
             motion: MotionSensor::default(),
             command_delay_s: 0.0,
             operator: None,
+            drum: None,
         }
     }
 }

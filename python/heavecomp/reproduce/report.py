@@ -146,6 +146,31 @@ def _best_bars(rows: list[dict]):
     return fig
 
 
+def _metres_bars(rows: list[dict]):
+    """Each row's value beside its baseline (the 'thesis' column) in metres, on a log axis (rows of
+    a beyond-the-thesis experiment scored in metres of line); a row's bar is green where it meets its
+    target, grey where it has none."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    x = np.arange(len(rows))
+    fig, ax = plt.subplots(figsize=(max(7, 0.6 * len(rows) + 2), 4.4), constrained_layout=True)
+    ax.bar(x - 0.2, [r["thesis"] for r in rows], 0.4, color="0.65", label="baseline")
+    colour = ["0.35" if r.get("target") is None else _MET[r["ratio"] <= r["target"]] for r in rows]
+    ax.bar(x + 0.2, [r["ours"] for r in rows], 0.4, color=colour, label="this row (green: target met)")
+    ax.set_yscale("log")
+    ax.set_ylabel("error std [m]")
+    ax.set_xticks(x, [r["label"] for r in rows], rotation=35, ha="right", fontsize=7)
+    ax.legend(fontsize=8)
+    return fig
+
+
+_MET = {True: "tab:green", False: "tab:red"}
+
+
 def _ratio_figure(rows: list[dict], groups: list[tuple[str, int]] | None = None):
     """ours/thesis for every row with a thesis number, on a log axis, the ±25 % band shaded, each
     point coloured by its ledger tag; `groups` (experiment, number of rows) labels consecutive runs
@@ -219,6 +244,8 @@ def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | 
         return _png(_bars(exp_result["rows"]))
     if kind == "best":
         return _png(_best_bars(exp_result["rows"]))
+    if kind == "metres":
+        return _png(_metres_bars(exp_result["rows"]))
     compared = [r for r in exp_result["rows"] if r.get("tag") in TAG_COLOURS and (r["ratio"] or 0) > 0]
     return _png(_ratio_figure(compared)) if compared else None
 

@@ -1,0 +1,102 @@
+"""Experiments beyond the thesis's testbed: the winch as it is operated offshore — paying out while
+it compensates, on a drum that winds the line in layers. Each compares best and heavecomp's runs of
+the thesis MPC and PID with a baseline of their own (the 'thesis' column holds the baseline), in
+metres of line."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+from heavecomp import _core
+from heavecomp.api import best_controller
+from heavecomp.reproduce.experiment import Experiment, Row, Run
+
+#: the controllers every operation experiment compares, by the name its rows use
+CONTROLLERS = {"best": None, "thesis MPC": {"kind": "mpc"}, "thesis PID": {"kind": "pid"}}
+
+
+def _controlled(name: str, base: dict[str, Any]) -> dict[str, Any]:
+    c = CONTROLLERS[name]
+    return best_controller(base) if c is None else {**base, "controller": c}
+
+
+def _sea(hs_m: float, seed: int, duration_s: float, score_from_s: float) -> dict[str, Any]:
+    """A JONSWAP sea (Tp 8 s) on the hydraulic plant, the MPC previewing ar-adaptive as in the best
+    table."""
+    return {
+        "reference": {"kind": "sea", "spectrum": {"kind": "jonswap", "hs_m": hs_m, "tp_s": 8.0}, "seed": seed},
+        "duration_s": duration_s,
+        "score_from_s": score_from_s,
+        "plant": {"kind": "hydraulic"},
+        "preview": {"predicted": "ar-adaptive"},
+    }
+
+
+# --- drum layers: paying out 500 m from a full 5-layer drum while compensating ---------------------
+PAY_OUT_M, PAY_OUT_MPS, PAY_OUT_FROM_S = 500.0, 1.0, 60.0
+#: the default drum (heavecomp_core::drum::DrumConfig): 5 layers of 12 mm wire on a 1 m wide drum
+#: whose first layer is the testbed's 0.4064 m, full at the start
+LAYERED: dict[str, Any] = {"layers": 5}
+
+
+def _single_layer() -> dict[str, Any]:
+    """One layer of the layered drum's mean radius over the pay-out: the same metres per revolution
+    on average, so that the comparison isolates the layer changes (a motor error of δ rad costs r·δ
+    metres of line, so a larger drum makes every controller's error in metres larger)."""
+    (turns,), _ = _core.drum_turns(LAYERED, [PAY_OUT_M])
+    diameter = PAY_OUT_M / (math.pi * turns)
+    return {"layers": 1, "first_layer_diameter_m": diameter, "width_m": 5.0}
+
+
+DRUMS = {
+    "one layer": _single_layer,
+    "5 layers": lambda: LAYERED,
+    "5 layers, radius held fixed": lambda: {**LAYERED, "fixed_radius": True},
+}
+DRUM_SEAS = ((2.5, 21), (2.5, 22))
+
+
+def _drum_runs(quick: bool) -> list[Run]:
+    end = PAY_OUT_FROM_S + PAY_OUT_M / PAY_OUT_MPS
+    operator = {"pay_out_mps": [[PAY_OUT_FROM_S, PAY_OUT_MPS], [end, 0.0]]}
+    runs = []
+    for hs, seed in DRUM_SEAS:
+        base = {**_sea(hs, seed, end + 60.0, PAY_OUT_FROM_S), "operator": operator}
+        for drum, config in DRUMS.items():
+            for name in CONTROLLERS:
+                runs.append(Run(f"{seed}/{drum}/{name}", _controlled(name, {**base, "drum": config()})))
+    return runs
+
+
+def _drum_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for hs, seed in DRUM_SEAS:
+        for name in CONTROLLERS:
+            e = {d: m[f"{seed}/{d}/{name}"]["error_std_m"] for d in DRUMS}
+            for drum in ("5 layers", "5 layers, radius held fixed"):
+                rows.append(Row(f"Hs {hs:g} m, seed {seed}, {name}: {drum} vs one layer", e[drum], e["one layer"], "m"))
+    return rows
+
+
+OPERATION: list[Experiment] = [
+    Experiment(
+        "drum-layers",
+        "Beyond the thesis: paying out 500 m from a 5-layer drum while compensating",
+        "target: the error in metres of line within 10 % of a single-layer drum's",
+        _drum_runs,
+        _drum_rows,
+        figure="metres",
+        targets={r".*: 5 layers vs one layer": 1.1},
+        in_ledger=False,
+        notes=[
+            "The hydraulic plant compensates a JONSWAP sea (Hs 2.5 m, Tp 8 s) while the operator pays out "
+            f"{PAY_OUT_M:g} m at {PAY_OUT_MPS:g} m/s, from a full drum of 5 layers of 12 mm wire (the first layer "
+            "the testbed's 0.4064 m, each next one 0.866 wire diameters higher; heavecomp_core::drum), through "
+            "every layer change. The error is the line paid out less the heave and the commanded line, in metres, "
+            "from the start of the pay-out to 60 s after it ends. The 'thesis' column is the same controller on "
+            "one layer of the layered drum's mean radius over the pay-out. With the set-point converted at the "
+            "start's radius for the whole run ('radius held fixed'), the line drifts from the command by metres."
+        ],
+    ),
+]
