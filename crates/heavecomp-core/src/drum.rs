@@ -258,7 +258,10 @@ mod tests {
         }
         let per_m_start = d.rev_for_line(1.0) - d.rev_for_line(0.0);
         let per_m_late = d.rev_for_line(501.0) - d.rev_for_line(500.0);
-        assert!(per_m_late > 1.15 * per_m_start, "{per_m_start} {per_m_late}");
+        assert!(
+            per_m_late > 1.15 * per_m_start,
+            "{per_m_start} {per_m_late}"
+        );
     }
 
     #[test]

@@ -23,6 +23,7 @@ pub mod reference;
 pub mod runner;
 pub mod scenario;
 pub mod sea;
+pub mod seabed;
 pub mod sensor;
 pub mod trace;
 pub mod winch;

@@ -18,6 +18,7 @@ use crate::plant::hydraulic::HydraulicReport;
 use crate::plant::{AnyPlant, Plant};
 use crate::reference::{Drive, ValveProfile};
 use crate::scenario::Scenario;
+use crate::seabed::{PayloadState, Seabed, Touchdown};
 use crate::sensor::Sensed;
 use crate::trace::Trace;
 use crate::winch;
@@ -58,6 +59,9 @@ pub struct RunResult {
     pub fault: Option<RunFault>,
     /// Peak pressures, cavitation and relief (hydraulic plant).
     pub hydraulics: Option<HydraulicReport>,
+    /// With a seabed, the payload's first contact with it, where the trace ends; `None` if it
+    /// never reached it.
+    pub touchdown: Option<Touchdown>,
 }
 
 /// Where a run stopped because the plant went numerically unstable.
@@ -76,6 +80,8 @@ struct Simulated {
     trace: Trace,
     /// The commanded line at each sample [rev of the testbed drum] (0 without an operator).
     lines: Vec<f64>,
+    /// The payload's first contact with the seabed, where the run ended.
+    touchdown: Option<Touchdown>,
     fault: Option<RunFault>,
     hydraulics: Option<HydraulicReport>,
 }
@@ -158,6 +164,17 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         }
         (Some(d), _) => Some(Drum::new(d)?),
     };
+    if let Some(bed) = &s.seabed {
+        bed.validate()?;
+        if !s.plant.has_payload() {
+            return Err(heavecomp_core::ConfigError::Inconsistent {
+                field: "seabed",
+                reason: "a seabed needs a payload on an elastic cable (the hydraulic plant with load.kind = cable)"
+                    .into(),
+            }
+            .into());
+        }
+    }
     let timing = Timing {
         n,
         substeps,
@@ -168,13 +185,20 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     let Simulated {
         trace,
         lines,
+        touchdown,
         fault,
         hydraulics,
     } = match AnyPlant::new(&s.plant)? {
         AnyPlant::Identified(p) => simulate(
             &p,
             &mut lp,
-            (&drive, heave, operator.as_ref(), drum.as_ref()),
+            (
+                &drive,
+                heave,
+                operator.as_ref(),
+                drum.as_ref(),
+                s.seabed.as_ref(),
+            ),
             &mut preview,
             timing,
             stop,
@@ -182,7 +206,13 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         AnyPlant::Hydraulic(p) => simulate(
             p.as_ref(),
             &mut lp,
-            (&drive, heave, operator.as_ref(), drum.as_ref()),
+            (
+                &drive,
+                heave,
+                operator.as_ref(),
+                drum.as_ref(),
+                s.seabed.as_ref(),
+            ),
             &mut preview,
             timing,
             stop,
@@ -215,6 +245,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         fault,
         hydraulics,
         metrics,
+        touchdown,
         true_metrics,
         payload_metrics,
         solve_time: metrics::solve_time(&trace),
@@ -235,7 +266,10 @@ fn set_points(r: &[f64], lines: &[f64]) -> Vec<f64> {
 /// in drum revolutions (θ − θ(ℓ), [`Drum::set_point_rev`]), and in metres of line paid out
 /// (ℓ(θ) − ℓ, [`Drum::line_for_rev`]), the error the payload sees.
 fn line_scored(trace: &Trace, wanted: &[f64], drum: &Drum, from: f64, to: f64) -> Metrics {
-    let rev: Vec<f64> = wanted.iter().map(|&w| drum.set_point_rev(w * M_PER_REV)).collect();
+    let rev: Vec<f64> = wanted
+        .iter()
+        .map(|&w| drum.set_point_rev(w * M_PER_REV))
+        .collect();
     let line_m: Vec<f64> = wanted
         .iter()
         .zip(&trace.position_rev)
@@ -244,6 +278,16 @@ fn line_scored(trace: &Trace, wanted: &[f64], drum: &Drum, from: f64, to: f64) -
     let by_rev = metrics::tracking_against(trace, &rev, from, to);
     metrics::with_error_m(by_rev, &trace.time_s[..line_m.len()], &line_m)
 }
+
+/// What a run's loop follows and where: the controller's set-points, the true heave, the
+/// operator's command, the drum and the seabed.
+type Environment<'a> = (
+    &'a Drive,
+    &'a Drive,
+    Option<&'a Operator>,
+    Option<&'a Drum>,
+    Option<&'a Seabed>,
+);
 
 /// The operator's commanded speed per controller sample [rev of drum per s]
 /// ([`crate::operator::OperatorCommand::speeds_rps`]) and the line it moves, with its limits.
@@ -259,7 +303,7 @@ type Operator = (Vec<f64>, CommandedLine);
 fn simulate<P: Plant, C: Controller>(
     plant: &P,
     lp: &mut ControlLoop<C>,
-    (drive, heave, operator, drum): (&Drive, &Drive, Option<&Operator>, Option<&Drum>),
+    (drive, heave, operator, drum, seabed): Environment<'_>,
     preview: &mut Previewer,
     timing: Timing,
     stop: &AtomicBool,
@@ -280,6 +324,7 @@ fn simulate<P: Plant, C: Controller>(
     let mut combined = vec![0.0; preview_len];
     let mut commanded = operator.map_or_else(CommandedLine::default, |(_, line)| *line);
     let mut lines = Vec::with_capacity(n);
+    let (mut payload_before, mut touchdown) = (None::<PayloadState>, None);
     // metres of line (as revolutions of the testbed drum) → the drum's revolutions
     let on_drum = |w: f64| drum.map_or(w, |d| d.set_point_rev(w * M_PER_REV));
     for k in 0..n {
@@ -358,6 +403,18 @@ fn simulate<P: Plant, C: Controller>(
         tr.payload_m
             .push(z + plant.payload_m(&x) + line * M_PER_REV);
         tr.tension_n.push(plant.tension_n(&x));
+        if let Some(bed) = seabed {
+            let now = PayloadState {
+                time_s: t_k,
+                height_m: z + plant.payload_m(&x),
+                velocity_mps: winch::velocity_mps(h, ts, k) + plant.payload_velocity_mps(&x),
+            };
+            touchdown = payload_before.and_then(|before| bed.touchdown(&before, &now));
+            if touchdown.is_some() {
+                break;
+            }
+            payload_before = Some(now);
+        }
         for s in 0..substeps {
             let t = t_k + s as f64 * dt;
             if !h.is_empty() {
@@ -385,6 +442,7 @@ fn simulate<P: Plant, C: Controller>(
     Ok(Simulated {
         trace: tr,
         lines,
+        touchdown,
         fault,
         hydraulics: plant.hydraulic_report(&x),
     })

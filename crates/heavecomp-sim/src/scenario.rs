@@ -10,6 +10,7 @@ use crate::plant::hydraulic::HydraulicParams;
 use crate::plant::identified::IdentifiedParams;
 use crate::plant::PlantConfig;
 use crate::reference::ReferenceConfig;
+use crate::seabed::Seabed;
 use crate::sensor::MotionSensor;
 use heavecomp_core::best::IdentifiedModel;
 use heavecomp_core::drum::DrumConfig;
@@ -72,6 +73,9 @@ pub struct Scenario {
     /// revolutions follows the radius of the layer the wire is on, and the error is also scored in
     /// metres of line through it. Default none: the testbed's single-layer 0.4064 m drum.
     pub drum: Option<DrumConfig>,
+    /// The seabed the payload on an elastic cable is landed on ([`Seabed`]): the run reports the
+    /// touchdown and ends there. Default none.
+    pub seabed: Option<Seabed>,
 }
 
 impl Default for Scenario {
@@ -92,6 +96,7 @@ impl Default for Scenario {
             command_delay_s: 0.0,
             operator: None,
             drum: None,
+            seabed: None,
         }
     }
 }

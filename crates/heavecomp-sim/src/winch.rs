@@ -35,6 +35,17 @@ pub fn acceleration_mps2(h: &[f64], ts_s: f64, k: usize, f: f64) -> f64 {
     }
 }
 
+/// The winch's vertical velocity [m/s, up] at sample k: the central difference
+/// M (h_{k+1} − h_{k−1}) / (2 ts) (one-sided at either end of the samples), the velocity the
+/// payload's integrated winch passes through (module docs).
+pub fn velocity_mps(h: &[f64], ts_s: f64, k: usize) -> f64 {
+    let (lo, hi) = (k.saturating_sub(1), (k + 1).min(h.len().saturating_sub(1)));
+    if hi <= lo {
+        return 0.0;
+    }
+    (h[hi] - h[lo]) * M_PER_REV / ((hi - lo) as f64 * ts_s)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -71,5 +82,9 @@ mod tests {
         assert!((acceleration_mps2(&h, 1.0, 0, 0.5) - 0.5 * a1).abs() < 1e-12);
         assert!((acceleration_mps2(&h, 1.0, 2, 0.7) - a1).abs() < 1e-12);
         assert_eq!(acceleration_mps2(&h, 1.0, 3, 0.2), 0.0);
+        assert!((velocity_mps(&h, 1.0, 1) - 2.0 * M_PER_REV).abs() < 1e-12);
+        assert!((velocity_mps(&h, 1.0, 3) - 5.0 * M_PER_REV).abs() < 1e-12);
+        assert_eq!(velocity_mps(&[1.0], 1.0, 0), 0.0);
+        assert_eq!(velocity_mps(&[], 1.0, 0), 0.0);
     }
 }

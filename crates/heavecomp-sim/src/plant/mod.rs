@@ -41,6 +41,11 @@ pub trait Plant {
     fn payload_m(&self, _x: &Self::State) -> f64 {
         f64::NAN
     }
+    /// The payload's vertical velocity relative to the winch [m/s, up]; NaN for a plant without
+    /// one.
+    fn payload_velocity_mps(&self, _x: &Self::State) -> f64 {
+        f64::NAN
+    }
     /// The cable tension [N] (what a load cell at the sheave reads); NaN for a plant without one.
     fn tension_n(&self, _x: &Self::State) -> f64 {
         f64::NAN
@@ -82,6 +87,11 @@ impl PlantConfig {
             PlantConfig::Identified(p) => p.encoder_counts_per_rev,
             PlantConfig::Hydraulic(p) => p.encoder_counts_per_rev,
         }
+    }
+
+    /// Whether a payload hangs on an elastic cable (the hydraulic plant's `load.kind = cable`).
+    pub fn has_payload(&self) -> bool {
+        matches!(self, PlantConfig::Hydraulic(p) if matches!(p.load, hydraulic::load::LoadParams::Cable(_)))
     }
 
     /// Short name for reports (`identified`).

@@ -816,6 +816,13 @@ impl Plant for HydraulicPlant {
         }
     }
 
+    fn payload_velocity_mps(&self, x: &HydraulicState) -> f64 {
+        match self.load {
+            Load::Cable { .. } => x.y[V],
+            Load::Torque(..) => f64::NAN,
+        }
+    }
+
     fn tension_n(&self, x: &HydraulicState) -> f64 {
         match self.load {
             Load::Cable { k, c, .. } => {

@@ -1,0 +1,96 @@
+//! Landing a payload on the seabed (a scenario's `seabed`): lowered at a steady speed through a
+//! sea while the winch compensates, it touches down near that speed; the run ends there.
+
+use heavecomp_core::pipeline::ControllerConfig;
+use heavecomp_sim::operator::OperatorCommand;
+use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
+use heavecomp_sim::plant::hydraulic::load::{CableParams, LoadParams};
+use heavecomp_sim::plant::hydraulic::HydraulicParams;
+use heavecomp_sim::plant::PlantConfig;
+use heavecomp_sim::reference::ReferenceConfig;
+use heavecomp_sim::seabed::Seabed;
+use heavecomp_sim::{run, RunResult, Scenario};
+
+fn lowering(amplitude_rev: f64, seabed: Option<Seabed>, plant: PlantConfig) -> Scenario {
+    Scenario {
+        controller: ControllerConfig::default(),
+        plant,
+        reference: ReferenceConfig::Sine {
+            freq_hz: 0.1,
+            amplitude_rev,
+            offset_rev: 0.0,
+        },
+        operator: Some(OperatorCommand {
+            pay_out_mps: vec![[2.0, 0.2]],
+            limits: None,
+        }),
+        seabed,
+        duration_s: Some(30.0),
+        ..Default::default()
+    }
+}
+
+fn cable() -> PlantConfig {
+    PlantConfig::Hydraulic(Box::new(HydraulicParams {
+        load: LoadParams::Cable(CableParams {
+            length_m: 300.0,
+            ..Default::default()
+        }),
+        // (without it the payload runs away as soon as the valve pays out)
+        cbv: CbvParams {
+            enabled: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    }))
+}
+
+/// The payload's height in the earth's frame from the trace: its motion about the commanded line
+/// (`payload_m`) less the line.
+fn earth_height_m(r: &RunResult, k: usize, line_mps: f64, from_s: f64) -> f64 {
+    r.trace.payload_m[k] - line_mps * (r.trace.time_s[k] - from_s).max(0.0)
+}
+
+#[test]
+fn a_still_ship_lands_the_payload_near_the_lowering_speed() {
+    let r = run(&lowering(0.0, Some(Seabed { depth_m: 3.0 }), cable())).unwrap();
+    let t = r.touchdown.expect("it reaches the seabed");
+    // 3 m at 0.2 m/s from 2 s, the winch's lag behind the command, the payload's bounce on 300 m
+    assert!((16.0..18.0).contains(&t.time_s), "{t:?}");
+    assert!((0.1..0.35).contains(&t.speed_mps), "{t:?}");
+    assert!(*r.trace.time_s.last().unwrap() < t.time_s + 0.05);
+}
+
+#[test]
+fn the_touchdown_speed_is_the_payloads_own_in_the_earths_frame() {
+    // a heaving ship: the payload's earth-frame speed over the last sample before it lands
+    for amplitude in [0.5, 1.0] {
+        let r = run(&lowering(amplitude, Some(Seabed { depth_m: 3.0 }), cable())).unwrap();
+        let t = r.touchdown.unwrap();
+        let k = r.trace.len() - 1;
+        let fall = earth_height_m(&r, k - 1, 0.2, 2.0) - earth_height_m(&r, k, 0.2, 2.0);
+        assert!(
+            earth_height_m(&r, k, 0.2, 2.0) <= -3.0 && earth_height_m(&r, k - 1, 0.2, 2.0) > -3.0
+        );
+        assert!(
+            (t.speed_mps - fall / 0.05).abs() < 0.05,
+            "{t:?} {}",
+            fall / 0.05
+        );
+    }
+}
+
+#[test]
+fn no_touchdown_above_the_seabed_and_a_seabed_needs_a_payload() {
+    let r = run(&lowering(0.0, Some(Seabed { depth_m: 100.0 }), cable())).unwrap();
+    assert_eq!(r.touchdown, None);
+    assert_eq!(r.trace.len(), 601);
+    let e = run(&lowering(
+        0.0,
+        Some(Seabed { depth_m: 3.0 }),
+        PlantConfig::default(),
+    ))
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("seabed"), "{e}");
+}
