@@ -226,3 +226,20 @@ def test_a_layered_drum_converts_the_set_point_through_the_layer_the_wire_is_on(
             "--drum-layers", "5", "--json")  # fmt: skip
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout)["error_std_m"] == pytest.approx(r.metrics.error_std_m, rel=1e-12)
+
+
+def test_a_payload_lowered_onto_the_seabed_reports_its_touchdown_and_the_run_ends_there():
+    base = dict(controller="mpc", plant="hydraulic", cable_length_m=300, cbv=True, reference="sea", hs_m=2.5)
+    base.update(tp_s=8, seed=3, duration_s=100, pay_out_mps=[(10.0, 0.2)])
+    r = heavecomp.run_scenario(heavecomp.scenario(**base, seabed_depth_m=4.0))
+    td = r.touchdown
+    assert td is not None and 28 < td.time_s < 34 and 0.05 < td.speed_mps < 0.5
+    assert r.trace.time_s[-1] == pytest.approx(td.time_s, abs=0.05)
+    assert heavecomp.run_scenario(heavecomp.scenario(**base)).touchdown is None
+    with pytest.raises(ConfigError, match="seabed: a seabed needs a payload"):
+        heavecomp.run_scenario(heavecomp.scenario(reference="sine", seabed_depth_m=4.0))
+    p = cli("run", "--controller", "mpc", "--plant", "hydraulic", "--cable-length-m", "300", "--cbv",
+            "--reference", "sea", "--hs-m", "2.5", "--tp-s", "8", "--seed", "3", "--duration-s", "100",
+            "--pay-out-mps", "10:0.2", "--seabed-depth-m", "4")  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    assert "touchdown" in p.stdout and f"{td.speed_mps:.3f} m/s" in p.stdout

@@ -14,7 +14,7 @@ from heavecomp._core import __version__
 from heavecomp.api import reference_series, run, run_scenario, scenario
 from heavecomp.errors import ConfigError, DataError, HeavecompError
 from heavecomp.io import read_heave, read_rao
-from heavecomp.results import Metrics, RunResult, SolveTime, Trace
+from heavecomp.results import Metrics, RunResult, SolveTime, Touchdown, Trace
 from heavecomp.units import M_PER_REV, m_to_rev, rev_to_m
 
 __all__ = [
@@ -29,6 +29,7 @@ __all__ = [
     "Trace",
     "Metrics",
     "SolveTime",
+    "Touchdown",
     "HeavecompError",
     "ConfigError",
     "DataError",

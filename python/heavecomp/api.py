@@ -69,6 +69,7 @@ def scenario(
     dt_s: float | None = None,
     command_delay_s: float | None = None,
     pay_out_mps: list[tuple[float, float]] | None = None,
+    seabed_depth_m: float | None = None,
     motion: dict[str, Any] | None = None,
     drum: dict[str, Any] | None = None,
     preview: str | None = None,
@@ -102,7 +103,9 @@ def scenario(
     the scores against the true heave are ``true_metrics``. ``command_delay_s`` is the time a command
     takes to reach the valve. ``pay_out_mps`` is the operator's command superposed on the
     compensation: ``[(time_s, speed_mps), ...]`` steps of line speed (+ pays out), which the
-    controller tracks and previews held (the Rust ``OperatorCommand``). ``drum`` winds the line onto
+    controller tracks and previews held (the Rust ``OperatorCommand``). ``seabed_depth_m`` puts the
+    seabed that far below where the payload on a cable hung at the start: the run reports the
+    payload's ``touchdown`` and ends there. ``drum`` winds the line onto
     the drum in layers (fields of the Rust ``DrumConfig``: ``layers``, ``width_m``,
     ``wire_diameter_mm``, ``first_layer_diameter_m``, ``paid_out_m``, ``fixed_radius``; the given
     ones override the base's): the set-point follows the layer's radius and ``error_std_m`` is in
@@ -187,6 +190,8 @@ def scenario(
             s[key] = val
     if pay_out_mps is not None:
         s["operator"] = {"pay_out_mps": [list(step) for step in pay_out_mps]}
+    if seabed_depth_m is not None:
+        s["seabed"] = {"depth_m": seabed_depth_m}
     for table, fields in (("motion", motion), ("drum", drum)):
         given = {k: v for k, v in (fields or {}).items() if v is not None}
         if given:

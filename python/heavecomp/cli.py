@@ -544,6 +544,11 @@ def _print_summary(res, s: dict[str, Any]) -> None:
             name = f"error std {label}" if key == "true_metrics" else label
             t.add_row(name, f"{m['error_std_rev']:.5f} rev", f"{m['error_std_m']:.5f} m")
     t.add_row("scored", f"{s['n_scored']} samples", f"{s['score_from_s']:g}–{s['score_to_s']:g} s")
+    if "touchdown" in s:
+        td = s["touchdown"]
+        t.add_row("touchdown", f"{td['speed_mps']:.3f} m/s", f"at {td['time_s']:.2f} s (the run ends there)")
+    elif res.scenario.get("seabed"):
+        t.add_row("touchdown", "none", "the payload never reached the seabed")
     st = s["solve_time_us"]
     if st["median"] == st["median"]:
         t.add_row("control step", f"median {st['median']:.2f} µs", f"p99 {st['p99']:.2f} µs")

@@ -249,6 +249,15 @@ OPTIONS: tuple[Opt, ...] = (
         "scenario",
         fields=("operator.pay_out_mps",),
     ),
+    _opt(
+        "seabed_depth_m",
+        "--seabed-depth-m",
+        float,
+        "Land the payload on a seabed this far below where it hung at the start [m] (a payload on a cable): "
+        "the run reports its touchdown speed and ends there.",
+        "scenario",
+        fields=("seabed.depth_m", "seabed"),
+    ),
     # the motion sensor
     _opt(
         "motion_resolution_m",
@@ -302,7 +311,7 @@ OPTIONS: tuple[Opt, ...] = (
                 "layers",
             ),
             ("drum_width_m", "--drum-width-m", float, "The layered drum's width between flanges [m].", "width_m"),
-            ("wire_diameter_mm", "--wire-diameter-mm", float, "The wire's diameter on the drum [mm].", "wire_diameter_mm"),
+            ("wire_diameter_mm", "--wire-diameter-mm", float, "The wire's diameter [mm].", "wire_diameter_mm"),
             (
                 "drum_paid_out_m",
                 "--drum-paid-out-m",

@@ -106,6 +106,15 @@ class HydraulicReport:
 
 
 @dataclass(frozen=True)
+class Touchdown:
+    """The payload's first contact with the seabed (a scenario's ``seabed``): when, and its speed
+    towards the seabed then [m/s]."""
+
+    time_s: float
+    speed_mps: float
+
+
+@dataclass(frozen=True)
 class RunResult:
     """Everything one run produced, plus the fully resolved scenario that produced it.
 
@@ -113,7 +122,8 @@ class RunResult:
     case with sensor noise, as the thesis scored it) ``true_metrics`` score the same run against the
     noise-free set-point: the load's own motion. On an elastic cable ``payload_metrics`` are the
     statistics of the payload's own motion in the earth's frame (``trace.payload_m``), what heave
-    compensation is for."""
+    compensation is for. With a seabed, ``touchdown`` is the payload's first contact with it, where
+    the run ended (``None`` if it never reached it)."""
 
     trace: Trace
     metrics: Metrics
@@ -126,6 +136,7 @@ class RunResult:
     hydraulics: HydraulicReport | None = None
     true_metrics: Metrics | None = None
     payload_metrics: Metrics | None = None
+    touchdown: Touchdown | None = None
 
     @classmethod
     def _from_core(cls, d: dict[str, Any], scenario: dict[str, Any]) -> RunResult:
@@ -143,6 +154,7 @@ class RunResult:
             hydraulics=_hydraulics(d["hydraulics"]) if d["hydraulics"] else None,
             true_metrics=_metrics(d["true_metrics"]) if d.get("true_metrics") else None,
             payload_metrics=_metrics(d["payload_metrics"]) if d.get("payload_metrics") else None,
+            touchdown=Touchdown(**d["touchdown"]) if d.get("touchdown") else None,
         )
 
     def summary(self) -> dict[str, Any]:
@@ -163,6 +175,8 @@ class RunResult:
             out["payload_metrics"] = asdict(self.payload_metrics)
         if self.hydraulics is not None:
             out["hydraulics"] = asdict(self.hydraulics)
+        if self.touchdown is not None:
+            out["touchdown"] = asdict(self.touchdown)
         out["fault"] = asdict(self.fault) if self.fault else None
         return out
 

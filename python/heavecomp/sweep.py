@@ -25,6 +25,8 @@ def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
         metrics["true_error_std_rev"] = r.true_metrics.error_std_rev
     if r.payload_metrics is not None:
         metrics["payload_error_std_rev"] = r.payload_metrics.error_std_rev
+    if r.touchdown is not None:
+        metrics.update(touchdown_speed_mps=r.touchdown.speed_mps, touchdown_time_s=r.touchdown.time_s)
     if r.hydraulics is not None:
         h = r.hydraulics
         metrics.update(cavitation=h.cavitation, peak_pressure_b_bar=h.peak_pressure_bar["b"])

@@ -256,13 +256,15 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
     out.set_item("plant", r.plant)?;
     out.set_item("fault", pythonize::pythonize(py, &r.fault)?)?;
     out.set_item("hydraulics", pythonize::pythonize(py, &r.hydraulics)?)?;
+    out.set_item("touchdown", pythonize::pythonize(py, &r.touchdown)?)?;
     Ok(out)
 }
 
 /// Runs one scenario (a dict in the layout of `heavecomp_sim::Scenario`; missing fields take their
 /// defaults) and returns a dict with `trace` (NumPy arrays), `metrics`, `true_metrics` (a noisy
 /// reference's, against the noise-free set-point; else None), `payload_metrics` (an elastic
-/// cable's payload motion; else None), `solve_time`, `wall_time_s`,
+/// cable's payload motion; else None), `touchdown` (with a seabed, the payload's first contact;
+/// else None), `solve_time`, `wall_time_s`,
 /// `controller` and `plant`, and `scenario`: the scenario as it ran (`Scenario::resolve`).
 /// Releases the GIL while simulating.
 #[pyfunction]

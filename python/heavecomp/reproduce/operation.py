@@ -79,14 +79,71 @@ def _drum_rows(m: dict[str, dict]) -> list[Row]:
     return rows
 
 
+# --- landing: lowering a payload on 300 m of cable onto the seabed through a sea -----------------
+LANDING_MPS, LANDING_FROM_S, LANDING_SEAS = 0.2, 60.0, ((2.5, 31), (2.5, 32))
+#: seabed depths below the payload's start [m]: five landings a quarter of a wave period apart
+#: (Tp 8 s at 0.2 m/s is 1.6 m), so that the worst catches the heave's worst phase
+LANDING_DEPTHS_M = (10.0, 10.4, 10.8, 11.2, 11.6)
+#: best's target: a subsea structure is landed at ≤ 0.3 m/s
+LANDING_LIMIT_MPS = 0.3
+
+
+def _landing_runs(quick: bool) -> list[Run]:
+    runs = []
+    for hs, seed in LANDING_SEAS:
+        base = {
+            **_sea(hs, seed, LANDING_FROM_S + max(LANDING_DEPTHS_M) / LANDING_MPS + 30.0, LANDING_FROM_S),
+            "plant": {"kind": "hydraulic", "load": {"kind": "cable", "length_m": 300.0}, "cbv": {"enabled": True}},
+            "operator": {"pay_out_mps": [[LANDING_FROM_S, LANDING_MPS]]},
+        }
+        for depth in LANDING_DEPTHS_M:
+            for name in CONTROLLERS:
+                runs.append(Run(f"{seed}/{depth}/{name}", _controlled(name, {**base, "seabed": {"depth_m": depth}})))
+    return runs
+
+
+def _landing_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for hs, seed in LANDING_SEAS:
+        for name in CONTROLLERS:
+            speeds = [m[f"{seed}/{d}/{name}"]["touchdown_speed_mps"] for d in LANDING_DEPTHS_M]
+            label = f"Hs {hs:g} m, seed {seed}, {name}: worst touchdown of {len(speeds)}"
+            label += f", vs the {LANDING_MPS:g} m/s lowering"
+            rows.append(Row(label, max(speeds), LANDING_MPS, "m/s"))
+    return rows
+
+
 OPERATION: list[Experiment] = [
+    Experiment(
+        "landing",
+        "Beyond the thesis: landing a payload on the seabed through a sea",
+        f"target: best touches down at ≤ {LANDING_LIMIT_MPS:g} m/s",
+        _landing_runs,
+        _landing_rows,
+        figure="baseline",
+        targets={r".*, best: worst touchdown": LANDING_LIMIT_MPS / LANDING_MPS},
+        in_ledger=False,
+        notes=[
+            "The default 903 kg payload hangs on 300 m of elastic cable from the hydraulic winch (CBV on) in a "
+            f"JONSWAP sea (Hs 2.5 m, Tp 8 s; seed 31 chosen, seed 32 not looked at before); from {LANDING_FROM_S:g} s "
+            f"the operator lowers it at {LANDING_MPS:g} m/s onto a seabed "
+            f"{LANDING_DEPTHS_M[0]:g}–{LANDING_DEPTHS_M[-1]:g} m below (five landings a quarter wave period apart). "
+            "A row is the fastest of the five touchdowns, the payload's speed towards the seabed at first contact "
+            "in the earth's frame (heavecomp_sim::seabed; the run ends there: the seabed's reaction is not "
+            "modelled). The 'thesis' column is the commanded lowering speed: a perfectly compensated payload "
+            "lands at it. best damps the payload's bounce on the cable from the tension; the thesis controllers "
+            "compensate the drum only, and the thesis PID rings the 300 m cable's bounce until it goes slack "
+            "(as on the best table's cables: docs/tuning.md), so its payload lands at metres per second. No "
+            "controller was tuned on these seas."
+        ],
+    ),
     Experiment(
         "drum-layers",
         "Beyond the thesis: paying out 500 m from a 5-layer drum while compensating",
         "target: the error in metres of line within 10 % of a single-layer drum's",
         _drum_runs,
         _drum_rows,
-        figure="metres",
+        figure="baseline",
         targets={r".*: 5 layers vs one layer": 1.1},
         in_ledger=False,
         notes=[

@@ -15,7 +15,6 @@ with its own runs of the thesis's, against targets (``Experiment.targets``).
 from __future__ import annotations
 
 import itertools
-from collections.abc import Callable
 from typing import Any
 
 from heavecomp import _core

@@ -146,10 +146,10 @@ def _best_bars(rows: list[dict]):
     return fig
 
 
-def _metres_bars(rows: list[dict]):
-    """Each row's value beside its baseline (the 'thesis' column) in metres, on a log axis (rows of
-    a beyond-the-thesis experiment scored in metres of line); a row's bar is green where it meets its
-    target, grey where it has none."""
+def _baseline_bars(rows: list[dict]):
+    """Each row's value beside its baseline (the 'thesis' column) on a log axis, in the rows' unit
+    (a beyond-the-thesis experiment's: metres of line, a touchdown's m/s); a row's bar is green
+    where it meets its target, red where it misses it, grey where it has none."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -162,7 +162,8 @@ def _metres_bars(rows: list[dict]):
     colour = ["0.35" if r.get("target") is None else _MET[r["ratio"] <= r["target"]] for r in rows]
     ax.bar(x + 0.2, [r["ours"] for r in rows], 0.4, color=colour, label="this row (green: target met)")
     ax.set_yscale("log")
-    ax.set_ylabel("error std [m]")
+    unit = rows[0]["unit"] if rows else "m"
+    ax.set_ylabel("error std [m]" if unit == "m" else f"[{unit}]")
     ax.set_xticks(x, [r["label"] for r in rows], rotation=35, ha="right", fontsize=7)
     ax.legend(fontsize=8)
     return fig
@@ -244,8 +245,8 @@ def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | 
         return _png(_bars(exp_result["rows"]))
     if kind == "best":
         return _png(_best_bars(exp_result["rows"]))
-    if kind == "metres":
-        return _png(_metres_bars(exp_result["rows"]))
+    if kind == "baseline":
+        return _png(_baseline_bars(exp_result["rows"]))
     compared = [r for r in exp_result["rows"] if r.get("tag") in TAG_COLOURS and (r["ratio"] or 0) > 0]
     return _png(_ratio_figure(compared)) if compared else None
 
