@@ -112,6 +112,8 @@ impl Scenario {
     ///   filled from it, its model the plant's recorded one (default plant parameters; another
     ///   plant's must be given), the valve corrections its model's, and on an elastic cable the
     ///   payload damping from the cable with the profile's ζ_a unless `payload` is given;
+    /// * a motion sensor's `profile`: its values in the fields left at their defaults
+    ///   ([`MotionSensor::resolved`]);
     /// * `duration_s`, `score_from_s`, `score_to_s`: the reference's own, else 20 s, 0, the end.
     ///
     /// Resolving a resolved scenario changes nothing.
@@ -158,6 +160,7 @@ impl Scenario {
             })?.1;
             s.controller = ControllerConfig::Best(Box::new(best));
         }
+        s.motion = s.motion.resolved();
         let duration = s.duration()?;
         let (from, to) = s.score_window(duration)?;
         s.duration_s = Some(duration);

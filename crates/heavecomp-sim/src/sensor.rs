@@ -23,10 +23,41 @@ use heavecomp_core::units::M_PER_REV;
 use heavecomp_core::ConfigError;
 use serde::{Deserialize, Serialize};
 
+/// A named set of sensor values ([`MotionSensor::profile`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SensorProfile {
+    /// A real motion reference unit as vendors specify one: the heave of its high-pass heave
+    /// filter ([`REALISTIC_FILTER_PERIOD_S`]), whole centimetres ([`REALISTIC_RESOLUTION_M`]), at
+    /// [`REALISTIC_RATE_HZ`], [`REALISTIC_LATENCY_S`] late.
+    Realistic,
+}
+
+/// The realistic profile's heave resolution [m]: TSS1's whole centimetres (docs: mru-formats).
+pub const REALISTIC_RESOLUTION_M: f64 = 0.01;
+/// The realistic profile's message rate [Hz] **[A]** (MRUs report at 50–200 Hz).
+pub const REALISTIC_RATE_HZ: f64 = 200.0;
+/// The realistic profile's latency [s] **[A]**: one 200 Hz period (vendors quote a few ms).
+pub const REALISTIC_LATENCY_S: f64 = 0.005;
+/// The realistic profile's heave-filter corner period T_c [s] **[A]**: the second-order
+/// Butterworth high-pass whose error on a JONSWAP Hs 2.5 m, Tp 8 s sea is about 5 % of the heave,
+/// the "5 cm or 5 %" vendors quote for real-time heave; its phase lead is 3.2° at 8 s and 10° at
+/// 25 s periods, growing at longer ones.
+pub const REALISTIC_FILTER_PERIOD_S: f64 = 200.0;
+
 /// The motion sensor (a scenario's `motion`).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct MotionSensor {
+    /// A named set of values for the fields left at their defaults (`"realistic"`), filled in
+    /// when the scenario is resolved. Default none.
+    pub profile: Option<SensorProfile>,
+    /// The corner period T_c of the sensor's heave filter [s], in [10, 10 000]: the heave a motion
+    /// sensor reports is its double-integrated acceleration high-passed to remove the integration's
+    /// drift, ẑ = H(s) z with H(s) = s² / (s² + √2 ω_c s + ω_c²), ω_c = 2π / T_c (second-order
+    /// Butterworth, discretised by the bilinear transform at the sensor's rate, prewarped at ω_c).
+    /// Long periods come back attenuated and early. Default none (the heave as it is).
+    pub heave_filter_period_s: Option<f64>,
     /// Heave resolution [m], in (0, 1]. Default none (exact).
     pub resolution_m: Option<f64>,
     /// Message rate [Hz], a whole multiple (1–50) of the controller's rate. Default the
@@ -42,6 +73,8 @@ pub struct MotionSensor {
 impl Default for MotionSensor {
     fn default() -> Self {
         Self {
+            profile: None,
+            heave_filter_period_s: None,
             resolution_m: None,
             rate_hz: None,
             smoothing_samples: 1,
@@ -60,9 +93,30 @@ pub struct Sensed {
 }
 
 impl MotionSensor {
+    /// The sensor with its profile's values in the fields left at their defaults (none, latency 0).
+    pub fn resolved(&self) -> Self {
+        match self.profile {
+            None => *self,
+            Some(SensorProfile::Realistic) => Self {
+                heave_filter_period_s: self
+                    .heave_filter_period_s
+                    .or(Some(REALISTIC_FILTER_PERIOD_S)),
+                resolution_m: self.resolution_m.or(Some(REALISTIC_RESOLUTION_M)),
+                rate_hz: self.rate_hz.or(Some(REALISTIC_RATE_HZ)),
+                latency_s: if self.latency_s == 0.0 {
+                    REALISTIC_LATENCY_S
+                } else {
+                    self.latency_s
+                },
+                ..*self
+            },
+        }
+    }
+
     /// Whether the controller reads the reference as it is.
     fn is_exact(&self) -> bool {
-        self.resolution_m.is_none()
+        self.heave_filter_period_s.is_none()
+            && self.resolution_m.is_none()
             && self.rate_hz.is_none()
             && self.smoothing_samples == 1
             && self.latency_s == 0.0
@@ -73,6 +127,15 @@ impl MotionSensor {
         if let Some(q) = self.resolution_m {
             if !(q.is_finite() && q > 0.0 && q <= 1.0) {
                 return Err(out_of_range("motion.resolution_m", q, "in (0, 1] m"));
+            }
+        }
+        if let Some(t) = self.heave_filter_period_s {
+            if !(t.is_finite() && (10.0..=10_000.0).contains(&t)) {
+                return Err(out_of_range(
+                    "motion.heave_filter_period_s",
+                    t,
+                    "in [10, 10000] s",
+                ));
             }
         }
         if !(self.latency_s.is_finite() && (0.0..=1.0).contains(&self.latency_s)) {
@@ -132,9 +195,13 @@ impl MotionSensor {
             unreachable!("a reference builds the same kind of drive at every rate")
         };
         let mut smooth = LineFit::new(self.smoothing_samples).expect("checked in oversampling");
+        let mut filter = self
+            .heave_filter_period_s
+            .map(|t| HeaveFilter::new(t, m as f64 / ts_s, fine[0]));
         let reported: Vec<f64> = fine
             .iter()
             .map(|&r| {
+                let r = filter.as_mut().map_or(r, |f| f.step(r));
                 let heave_m = r * M_PER_REV;
                 let rounded = match self.resolution_m {
                     Some(q) => (heave_m / q).round() * q,
@@ -152,6 +219,50 @@ impl MotionSensor {
             drive: Drive::SetPoint(read),
             truth: Some(noise_free.unwrap_or(built)),
         })
+    }
+}
+
+/// The sensor's heave filter ([`MotionSensor::heave_filter_period_s`]): the biquad of the
+/// bilinear transform with prewarping, K = tan(π f_c / f_s),
+///
+/// ```text
+/// b = [1, −2, 1] / n,   a = [1, 2(K² − 1) / n, (1 − √2 K + K²) / n],   n = 1 + √2 K + K²
+/// ```
+///
+/// (scipy.signal.butter(2, f_c, "high", fs=f_s)), applied to the heave less its first sample, which
+/// is added back: the filter starts as if the heave had always been there, so that the set-point
+/// starts where the winch is.
+struct HeaveFilter {
+    b: [f64; 3],
+    a: [f64; 2],
+    x: [f64; 2],
+    y: [f64; 2],
+    offset: f64,
+}
+
+impl HeaveFilter {
+    fn new(period_s: f64, rate_hz: f64, first: f64) -> Self {
+        let k = (std::f64::consts::PI / (period_s * rate_hz)).tan();
+        let r2 = std::f64::consts::SQRT_2;
+        let n = 1.0 + r2 * k + k * k;
+        Self {
+            b: [1.0 / n, -2.0 / n, 1.0 / n],
+            a: [2.0 * (k * k - 1.0) / n, (1.0 - r2 * k + k * k) / n],
+            x: [0.0; 2],
+            y: [0.0; 2],
+            offset: first,
+        }
+    }
+
+    /// The filtered heave for the next sample.
+    fn step(&mut self, heave: f64) -> f64 {
+        let x = heave - self.offset;
+        let y = self.b[0] * x + self.b[1] * self.x[0] + self.b[2] * self.x[1]
+            - self.a[0] * self.y[0]
+            - self.a[1] * self.y[1];
+        self.x = [x, self.x[0]];
+        self.y = [y, self.y[0]];
+        y + self.offset
     }
 }
 
@@ -258,6 +369,59 @@ mod tests {
         assert_eq!(seen[0], fine[0]);
     }
 
+    /// The filter's response to sines: the corner's −3 dB and 90° lead, and a 25 s period 10° early
+    /// on a 200 s corner (the discretisation at 200 Hz changes neither by a visible amount).
+    #[test]
+    fn the_heave_filter_is_a_second_order_butterworth_high_pass() {
+        for (period_s, corner_s, gain, lead_deg) in [
+            (200.0, 200.0, 0.5f64.sqrt(), 90.0),
+            (25.0, 200.0, 0.99985, 10.18),
+        ] {
+            let fs = 200.0;
+            let w = std::f64::consts::TAU / period_s;
+            let mut f = HeaveFilter::new(corner_s, fs, 0.0);
+            let n = (20.0 * period_s * fs) as usize;
+            // correlate the last period with sin and cos to read the output's amplitude and phase
+            let (mut s, mut c) = (0.0, 0.0);
+            let last = (period_s * fs) as usize;
+            for j in 0..n {
+                let t = j as f64 / fs;
+                let y = f.step((w * t).sin());
+                if j >= n - last {
+                    s += y * (w * t).sin();
+                    c += y * (w * t).cos();
+                }
+            }
+            let (s, c) = (2.0 * s / last as f64, 2.0 * c / last as f64);
+            assert!(
+                (s.hypot(c) - gain).abs() < 2e-3,
+                "{period_s}: {}",
+                s.hypot(c)
+            );
+            assert!(
+                (c.atan2(s).to_degrees() - lead_deg).abs() < 0.2,
+                "{period_s}: {}",
+                c.atan2(s).to_degrees()
+            );
+        }
+    }
+
+    /// The realistic profile fills the fields left at their defaults, and keeps the given ones.
+    #[test]
+    fn the_realistic_profile_fills_what_is_not_given() {
+        let r = MotionSensor {
+            profile: Some(SensorProfile::Realistic),
+            resolution_m: Some(0.001),
+            ..Default::default()
+        }
+        .resolved();
+        assert_eq!(r.resolution_m, Some(0.001));
+        assert_eq!(r.rate_hz, Some(REALISTIC_RATE_HZ));
+        assert_eq!(r.latency_s, REALISTIC_LATENCY_S);
+        assert_eq!(r.heave_filter_period_s, Some(REALISTIC_FILTER_PERIOD_S));
+        assert_eq!(r.resolved(), r);
+    }
+
     #[test]
     fn bad_fields_are_named() {
         for (m, field) in [
@@ -288,6 +452,13 @@ mod tests {
                     ..Default::default()
                 },
                 "motion.latency_s",
+            ),
+            (
+                MotionSensor {
+                    heave_filter_period_s: Some(1.0),
+                    ..Default::default()
+                },
+                "motion.heave_filter_period_s",
             ),
         ] {
             let e = m.sense(&sine(), 0.05, 10).err().unwrap().to_string();
