@@ -87,6 +87,12 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
     drum = {r["label"]: r for r in res["experiments"]["drum-layers"]["rows"]}
     assert all(r["ratio"] <= r["target"] for r in drum.values() if r["tag"] == "beyond")
     assert all(r["ratio"] > 10 for label, r in drum.items() if "held fixed" in label)
+    # best lands the payload at ≤ 0.3 m/s with either sensor; the realistic sensor hurts every controller
+    landing = res["experiments"]["landing"]["rows"]
+    assert all(r["ratio"] <= r["target"] for r in landing if r["tag"] == "beyond")
+    assert sum(r["tag"] == "beyond" for r in landing) == 4
+    sensor = [r for r in res["experiments"]["realistic-sensor"]["rows"] if r["thesis"] is not None]
+    assert len(sensor) == 18 and all(r["ours"] > r["thesis"] for r in sensor)
 
 
 def test_unknown_experiment_is_a_clear_error():

@@ -243,3 +243,28 @@ def test_a_payload_lowered_onto_the_seabed_reports_its_touchdown_and_the_run_end
             "--pay-out-mps", "10:0.2", "--seabed-depth-m", "4")  # fmt: skip
     assert p.returncode == 0, p.stderr
     assert "touchdown" in p.stdout and f"{td.speed_mps:.3f} m/s" in p.stdout
+
+
+def test_the_heave_filter_is_scipys_butterworth_and_the_realistic_profile_fills_the_sensor():
+    """A sensor with only a heave filter, at the controller's rate: what the controller reads is
+    scipy's second-order Butterworth high-pass of the heave (less its first sample, added back); the
+    realistic profile resolves to the documented values and reports the sensor's own error."""
+    from heavecomp import _core
+    from heavecomp.units import M_PER_REV
+    from scipy.signal import butter, lfilter
+
+    base = dict(controller="pid", reference="case", case="a", duration_s=240)
+    r = heavecomp.run_scenario(heavecomp.scenario(**base, motion={"heave_filter_period_s": 50.0}))
+    h = heavecomp.reference_series(reference="case", case="a")["heave_m"][: len(r.trace.time_s)]
+    b, a = butter(2, 1 / 50.0, "high", fs=20.0)
+    expected = lfilter(b, a, h - h[0]) + h[0]
+    assert np.allclose(r.trace.reference_rev * M_PER_REV, expected, atol=1e-9)
+    resolved = _core.resolve_scenario({"motion": {"profile": "realistic"}})["motion"]
+    assert resolved["resolution_m"] == 0.01 and resolved["rate_hz"] == 200.0 and resolved["latency_s"] == 0.005
+    assert resolved["heave_filter_period_s"] == 200.0
+    real = heavecomp.run_scenario(heavecomp.scenario(**base, motion={"profile": "realistic"}))
+    # the filter's error on case A is a few centimetres; the load moves about that much
+    assert 0.01 < real.sensor_metrics.error_std_m < 0.05
+    assert real.true_metrics.error_std_m > real.metrics.error_std_m
+    with pytest.raises(ConfigError, match="motion.heave_filter_period_s"):
+        heavecomp.run_scenario(heavecomp.scenario(**base, motion={"heave_filter_period_s": 1.0}))

@@ -99,7 +99,9 @@ def scenario(
     apply to the hydraulic plant. ``motion`` is the motion sensor the controller reads (fields of the
     Rust ``MotionSensor``; the given ones override the base's): ``resolution_m`` rounds the heave as a
     real sensor's messages do (TSS1: 0.01), ``rate_hz`` a sensor faster than the loop, and
-    ``smoothing_samples`` the runtime's smoothing of it, ``latency_s`` the age of its newest sample;
+    ``smoothing_samples`` the runtime's smoothing of it, ``latency_s`` the age of its newest sample,
+    ``heave_filter_period_s`` the corner of its high-pass heave filter, and ``profile="realistic"``
+    a sensor as vendors specify one for the fields not given;
     the scores against the true heave are ``true_metrics``. ``command_delay_s`` is the time a command
     takes to reach the valve. ``pay_out_mps`` is the operator's command superposed on the
     compensation: ``[(time_s, speed_mps), ...]`` steps of line speed (+ pays out), which the

@@ -538,10 +538,14 @@ def _print_summary(res, s: dict[str, Any]) -> None:
     t.add_row("tracking error std", f"{s['error_std_rev']:.5f} rev", f"{s['error_std_m']:.5f} m")
     t.add_row("max |error|", f"{s['error_max_abs_rev']:.5f} rev", f"{s['error_max_abs_m']:.5f} m")
     t.add_row("mean error", f"{s['error_mean_rev']:.5f} rev", "")
-    for key, label in (("true_metrics", "against the true heave"), ("payload_metrics", "payload motion std")):
+    for key, label in (
+        ("true_metrics", "error std against the true heave"),
+        ("sensor_metrics", "the sensor's own error std"),
+        ("payload_metrics", "payload motion std"),
+    ):
         if key in s:
             m = s[key]
-            name = f"error std {label}" if key == "true_metrics" else label
+            name = label
             t.add_row(name, f"{m['error_std_rev']:.5f} rev", f"{m['error_std_m']:.5f} m")
     t.add_row("scored", f"{s['n_scored']} samples", f"{s['score_from_s']:g}–{s['score_to_s']:g} s")
     if "touchdown" in s:

@@ -32,6 +32,7 @@ Reference = _choices("Reference", REFERENCES)
 Case = _choices("Case", CASES)
 SpectrumName = _choices("SpectrumName", ("jonswap", "pm"))
 Preview = _choices("Preview", PREVIEWS)
+SensorProfile = _choices("SensorProfile", ("realistic",))
 
 # the scenarios whose resolved values are the defaults the help shows
 _PROBES: dict[str, dict[str, Any]] = {
@@ -259,6 +260,26 @@ OPTIONS: tuple[Opt, ...] = (
         fields=("seabed.depth_m", "seabed"),
     ),
     # the motion sensor
+    _opt(
+        "motion_profile",
+        "--motion-profile",
+        SensorProfile,
+        "A motion sensor as vendors specify one, for the motion options not given: realistic = its heave "
+        "filter's (corner 200 s), whole centimetres, 200 Hz, 5 ms late; scored against the true heave too.",
+        "scenario",
+        "motion.profile",
+        fields=("motion.profile",),
+    ),
+    _opt(
+        "heave_filter_period_s",
+        "--heave-filter-period-s",
+        float,
+        "The motion sensor's heave filter: a second-order high-pass of this corner period [s] (long periods "
+        "come back attenuated and early).",
+        "scenario",
+        "motion.heave_filter_period_s",
+        fields=("motion.heave_filter_period_s",),
+    ),
     _opt(
         "motion_resolution_m",
         "--motion-resolution-m",

@@ -120,7 +120,8 @@ class RunResult:
 
     ``metrics`` score against the set-point the controller was given; for a noisy reference (a thesis
     case with sensor noise, as the thesis scored it) ``true_metrics`` score the same run against the
-    noise-free set-point: the load's own motion. On an elastic cable ``payload_metrics`` are the
+    noise-free set-point: the load's own motion, and ``sensor_metrics`` the sensor's own error (what
+    the controller read less the true set-point). On an elastic cable ``payload_metrics`` are the
     statistics of the payload's own motion in the earth's frame (``trace.payload_m``), what heave
     compensation is for. With a seabed, ``touchdown`` is the payload's first contact with it, where
     the run ended (``None`` if it never reached it)."""
@@ -135,6 +136,7 @@ class RunResult:
     fault: PlantFault | None = None
     hydraulics: HydraulicReport | None = None
     true_metrics: Metrics | None = None
+    sensor_metrics: Metrics | None = None
     payload_metrics: Metrics | None = None
     touchdown: Touchdown | None = None
 
@@ -153,6 +155,7 @@ class RunResult:
             else None,
             hydraulics=_hydraulics(d["hydraulics"]) if d["hydraulics"] else None,
             true_metrics=_metrics(d["true_metrics"]) if d.get("true_metrics") else None,
+            sensor_metrics=_metrics(d["sensor_metrics"]) if d.get("sensor_metrics") else None,
             payload_metrics=_metrics(d["payload_metrics"]) if d.get("payload_metrics") else None,
             touchdown=Touchdown(**d["touchdown"]) if d.get("touchdown") else None,
         )
@@ -171,6 +174,8 @@ class RunResult:
         }
         if self.true_metrics is not None:
             out["true_metrics"] = asdict(self.true_metrics)
+        if self.sensor_metrics is not None:
+            out["sensor_metrics"] = asdict(self.sensor_metrics)
         if self.payload_metrics is not None:
             out["payload_metrics"] = asdict(self.payload_metrics)
         if self.hydraulics is not None:

@@ -23,6 +23,9 @@ def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
     metrics = asdict(r.metrics)
     if r.true_metrics is not None:
         metrics["true_error_std_rev"] = r.true_metrics.error_std_rev
+        metrics["true_error_std_m"] = r.true_metrics.error_std_m
+    if r.sensor_metrics is not None:
+        metrics["sensor_error_std_m"] = r.sensor_metrics.error_std_m
     if r.payload_metrics is not None:
         metrics["payload_error_std_rev"] = r.payload_metrics.error_std_rev
     if r.touchdown is not None:

@@ -247,6 +247,10 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
     out.set_item("metrics", pythonize::pythonize(py, &r.metrics)?)?;
     out.set_item("true_metrics", pythonize::pythonize(py, &r.true_metrics)?)?;
     out.set_item(
+        "sensor_metrics",
+        pythonize::pythonize(py, &r.sensor_metrics)?,
+    )?;
+    out.set_item(
         "payload_metrics",
         pythonize::pythonize(py, &r.payload_metrics)?,
     )?;

@@ -43,6 +43,10 @@ pub struct RunResult {
     /// same against the true set-point: the load's own motion ([`metrics::tracking_against`]).
     /// `None` otherwise.
     pub true_metrics: Option<Metrics>,
+    /// With the same, the statistics of what the controller read less the true set-point (the
+    /// sensor's own error: its noise, rounding, smoothing, heave filter and latency) [rev, m of
+    /// heave]. `None` otherwise.
+    pub sensor_metrics: Option<Metrics>,
     /// On an elastic cable, the statistics of the payload's motion in the earth's frame (its
     /// "error" is its displacement from where it started, in revolutions of drum and metres). `None`
     /// otherwise.
@@ -237,6 +241,13 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         }
         _ => None,
     };
+    let sensor_metrics = match (&drive, &clean) {
+        (Drive::SetPoint(read), Some(Drive::SetPoint(r))) => {
+            let e: Vec<f64> = (0..trace.len()).map(|k| read[k] - r[k]).collect();
+            Some(metrics::error_stats(&trace.time_s, &e, from, to))
+        }
+        _ => None,
+    };
     let payload_metrics = trace.payload_m.iter().any(|p| p.is_finite()).then(|| {
         let e: Vec<f64> = trace.payload_m.iter().map(|p| p / M_PER_REV).collect();
         metrics::error_stats(&trace.time_s, &e, from, to)
@@ -247,6 +258,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         metrics,
         touchdown,
         true_metrics,
+        sensor_metrics,
         payload_metrics,
         solve_time: metrics::solve_time(&trace),
         trace,

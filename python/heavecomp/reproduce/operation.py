@@ -14,6 +14,9 @@ from heavecomp.reproduce.experiment import Experiment, Row, Run
 
 #: the controllers every operation experiment compares, by the name its rows use
 CONTROLLERS = {"best": None, "thesis MPC": {"kind": "mpc"}, "thesis PID": {"kind": "pid"}}
+#: the motion sensors compared: the controller reads the heave as it is, or as a motion reference
+#: unit reports it (heavecomp_sim::sensor: its heave filter, centimetres, 200 Hz, 5 ms late)
+SENSORS: dict[str, dict[str, Any]] = {"ideal": {}, "realistic": {"profile": "realistic"}}
 
 
 def _controlled(name: str, base: dict[str, Any]) -> dict[str, Any]:
@@ -96,20 +99,65 @@ def _landing_runs(quick: bool) -> list[Run]:
             "plant": {"kind": "hydraulic", "load": {"kind": "cable", "length_m": 300.0}, "cbv": {"enabled": True}},
             "operator": {"pay_out_mps": [[LANDING_FROM_S, LANDING_MPS]]},
         }
-        for depth in LANDING_DEPTHS_M:
-            for name in CONTROLLERS:
-                runs.append(Run(f"{seed}/{depth}/{name}", _controlled(name, {**base, "seabed": {"depth_m": depth}})))
+        for sensor, motion in SENSORS.items():
+            for depth in LANDING_DEPTHS_M:
+                for name in CONTROLLERS:
+                    sc = {**base, "motion": motion, "seabed": {"depth_m": depth}}
+                    runs.append(Run(f"{seed}/{sensor}/{depth}/{name}", _controlled(name, sc)))
     return runs
 
 
 def _landing_rows(m: dict[str, dict]) -> list[Row]:
     rows = []
     for hs, seed in LANDING_SEAS:
+        for sensor in SENSORS:
+            for name in CONTROLLERS:
+                speeds = [m[f"{seed}/{sensor}/{d}/{name}"]["touchdown_speed_mps"] for d in LANDING_DEPTHS_M]
+                label = f"Hs {hs:g} m, seed {seed}, {sensor} sensor, {name}: worst touchdown of {len(speeds)}"
+                label += f", vs the {LANDING_MPS:g} m/s lowering"
+                rows.append(Row(label, max(speeds), LANDING_MPS, "m/s"))
+    return rows
+
+
+# --- the realistic motion sensor against the ideal one ------------------------------------------
+SENSOR_CASES: dict[str, dict[str, Any]] = {
+    **{
+        c: {
+            "reference": {"kind": "case", "case": c},
+            "plant": {"kind": "hydraulic"},
+            "preview": {"predicted": "ar-adaptive"},
+        }
+        for c in ("benchmark", "a", "b", "c")
+    },
+    **{f"sea Hs 2.5 m, seed {seed}": _sea(2.5, seed, 450.0, 120.0) for seed in (41, 42)},
+}
+
+
+def _sensor_runs(quick: bool) -> list[Run]:
+    return [
+        Run(f"{case}/{sensor}/{name}", _controlled(name, {**base, "motion": motion}))
+        for case, base in SENSOR_CASES.items()
+        for sensor, motion in SENSORS.items()
+        for name in CONTROLLERS
+    ]
+
+
+def _sensor_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for case in SENSOR_CASES:
+        # the realistic sensor's own heave error (what every controller read, less the true heave)
+        rows.append(
+            Row(
+                f"{case}: the realistic sensor's own heave error",
+                m[f"{case}/realistic/best"]["sensor_error_std_m"],
+                None,
+                "m",
+            )
+        )
         for name in CONTROLLERS:
-            speeds = [m[f"{seed}/{d}/{name}"]["touchdown_speed_mps"] for d in LANDING_DEPTHS_M]
-            label = f"Hs {hs:g} m, seed {seed}, {name}: worst touchdown of {len(speeds)}"
-            label += f", vs the {LANDING_MPS:g} m/s lowering"
-            rows.append(Row(label, max(speeds), LANDING_MPS, "m/s"))
+            ideal = m[f"{case}/ideal/{name}"]["error_std_m"]
+            real = m[f"{case}/realistic/{name}"]["true_error_std_m"]
+            rows.append(Row(f"{case}, {name}: realistic sensor vs ideal", real, ideal, "m"))
     return rows
 
 
@@ -121,7 +169,7 @@ OPERATION: list[Experiment] = [
         _landing_runs,
         _landing_rows,
         figure="baseline",
-        targets={r".*, best: worst touchdown": LANDING_LIMIT_MPS / LANDING_MPS},
+        targets={r".*sensor, best: worst touchdown": LANDING_LIMIT_MPS / LANDING_MPS},
         in_ledger=False,
         notes=[
             "The default 903 kg payload hangs on 300 m of elastic cable from the hydraulic winch (CBV on) in a "
@@ -134,7 +182,28 @@ OPERATION: list[Experiment] = [
             "lands at it. best damps the payload's bounce on the cable from the tension; the thesis controllers "
             "compensate the drum only, and the thesis PID rings the 300 m cable's bounce until it goes slack "
             "(as on the best table's cables: docs/tuning.md), so its payload lands at metres per second. No "
-            "controller was tuned on these seas."
+            "controller was tuned on these seas. The 'realistic sensor' rows read the heave through the "
+            "realistic motion-sensor profile (see realistic-sensor)."
+        ],
+    ),
+    Experiment(
+        "realistic-sensor",
+        "Beyond the thesis: a realistic motion sensor against the ideal one, in metres of the load's motion",
+        "the same controller with the ideal sensor is the 'thesis' column",
+        _sensor_runs,
+        _sensor_rows,
+        figure="baseline",
+        in_ledger=False,
+        notes=[
+            "The hydraulic plant on the thesis's four test cases (scored 120–240 s, 120–215 s for the Benchmark) "
+            "and two JONSWAP seas (Hs 2.5 m, Tp 8 s, seeds 41 and 42, scored 120–450 s), each controller "
+            "previewing ar-adaptive on the heave it reads. 'ideal' reads the heave as it is at its instants; "
+            "'realistic' reads it as a motion reference unit reports it (motion.profile = realistic: a "
+            "second-order Butterworth high-pass heave filter with a 200 s corner, whole centimetres, 200 Hz, "
+            "5 ms late; every value assumed from vendors' specifications, heavecomp_sim::sensor). A row is the "
+            "standard deviation of the load's own motion (the error against the true heave) in metres. The "
+            "sensor's heave at the winch is the sea's own (its lever arm and roll/pitch exact): the MRU's "
+            "attitude error times the lever arm is not modelled."
         ],
     ),
     Experiment(

@@ -156,6 +156,7 @@ def _baseline_bars(rows: list[dict]):
     import matplotlib.pyplot as plt
     import numpy as np
 
+    rows = [r for r in rows if r["thesis"] is not None]
     x = np.arange(len(rows))
     fig, ax = plt.subplots(figsize=(max(7, 0.6 * len(rows) + 2), 4.4), constrained_layout=True)
     ax.bar(x - 0.2, [r["thesis"] for r in rows], 0.4, color="0.65", label="baseline")
