@@ -115,6 +115,20 @@ class Touchdown:
 
 
 @dataclass(frozen=True)
+class TransitionReport:
+    """A mode request (a scenario's ``mode_requests``) and the 10 s after it: the largest change of
+    the controller's command from one sample to the next [V] and of the cable tension from its value
+    at the request [N, NaN without a cable]."""
+
+    time_s: float
+    from_mode: str
+    to_mode: str
+    accepted: bool
+    max_command_step_v: float
+    max_tension_change_n: float
+
+
+@dataclass(frozen=True)
 class RunResult:
     """Everything one run produced, plus the fully resolved scenario that produced it.
 
@@ -123,7 +137,7 @@ class RunResult:
     noise-free set-point: the load's own motion, and ``sensor_metrics`` the sensor's own error (what
     the controller read less the true set-point). On an elastic cable ``payload_metrics`` are the
     statistics of the payload's own motion in the earth's frame (``trace.payload_m``), what heave
-    compensation is for. With a seabed, ``touchdown`` is the payload's first contact with it, where
+    compensation is for. ``transitions`` report each mode request. With a seabed, ``touchdown`` is the payload's first contact with it, where
     the run ended (``None`` if it never reached it)."""
 
     trace: Trace
@@ -139,6 +153,7 @@ class RunResult:
     sensor_metrics: Metrics | None = None
     payload_metrics: Metrics | None = None
     touchdown: Touchdown | None = None
+    transitions: tuple[TransitionReport, ...] = ()
 
     @classmethod
     def _from_core(cls, d: dict[str, Any], scenario: dict[str, Any]) -> RunResult:
@@ -158,6 +173,17 @@ class RunResult:
             sensor_metrics=_metrics(d["sensor_metrics"]) if d.get("sensor_metrics") else None,
             payload_metrics=_metrics(d["payload_metrics"]) if d.get("payload_metrics") else None,
             touchdown=Touchdown(**d["touchdown"]) if d.get("touchdown") else None,
+            transitions=tuple(
+                TransitionReport(
+                    time_s=t["time_s"],
+                    from_mode=t["from"],
+                    to_mode=t["to"],
+                    accepted=t["accepted"],
+                    max_command_step_v=_num(t["max_command_step_v"]),
+                    max_tension_change_n=_num(t["max_tension_change_n"]),
+                )
+                for t in d.get("transitions") or ()
+            ),
         )
 
     def summary(self) -> dict[str, Any]:
@@ -182,6 +208,8 @@ class RunResult:
             out["hydraulics"] = asdict(self.hydraulics)
         if self.touchdown is not None:
             out["touchdown"] = asdict(self.touchdown)
+        if self.transitions:
+            out["transitions"] = [asdict(t) for t in self.transitions]
         out["fault"] = asdict(self.fault) if self.fault else None
         return out
 

@@ -14,6 +14,7 @@
 //! * [`pipeline`] — [`pipeline::ControlLoop`]: measurement → controller → valve command, per sample;
 //! * [`operator`] — the operator's pay-out command superposed on the compensation, previewed held.
 //! * [`drum`] — a layered winch drum: the revolutions that pay out a length of line.
+//! * [`modes`] — manual, AHC and constant tension, and the bumpless transfer between them.
 //!
 //! Rules: SI units inside (the thesis's motor revolutions and volts are kept where the thesis's
 //! models are written in them, and every such field says so in its name); configuration is validated
@@ -31,6 +32,7 @@ pub mod best;
 pub mod drum;
 pub mod error;
 pub mod model;
+pub mod modes;
 pub mod mpc;
 pub mod mru;
 pub mod operator;

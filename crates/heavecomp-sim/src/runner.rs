@@ -23,6 +23,7 @@ use crate::sensor::Sensed;
 use crate::trace::Trace;
 use crate::winch;
 use heavecomp_core::drum::Drum;
+use heavecomp_core::modes::{Line, Mode, ModeConfig, ModeSwitch, Transfer};
 use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
 use heavecomp_core::preview::Previewer;
@@ -66,6 +67,75 @@ pub struct RunResult {
     /// With a seabed, the payload's first contact with it, where the trace ends; `None` if it
     /// never reached it.
     pub touchdown: Option<Touchdown>,
+    /// Each mode request and what followed it ([`TransitionReport`]).
+    pub transitions: Vec<TransitionReport>,
+}
+
+/// A mode request and the [`TRANSFER_WINDOW_S`] after it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct TransitionReport {
+    /// When it was made [s].
+    pub time_s: f64,
+    /// The mode before it.
+    pub from: Mode,
+    /// The mode asked for.
+    pub to: Mode,
+    /// Whether the switch took it (constant tension needs a tension).
+    pub accepted: bool,
+    /// The largest change of the controller's command from one sample to the next in the window
+    /// [V] (`model_v`: before the valve corrections, whose deadband inverse steps by itself).
+    pub max_command_step_v: f64,
+    /// The largest change of the cable tension from its value at the request in the window [N]
+    /// (NaN without a cable).
+    pub max_tension_change_n: f64,
+}
+
+/// How long after a mode request its report looks [s].
+pub const TRANSFER_WINDOW_S: f64 = 10.0;
+
+/// Checks `mode_requests`' times (finite, ≥ 0, increasing).
+fn check_requests(requests: &[(f64, Mode)]) -> Result<(), heavecomp_core::ConfigError> {
+    for (i, &(t, _)) in requests.iter().enumerate() {
+        heavecomp_core::error::check_range("mode_requests", t, t >= 0.0, ">= 0 s")?;
+        if i > 0 && t <= requests[i - 1].0 {
+            return Err(heavecomp_core::ConfigError::Inconsistent {
+                field: "mode_requests",
+                reason: format!("request {i} at {t} s is not after the one before it"),
+            });
+        }
+    }
+    Ok(())
+}
+
+/// The reports of the requests `(time, from, to, outcome)` from the trace.
+fn transition_reports(
+    trace: &Trace,
+    requests: &[(f64, Mode, Mode, Transfer)],
+) -> Vec<TransitionReport> {
+    requests
+        .iter()
+        .map(|&(time_s, from, to, outcome)| {
+            let k0 = trace.time_s.partition_point(|&t| t < time_s - 1e-9);
+            let k1 = trace
+                .time_s
+                .partition_point(|&t| t <= time_s + TRANSFER_WINDOW_S + 1e-9);
+            let steps = (k0.max(1)..k1).map(|k| (trace.model_v[k] - trace.model_v[k - 1]).abs());
+            let t0 = trace.tension_n.get(k0).copied().unwrap_or(f64::NAN);
+            let tension = (k0..k1).map(|k| (trace.tension_n[k] - t0).abs());
+            TransitionReport {
+                time_s,
+                from,
+                to,
+                accepted: outcome == Transfer::Accepted,
+                max_command_step_v: steps.fold(0.0, f64::max),
+                max_tension_change_n: if t0.is_finite() {
+                    tension.fold(0.0, f64::max)
+                } else {
+                    f64::NAN
+                },
+            }
+        })
+        .collect()
 }
 
 /// Where a run stopped because the plant went numerically unstable.
@@ -84,6 +154,11 @@ struct Simulated {
     trace: Trace,
     /// The commanded line at each sample [rev of the testbed drum] (0 without an operator).
     lines: Vec<f64>,
+    /// The set-point the controller was given at each sample, before the drum [rev of the testbed
+    /// drum] (empty for an open-loop run).
+    wanted: Vec<f64>,
+    /// The mode requests: when, from, to, and what the switch did.
+    transitions: Vec<(f64, Mode, Mode, Transfer)>,
     /// The payload's first contact with the seabed, where the run ended.
     touchdown: Option<Touchdown>,
     fault: Option<RunFault>,
@@ -168,6 +243,27 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         }
         (Some(d), _) => Some(Drum::new(d)?),
     };
+    let modes = match (&s.modes, s.mode_requests.is_empty()) {
+        (None, false) => {
+            return Err(heavecomp_core::ConfigError::Inconsistent {
+                field: "mode_requests",
+                reason: "mode requests need the modes' settings (a modes table, e.g. modes = {})"
+                    .into(),
+            }
+            .into())
+        }
+        (Some(_), _) if matches!(drive, Drive::Valve(_)) => {
+            return Err(heavecomp_core::ConfigError::Inconsistent {
+                field: "modes",
+                reason: "an open-loop run has no set-point to switch".into(),
+            }
+            .into())
+        }
+        (m, _) => {
+            check_requests(&s.mode_requests)?;
+            *m
+        }
+    };
     if let Some(bed) = &s.seabed {
         bed.validate()?;
         if !s.plant.has_payload() {
@@ -189,6 +285,8 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
     let Simulated {
         trace,
         lines,
+        wanted,
+        transitions,
         touchdown,
         fault,
         hydraulics,
@@ -196,13 +294,14 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         AnyPlant::Identified(p) => simulate(
             &p,
             &mut lp,
-            (
-                &drive,
+            Environment {
+                drive: &drive,
                 heave,
-                operator.as_ref(),
-                drum.as_ref(),
-                s.seabed.as_ref(),
-            ),
+                operator: operator.as_ref(),
+                drum: drum.as_ref(),
+                seabed: s.seabed.as_ref(),
+                modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
+            },
             &mut preview,
             timing,
             stop,
@@ -210,13 +309,14 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         AnyPlant::Hydraulic(p) => simulate(
             p.as_ref(),
             &mut lp,
-            (
-                &drive,
+            Environment {
+                drive: &drive,
                 heave,
-                operator.as_ref(),
-                drum.as_ref(),
-                s.seabed.as_ref(),
-            ),
+                operator: operator.as_ref(),
+                drum: drum.as_ref(),
+                seabed: s.seabed.as_ref(),
+                modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
+            },
             &mut preview,
             timing,
             stop,
@@ -226,12 +326,13 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         Drive::Valve(_) => "open-loop",
         _ => s.controller.name(),
     };
-    let metrics = match (&drive, &drum) {
-        (Drive::SetPoint(r), Some(d)) => line_scored(&trace, &set_points(r, &lines), d, from, to),
+    let metrics = match &drum {
+        Some(d) if !wanted.is_empty() => line_scored(&trace, &wanted, d, from, to),
         _ => metrics::tracking(&trace, from, to),
     };
     let true_metrics = match &clean {
-        Some(Drive::SetPoint(r)) => {
+        // (with mode requests the true set-point is not the heave's: not scored)
+        Some(Drive::SetPoint(r)) if s.mode_requests.is_empty() => {
             // the true set-point plus the commanded line
             let wanted = set_points(r, &lines);
             Some(match &drum {
@@ -257,6 +358,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         hydraulics,
         metrics,
         touchdown,
+        transitions: transition_reports(&trace, &transitions),
         true_metrics,
         sensor_metrics,
         payload_metrics,
@@ -292,14 +394,15 @@ fn line_scored(trace: &Trace, wanted: &[f64], drum: &Drum, from: f64, to: f64) -
 }
 
 /// What a run's loop follows and where: the controller's set-points, the true heave, the
-/// operator's command, the drum and the seabed.
-type Environment<'a> = (
-    &'a Drive,
-    &'a Drive,
-    Option<&'a Operator>,
-    Option<&'a Drum>,
-    Option<&'a Seabed>,
-);
+/// operator's command, the drum, the seabed and the mode requests.
+struct Environment<'a> {
+    drive: &'a Drive,
+    heave: &'a Drive,
+    operator: Option<&'a Operator>,
+    drum: Option<&'a Drum>,
+    seabed: Option<&'a Seabed>,
+    modes: Option<(&'a ModeConfig, &'a [(f64, Mode)])>,
+}
 
 /// The operator's commanded speed per controller sample [rev of drum per s]
 /// ([`crate::operator::OperatorCommand::speeds_rps`]) and the line it moves, with its limits.
@@ -315,7 +418,7 @@ type Operator = (Vec<f64>, CommandedLine);
 fn simulate<P: Plant, C: Controller>(
     plant: &P,
     lp: &mut ControlLoop<C>,
-    (drive, heave, operator, drum, seabed): Environment<'_>,
+    env: Environment<'_>,
     preview: &mut Previewer,
     timing: Timing,
     stop: &AtomicBool,
@@ -327,6 +430,17 @@ fn simulate<P: Plant, C: Controller>(
         ts,
         delay_steps,
     } = timing;
+    let Environment {
+        drive,
+        heave,
+        operator,
+        drum,
+        seabed,
+        modes,
+    } = env;
+    let mut switch = modes.map(|(c, _)| ModeSwitch::new(c)).transpose()?;
+    let requests = modes.map_or(&[][..], |(_, r)| r);
+    let (mut next_request, mut transitions) = (0, Vec::new());
     // the command the valve still has while a new one is on its way
     let mut previous_v = VALVE_NEUTRAL_V;
     let mut x = plant.initial_state();
@@ -335,7 +449,7 @@ fn simulate<P: Plant, C: Controller>(
     let preview_len = lp.controller().preview_len();
     let mut combined = vec![0.0; preview_len];
     let mut commanded = operator.map_or_else(CommandedLine::default, |(_, line)| *line);
-    let mut lines = Vec::with_capacity(n);
+    let (mut lines, mut wanted) = (Vec::with_capacity(n), Vec::with_capacity(n));
     let (mut payload_before, mut touchdown) = (None::<PayloadState>, None);
     // metres of line (as revolutions of the testbed drum) → the drum's revolutions
     let on_drum = |w: f64| drum.map_or(w, |d| d.set_point_rev(w * M_PER_REV));
@@ -359,20 +473,42 @@ fn simulate<P: Plant, C: Controller>(
             Option<&ValveProfile>,
         ) = match drive {
             Drive::SetPoint(r) => {
-                let mut window = preview.window(&r[k..k + preview_len]);
-                if operator.is_some() || drum.is_some() {
-                    // (a held preview is one sample long)
-                    let len = window.len();
-                    if operator.is_some() {
-                        commanded.add_to(window, ts, &mut combined);
-                    } else {
-                        combined[..len].copy_from_slice(window);
+                let heave_window = preview.window(&r[k..k + preview_len]);
+                // (a held preview is one sample long)
+                let len = heave_window.len();
+                let tension = plant.tension_n(&x);
+                let given = if let Some(sw) = switch.as_mut() {
+                    while let Some(&(at, mode)) = requests.get(next_request) {
+                        if at > t_k + 1e-9 {
+                            break;
+                        }
+                        let from = sw.mode();
+                        let outcome = sw.request(mode, tension);
+                        transitions.push((t_k, from, mode, outcome));
+                        next_request += 1;
                     }
-                    for w in &mut combined[..len] {
-                        *w = on_drum(*w);
-                    }
-                    window = &combined[..len];
+                    let line = Line {
+                        line_rev: commanded.line_rev(),
+                        speed_rps: commanded.speed_rps(),
+                    };
+                    sw.set_points(heave_window, line, tension, ts, &mut combined);
+                    true
+                } else if operator.is_some() {
+                    commanded.add_to(heave_window, ts, &mut combined);
+                    true
+                } else {
+                    combined[..len].copy_from_slice(heave_window);
+                    drum.is_some()
+                };
+                let nominal0 = combined[0];
+                for w in &mut combined[..len] {
+                    *w = on_drum(*w);
                 }
+                let window = if given {
+                    &combined[..len]
+                } else {
+                    heave_window
+                };
                 let t0 = Instant::now();
                 let out = lp.step_with_tension(
                     &Observation {
@@ -382,8 +518,9 @@ fn simulate<P: Plant, C: Controller>(
                     plant.tension_n(&x),
                 );
                 let ns = t0.elapsed().as_nanos() as f64;
+                wanted.push(nominal0);
                 (
-                    on_drum(r[k] + line),
+                    on_drum(nominal0),
                     out.model_v,
                     out.valve_v,
                     out.status.code(),
@@ -454,6 +591,8 @@ fn simulate<P: Plant, C: Controller>(
     Ok(Simulated {
         trace: tr,
         lines,
+        wanted,
+        transitions,
         touchdown,
         fault,
         hydraulics: plant.hydraulic_report(&x),

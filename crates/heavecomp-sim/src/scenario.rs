@@ -14,6 +14,7 @@ use crate::seabed::Seabed;
 use crate::sensor::MotionSensor;
 use heavecomp_core::best::IdentifiedModel;
 use heavecomp_core::drum::DrumConfig;
+use heavecomp_core::modes::{Mode, ModeConfig};
 use heavecomp_core::pipeline::{ControllerConfig, LoopConfig, PayloadCompensation};
 pub use heavecomp_core::preview::PreviewMode;
 use heavecomp_core::valve::ValveCorrectionConfig;
@@ -76,6 +77,12 @@ pub struct Scenario {
     /// The seabed the payload on an elastic cable is landed on ([`Seabed`]): the run reports the
     /// touchdown and ends there. Default none.
     pub seabed: Option<Seabed>,
+    /// The operating modes and their transfer ([`heavecomp_core::modes`]). Default none: AHC
+    /// throughout, as the thesis ran it.
+    pub modes: Option<ModeConfig>,
+    /// Mode requests, `[time_s, mode]` (`"manual"`, `"ahc"`, `"constant_tension"`), times
+    /// increasing: each asks the switch for that mode from then on. Needs `modes`. Default none.
+    pub mode_requests: Vec<(f64, Mode)>,
 }
 
 impl Default for Scenario {
@@ -97,6 +104,8 @@ impl Default for Scenario {
             operator: None,
             drum: None,
             seabed: None,
+            modes: None,
+            mode_requests: Vec::new(),
         }
     }
 }

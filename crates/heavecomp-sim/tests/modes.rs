@@ -1,0 +1,114 @@
+//! Mode changes while compensating (a scenario's `modes` and `mode_requests`,
+//! `heavecomp_core::modes`): the bumpless transfer keeps the controller's command and the cable
+//! tension from jumping where the abrupt one does not, and each mode does what it says.
+
+use heavecomp_core::modes::{Mode, ModeConfig};
+use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
+use heavecomp_sim::plant::hydraulic::load::{CableParams, LoadParams};
+use heavecomp_sim::plant::hydraulic::HydraulicParams;
+use heavecomp_sim::plant::PlantConfig;
+use heavecomp_sim::reference::ReferenceConfig;
+use heavecomp_sim::runner::TransitionReport;
+use heavecomp_sim::{run, RunResult, Scenario};
+
+/// 300 m of cable, the CBV, the thesis MPC, a 0.125 Hz heave of 1 rev; the request at 16 s, the
+/// heave's fastest instant (an up-crossing).
+fn switching(from: Mode, to: Mode, transfer_time_s: f64) -> RunResult {
+    let r = run(&Scenario {
+        plant: PlantConfig::Hydraulic(Box::new(HydraulicParams {
+            load: LoadParams::Cable(CableParams {
+                length_m: 300.0,
+                ..Default::default()
+            }),
+            cbv: CbvParams {
+                enabled: true,
+                ..Default::default()
+            },
+            ..Default::default()
+        })),
+        reference: ReferenceConfig::Sine {
+            freq_hz: 0.125,
+            amplitude_rev: 1.0,
+            offset_rev: 0.0,
+        },
+        modes: Some(ModeConfig {
+            initial: from,
+            transfer_time_s,
+            ..Default::default()
+        }),
+        mode_requests: vec![(16.0, to)],
+        duration_s: Some(27.0),
+        ..Default::default()
+    })
+    .unwrap();
+    assert!(r.fault.is_none());
+    r
+}
+
+fn report(r: &RunResult) -> TransitionReport {
+    assert_eq!(r.transitions.len(), 1);
+    r.transitions[0]
+}
+
+#[test]
+fn a_bumpless_transfer_steps_the_command_less_than_an_abrupt_one() {
+    for (from, to) in [
+        (Mode::Ahc, Mode::Manual),
+        (Mode::Manual, Mode::Ahc),
+        (Mode::Ahc, Mode::ConstantTension),
+        (Mode::ConstantTension, Mode::Ahc),
+    ] {
+        let smooth = report(&switching(from, to, 1.0));
+        let abrupt = report(&switching(from, to, 0.0));
+        assert!(smooth.accepted && abrupt.accepted);
+        assert!(
+            smooth.max_command_step_v < 0.5 * abrupt.max_command_step_v,
+            "{from:?} → {to:?}: {smooth:?} vs {abrupt:?}"
+        );
+    }
+}
+
+#[test]
+fn manual_stops_compensating_and_ahc_starts() {
+    // in manual the drum stays still (no operator): the heave is the error; in AHC it is small
+    let manual = switching(Mode::Ahc, Mode::Manual, 1.0);
+    let late = |r: &RunResult| {
+        let k = r.trace.time_s.iter().position(|&t| t >= 23.0).unwrap();
+        r.trace.position_rev[k..]
+            .iter()
+            .fold(0.0f64, |m, p| m.max(p.abs()))
+    };
+    assert!(late(&manual) < 0.05, "{}", late(&manual));
+    let ahc = switching(Mode::Manual, Mode::Ahc, 1.0);
+    assert!(late(&ahc) > 0.9, "{}", late(&ahc));
+}
+
+#[test]
+fn requests_need_the_modes_table_and_increasing_times() {
+    let base = Scenario {
+        mode_requests: vec![(1.0, Mode::Manual)],
+        ..Default::default()
+    };
+    let e = run(&base).unwrap_err().to_string();
+    assert!(e.starts_with("mode_requests"), "{e}");
+    let e = run(&Scenario {
+        modes: Some(ModeConfig::default()),
+        mode_requests: vec![(2.0, Mode::Manual), (1.0, Mode::Ahc)],
+        ..Default::default()
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("mode_requests"), "{e}");
+}
+
+#[test]
+fn constant_tension_without_a_load_cell_is_refused_and_the_mode_stays() {
+    let r = run(&Scenario {
+        modes: Some(ModeConfig::default()),
+        mode_requests: vec![(1.0, Mode::ConstantTension)],
+        ..Default::default()
+    })
+    .unwrap();
+    assert!(!r.transitions[0].accepted);
+    assert!(r.transitions[0].max_tension_change_n.is_nan());
+}
