@@ -93,6 +93,12 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
     assert sum(r["tag"] == "beyond" for r in landing) == 4
     sensor = [r for r in res["experiments"]["realistic-sensor"]["rows"] if r["thesis"] is not None]
     assert len(sensor) == 18 and all(r["ours"] > r["thesis"] for r in sensor)
+    # every transfer: the bumpless command step no larger than the abrupt one's, and out of AHC far smaller
+    modes = {r["label"]: r for r in res["experiments"]["modes"]["rows"]}
+    assert all(r["ratio"] <= r["target"] for r in modes.values() if r["tag"] == "beyond")
+    for label in ("AHC → manual, best", "AHC → CT, best", "manual → AHC, best"):
+        assert modes[f"{label}: largest command step, bumpless vs abrupt"]["ratio"] < 0.3
+        assert modes[f"{label}: largest tension change, bumpless vs abrupt"]["ratio"] < 0.5
 
 
 def test_unknown_experiment_is_a_clear_error():

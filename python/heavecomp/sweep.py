@@ -28,6 +28,12 @@ def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
         metrics["sensor_error_std_m"] = r.sensor_metrics.error_std_m
     if r.payload_metrics is not None:
         metrics["payload_error_std_rev"] = r.payload_metrics.error_std_rev
+    if r.transitions:
+        # the first mode request's report (an experiment makes one per run)
+        first = r.transitions[0]
+        metrics.update(
+            transition_command_step_v=first.max_command_step_v, transition_tension_change_n=first.max_tension_change_n
+        )
     if r.touchdown is not None:
         metrics.update(touchdown_speed_mps=r.touchdown.speed_mps, touchdown_time_s=r.touchdown.time_s)
     if r.hydraulics is not None:
@@ -38,7 +44,8 @@ def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
     out: dict[str, Any] = {"metrics": metrics, "wall_time_s": r.wall_time_s}
     if keep_trace:
         t = r.trace
-        out["trace"] = {k: getattr(t, k) for k in ("time_s", "reference_rev", "position_rev", "error_rev")}
+        columns = ("time_s", "reference_rev", "position_rev", "error_rev", "model_v", "tension_n")
+        out["trace"] = {k: getattr(t, k) for k in columns}
     return out
 
 

@@ -216,6 +216,10 @@ impl ModeSwitch {
         if n == 0 {
             return &out[..0];
         }
+        if self.mode == Mode::ConstantTension && self.ct_tension_n.is_nan() {
+            // started in CT: hold where the winch is, at the first finite tension (or the given)
+            self.ct_tension_n = self.cfg.tension_set_point_n.unwrap_or(tension_n);
+        }
         if let Some(next) = self.requested.take() {
             // the set-point now and its rate, as the old source and the transfer so far make them
             let (s, ds) = self.source(self.mode, heave, line, tension_n, ts_s);
@@ -352,6 +356,24 @@ mod tests {
             (rate - expected).abs() < 0.01 * expected,
             "{rate} vs {expected}"
         );
+    }
+
+    /// Started in CT, the switch holds the tension of its first sample: with the tension 1 kN
+    /// above it, the set-point pays out at g · 1 kN.
+    #[test]
+    fn starting_in_constant_tension_takes_the_first_tension() {
+        let cfg = ModeConfig {
+            initial: Mode::ConstantTension,
+            ..Default::default()
+        };
+        let mut sw = ModeSwitch::new(&cfg).unwrap();
+        let mut out = [0.0; 1];
+        let line = Line::default();
+        sw.set_points(&[0.5], line, TENSION, TS, &mut out);
+        assert_eq!(out[0], 0.0);
+        sw.set_points(&[0.5], line, TENSION + 1000.0, TS, &mut out);
+        let w = sw.set_points(&[0.5], line, TENSION + 1000.0, TS, &mut out);
+        assert!((w[0] - 0.05 * TS / M_PER_REV).abs() < 1e-12, "{}", w[0]);
     }
 
     #[test]

@@ -5,11 +5,12 @@ metres of line."""
 
 from __future__ import annotations
 
+import itertools
 import math
 from typing import Any
 
 from heavecomp import _core
-from heavecomp.api import best_controller
+from heavecomp.api import best_controller, reference_series
 from heavecomp.reproduce.experiment import Experiment, Row, Run
 
 #: the controllers every operation experiment compares, by the name its rows use
@@ -161,6 +162,56 @@ def _sensor_rows(m: dict[str, dict]) -> list[Row]:
     return rows
 
 
+# --- modes: every transfer at the heave's worst phase, bumpless against abrupt ----------------------
+MODE_NAMES = {"manual": "manual", "ahc": "AHC", "constant_tension": "CT"}
+MODE_SEA = {"kind": "sea", "spectrum": {"kind": "jonswap", "hs_m": 2.5, "tp_s": 8.0}, "seed": 51}
+#: the transfer's time constant of the bumpless runs [s] (heavecomp_core::modes::ModeConfig's default)
+TRANSFER_TIME_S = 1.0
+
+
+def worst_phase_s(reference: dict[str, Any], from_s: float = 100.0, to_s: float = 130.0) -> float:
+    """The instant of the heave's fastest motion between `from_s` and `to_s`: where a set-point's
+    source changes its rate the most at a transfer."""
+    import numpy as np
+
+    s = reference_series({"reference": reference}, duration_s=to_s + 1.0)
+    t, z = s["time_s"], s["heave_m"]
+    window = (t >= from_s) & (t <= to_s)
+    return float(t[window][np.argmax(np.abs(np.gradient(z, t)[window]))])
+
+
+def _modes_runs(quick: bool) -> list[Run]:
+    at = worst_phase_s(MODE_SEA)
+    base = {
+        "reference": MODE_SEA,
+        "plant": {"kind": "hydraulic", "load": {"kind": "cable", "length_m": 300.0}, "cbv": {"enabled": True}},
+        "preview": {"predicted": "ar-adaptive"},
+        "duration_s": at + 12.0,
+    }
+    runs = []
+    for a, b in itertools.permutations(MODE_NAMES, 2):
+        for how, tau in (("bumpless", TRANSFER_TIME_S), ("abrupt", 0.0)):
+            for name in ("best", "thesis MPC"):
+                sc = {**base, "modes": {"initial": a, "transfer_time_s": tau}, "mode_requests": [[at, b]]}
+                keep = (a, b, name) == ("ahc", "manual", "best")
+                runs.append(Run(f"{a}/{b}/{how}/{name}", _controlled(name, sc), keep_trace=keep))
+    return runs
+
+
+def _modes_rows(m: dict[str, dict]) -> list[Row]:
+    rows = []
+    for a, b in itertools.permutations(MODE_NAMES, 2):
+        for name in ("best", "thesis MPC"):
+            smooth, abrupt = (m[f"{a}/{b}/{how}/{name}"] for how in ("bumpless", "abrupt"))
+            label = f"{MODE_NAMES[a]} → {MODE_NAMES[b]}, {name}"
+            for key, what, unit in (
+                ("transition_command_step_v", "largest command step", "V"),
+                ("transition_tension_change_n", "largest tension change", "N"),
+            ):
+                rows.append(Row(f"{label}: {what}, bumpless vs abrupt", smooth[key], abrupt[key], unit))
+    return rows
+
+
 OPERATION: list[Experiment] = [
     Experiment(
         "landing",
@@ -204,6 +255,28 @@ OPERATION: list[Experiment] = [
             "standard deviation of the load's own motion (the error against the true heave) in metres. The "
             "sensor's heave at the winch is the sea's own (its lever arm and roll/pitch exact): the MRU's "
             "attitude error times the lever arm is not modelled."
+        ],
+    ),
+    Experiment(
+        "modes",
+        "Beyond the thesis: every mode transfer at the heave's worst phase, bumpless against abrupt",
+        "target: a bumpless transfer's command step no larger than the abrupt one's",
+        _modes_runs,
+        _modes_rows,
+        figure="modes",
+        targets={r".*largest command step, bumpless vs abrupt": 1.0},
+        in_ledger=False,
+        notes=[
+            "The 903 kg payload on 300 m of cable (CBV on) in a JONSWAP sea (Hs 2.5 m, Tp 8 s, seed 51); the "
+            "winch starts in one mode and is asked for another at the heave's fastest instant between 100 and "
+            "130 s (its set-point's source then changes its rate the most). Bumpless: the set-point keeps its "
+            f"value and rate and reaches the new source's with a critically damped offset (τ = {TRANSFER_TIME_S:g} s; "
+            "heavecomp_core::modes); abrupt: τ = 0. A row is the largest change of the controller's command "
+            "from one 50 ms sample to the next (before the valve corrections, whose deadband inverse steps by "
+            "itself), or of the cable tension from its value at the request, in the 10 s after it; the "
+            "'thesis' column is the abrupt transfer's. Manual → CT on a still winch has no bump to remove: "
+            "both transfers are the same. CT holds the tension at the request from the load cell (0.05 m/s of "
+            "line per kN of error, assumed). The thesis PID is left out: it rings this cable (see landing)."
         ],
     ),
     Experiment(

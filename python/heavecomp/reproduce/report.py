@@ -173,6 +173,33 @@ def _baseline_bars(rows: list[dict]):
 _MET = {True: "tab:green", False: "tab:red"}
 
 
+def _modes_figure(runs: dict[str, dict]):
+    """The controller's command and the cable tension through one transfer (best, AHC → manual at
+    the heave's worst phase), bumpless against abrupt."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    fig, (top, bot) = plt.subplots(2, 1, figsize=(9, 5.2), sharex=True, constrained_layout=True)
+    for how, colour in (("abrupt", "tab:red"), ("bumpless", "tab:blue")):
+        tr = runs[f"ahc/manual/{how}/best"]["trace"]
+        t = np.asarray(tr["time_s"])
+        at = runs[f"ahc/manual/{how}/best"]["metrics"]["score_to_s"] - 12.0
+        k = t >= at - 4.0
+        top.plot(t[k], np.asarray(tr["model_v"])[k], color=colour, lw=0.9, label=how)
+        bot.plot(t[k], np.asarray(tr["tension_n"])[k] / 1e3, color=colour, lw=0.9, label=how)
+        for ax in (top, bot):
+            ax.axvline(at, color="0.4", ls=":", lw=1)
+    top.set_ylabel("controller command [V]")
+    top.set_title("best, AHC → manual at the heave's fastest instant (dotted)", fontsize=10)
+    bot.set_ylabel("cable tension [kN]")
+    bot.set_xlabel("time [s]")
+    top.legend(fontsize=8)
+    return fig
+
+
 def _ratio_figure(rows: list[dict], groups: list[tuple[str, int]] | None = None):
     """ours/thesis for every row with a thesis number, on a log axis, the ±25 % band shaded, each
     point coloured by its ledger tag; `groups` (experiment, number of rows) labels consecutive runs
@@ -248,6 +275,8 @@ def _figure(kind: str | None, exp_result: dict, runs: dict[str, dict]) -> str | 
         return _png(_best_bars(exp_result["rows"]))
     if kind == "baseline":
         return _png(_baseline_bars(exp_result["rows"]))
+    if kind == "modes":
+        return _png(_modes_figure(runs))
     compared = [r for r in exp_result["rows"] if r.get("tag") in TAG_COLOURS and (r["ratio"] or 0) > 0]
     return _png(_ratio_figure(compared)) if compared else None
 
