@@ -90,6 +90,7 @@ pub fn rt_config(
         operator: heavecomp_rt::config::OperatorConfig {
             limits: s.operator.as_ref().and_then(|o| o.limits),
         },
+        modes: s.modes,
     };
     cfg.check()?;
     Ok(cfg)
@@ -97,8 +98,8 @@ pub fn rt_config(
 
 /// The HIL plant configuration for `scenario`: its plant, the valve whose dither the driver adds,
 /// and the ship sending its reference as `sensor` datagrams over its duration and scoring window,
-/// the plant protocol authenticated with `key_file`, and the scenario's operator's command relayed
-/// in its feedback (the runtime takes it from there: nothing in its own configuration).
+/// the plant protocol authenticated with `key_file`, and the scenario's operator's command and mode
+/// requests relayed in its feedback (the runtime takes them from there; its `[modes]` say how).
 pub fn hil_config(
     scenario: &Scenario,
     sensor: Sensor,
@@ -121,6 +122,7 @@ pub fn hil_config(
         }),
         key_file: Some(key_file.into()),
         operator: s.operator.clone(),
+        mode_requests: s.mode_requests.clone(),
         ..Default::default()
     })
 }

@@ -86,6 +86,10 @@ pub struct HilConfig {
     /// only): a scenario's `operator` ([`heavecomp_sim::operator::OperatorCommand`]). The ship's
     /// scores are then about the commanded line. Default none.
     pub operator: Option<heavecomp_sim::operator::OperatorCommand>,
+    /// The operator's mode selector, relayed in every feedback (authenticated protocol): from each
+    /// `[time_s, mode]` on the plant asks for that mode (a scenario's `mode_requests`). Default
+    /// none.
+    pub mode_requests: Vec<(f64, heavecomp_core::modes::Mode)>,
     /// The ship's heave: MRU datagrams to the runtime and the winch's motion, until `duration_s`,
     /// else the end of the reference's scored span (a thesis case's 240 s) or its own length.
     /// Default none: the winch stands still and the motion comes from elsewhere (`replay`).
@@ -107,6 +111,7 @@ impl Default for HilConfig {
             insecure_v1: false,
             epoch: 1,
             operator: None,
+            mode_requests: Vec::new(),
             heave: None,
         }
     }
@@ -218,6 +223,12 @@ fn prepare(
                     .into(),
             ));
         }
+    }
+    if !cfg.mode_requests.is_empty() && cfg.key_file.is_none() {
+        return Err(RtError::Control(
+            "mode_requests: a mode request travels in the authenticated feedback: give key_file"
+                .into(),
+        ));
     }
     let key = cfg
         .key_file
@@ -447,6 +458,13 @@ impl<P: Plant> HilWorld<P> {
                     .then_some(tension),
                 operator_mps: self.cfg.operator.as_ref().map(|o| o.speed_mps(t)),
                 emergency_stop: within(faults.emergency_stop_s, t),
+                mode_request: self
+                    .cfg
+                    .mode_requests
+                    .iter()
+                    .take_while(|(at, _)| *at <= t)
+                    .last()
+                    .map(|&(_, m)| m),
             };
             match &self.key {
                 Some(k) => {

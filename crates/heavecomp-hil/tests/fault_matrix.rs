@@ -79,6 +79,7 @@ fn feedback(seq: u32, time_s: f64, position_rev: f64) -> Vec<u8> {
         tension_n: None,
         operator_mps: None,
         emergency_stop: false,
+        mode_request: None,
     }
     .encode(&mut fb);
     fb.to_vec()
@@ -330,6 +331,7 @@ fn the_authenticated_protocol_runs_as_the_plain_one_and_refuses_forgeries() {
         tension_n: None,
         operator_mps: None,
         emergency_stop: false,
+        mode_request: None,
     };
     let mut other = [0u8; FEEDBACK_V4_LEN];
     encode_feedback(

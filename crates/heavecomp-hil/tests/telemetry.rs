@@ -262,3 +262,87 @@ fn the_runtime_smooths_a_fast_sensors_heave() {
     assert!((raw - 0.01).abs() < 1e-9, "unsmoothed: {raw} m from 0.11");
     assert!(smoothed < 0.002, "smoothed: {smoothed} m from 0.11");
 }
+
+/// The plant's mode selector goes to manual at 20 s and back to AHC at 35 s (identified plant,
+/// thesis MPC, a 0.1 Hz, 0.5 m heave, hold preview, from a scenario): the plant relays it in its
+/// feedback, the runtime tells each switch once, stops compensating in manual (its valve commands
+/// inside the deadband) and resumes in AHC; with the configured bumpless transfer its controller
+/// command steps less than with τ = 0.
+#[test]
+fn the_runtime_switches_modes_on_the_plants_request_without_a_bump() {
+    use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
+    let sensor = Sensor {
+        format: heavecomp_rt::config::MotionFormat::Tss1,
+        rate_hz: 20.0,
+        smoothing_samples: None,
+    };
+    let run_with = |tau: f64| {
+        let s: heavecomp_sim::Scenario = serde_json::from_str(&format!(
+            r#"{{"controller": {{"kind": "mpc"}}, "preview": "hold",
+                "reference": {{"kind": "sine", "freq_hz": 0.1, "amplitude_rev": 0.3916}},
+                "duration_s": 50.0, "motion": {{"resolution_m": 0.01}},
+                "modes": {{"transfer_time_s": {tau}}},
+                "mode_requests": [[20.0, "manual"], [35.0, "ahc"]]}}"#
+        ))
+        .unwrap();
+        let mut rt = rt_config(&s, sensor, &rig_key()).unwrap();
+        let hil = hil_config(&s, sensor, &rig_key()).unwrap();
+        let path = telemetry_path(&format!("modes-{tau}"));
+        rt.telemetry.path = Some(path.clone());
+        let summary = run(&rt, &hil, |_| {});
+        assert!(
+            !summary.rejected.keys().any(|k| k.starts_with("mode")),
+            "{summary:?}"
+        );
+        lines(&path)
+    };
+    let smooth = run_with(1.0);
+    let told: Vec<_> = smooth
+        .iter()
+        .filter(|r| r["event"] == "mode_request")
+        .map(|r| {
+            (
+                r["t_s"].as_f64().unwrap(),
+                r["to"].as_str().unwrap().to_owned(),
+            )
+        })
+        .collect();
+    assert_eq!(told.len(), 2, "{told:?}");
+    assert!((told[0].0 - 20.0).abs() < 0.06 && told[0].1 == "manual");
+    assert!((told[1].0 - 35.0).abs() < 0.06 && told[1].1 == "ahc");
+    let ticks = |recs: &[Value], from: f64, to: f64| -> Vec<(f64, f64, f64)> {
+        recs.iter()
+            .filter(|r| r["model_v"].is_number())
+            .map(|r| {
+                (
+                    r["t_s"].as_f64().unwrap(),
+                    r["model_v"].as_f64().unwrap(),
+                    r["valve_v"].as_f64().unwrap(),
+                )
+            })
+            .filter(|(t, _, _)| (from..to).contains(t))
+            .collect()
+    };
+    let manual = ticks(&smooth, 27.0, 35.0);
+    assert!(manual.len() > 100);
+    assert!(
+        manual.iter().all(|m| (5.3..7.2).contains(&m.2)),
+        "manual: the winch is still"
+    );
+    assert!(
+        ticks(&smooth, 40.0, 50.0)
+            .iter()
+            .any(|m| !(5.3..7.2).contains(&m.2)),
+        "AHC resumes"
+    );
+    let step = |recs: &[Value]| {
+        ticks(recs, 19.95, 25.0)
+            .windows(2)
+            .map(|w| (w[1].1 - w[0].1).abs())
+            .fold(0.0, f64::max)
+    };
+    let (s, a) = (step(&smooth), step(&run_with(0.0)));
+    eprintln!("AHC → manual on the runtime: largest controller-command step {s:.3} V bumpless, {a:.3} V abrupt");
+    // (the MPC weighs its command's steps itself: the abrupt step is already small)
+    assert!(s < 0.7 * a, "{s} vs {a}");
+}

@@ -22,6 +22,9 @@
  *   - A plant that relays the operator's joystick sends version 4 with HC_FLAG_OPERATOR_VALID
  *     and the pay-out speed; the runtime adds the line it commands to the heave's set-point
  *     while it controls (never while it holds).
+ *   - A plant with a mode selector sends its position in every feedback (HC_MODE_*, a level,
+ *     not an event); the runtime switches with its bumpless transfer (its [modes] table) and
+ *     refuses constant tension without a valid tension.
  */
 #ifndef HEAVECOMP_PLANT_H
 #define HEAVECOMP_PLANT_H
@@ -35,7 +38,8 @@
 #define HC_FEEDBACK_LEN 56
 #define HC_FB_OFF_VERSION 4       /* u8 = HC_FEEDBACK_VERSION */
 #define HC_FB_OFF_FLAGS 5         /* u8: HC_FLAG_* */
-#define HC_FB_OFF_RESERVED 6      /* 2 bytes = 0 */
+#define HC_FB_OFF_MODE_REQUEST 6  /* u8: the mode the operator's selector asks for, HC_MODE_* */
+#define HC_FB_OFF_RESERVED 7      /* 1 byte = 0 */
 #define HC_FB_OFF_EPOCH 8         /* u32 */
 #define HC_FB_OFF_SEQ 12          /* u32, from 0 in each epoch */
 #define HC_FB_OFF_TIME 16         /* f64: the plant's clock [s] */
@@ -45,6 +49,10 @@
 #define HC_FLAG_RESTARTED 1
 #define HC_FLAG_TENSION_VALID 2
 #define HC_FLAG_EMERGENCY_STOP 8  /* the e-stop is pressed: the runtime holds neutral until released */
+#define HC_MODE_NONE 0            /* no request: the runtime stays in its mode */
+#define HC_MODE_MANUAL 1          /* the operator's line speed only, no compensation */
+#define HC_MODE_AHC 2             /* active heave compensation */
+#define HC_MODE_CONSTANT_TENSION 3 /* hold the tension at the load cell's (needs HC_FLAG_TENSION_VALID) */
 
 /* Feedback with the operator's command, for a plant that relays the joystick (authenticated:
  * version 4, 64 bytes): version 3's fields at the same offsets, then the command, then the tag. */

@@ -10,7 +10,8 @@
 //!  4  1  version = 3                                   4  1  version = 2
 //!  5  1  flags: bit 0 plant (re)started                5  1  mode: 0 control, 1 hold
 //!           bit 1 tension valid                        6  2  reserved = 0
-//!  6  2  reserved = 0                                  8  4  epoch u32: the plant's, echoed
+//!  6  1  mode request (0 none)                          8  4  epoch u32: the plant's, echoed
+//!  7  1  reserved = 0
 //!  8  4  epoch u32 (raised at every plant start)      12  4  seq u32
 //! 12  4  seq u32 (from 0 in each epoch)               16  8  valve signal [V] f64, in [3, 9]
 //! 16  8  plant time [s] f64                           24 16  HMAC-SHA256(key, bytes 0..24)[0..16]
@@ -19,7 +20,9 @@
 //! 40 16  HMAC-SHA256(key, bytes 0..40)[0..16]
 //! ```
 //!
-//! In either authenticated version flag bit 3 says the emergency stop is pressed at the plant.
+//! In either authenticated version flag bit 3 says the emergency stop is pressed at the plant, and
+//! byte 6 (reserved in commands) is the mode the operator's selector asks for: 0 none, 1 manual,
+//! 2 AHC, 3 constant tension ([`heavecomp_core::modes`]; the runtime takes it with `[modes]`).
 //!
 //! Feedback version 4 (64 bytes) is version 3 with the operator's pay-out command, for a plant that
 //! relays the joystick: flag bit 2 set, bytes 40..48 the speed [m/s of line, + pays out] f64 within
@@ -32,6 +35,7 @@
 //! `heavecomp-rt keygen --out FILE` makes one from the operating system's random source.
 
 use crate::protocol::{f64_at, u32_at, Bad, Command, Feedback};
+use heavecomp_core::modes::Mode;
 use hmac::{Hmac, Mac};
 use sha2::Sha256;
 use std::path::Path;
@@ -162,6 +166,7 @@ pub fn encode_feedback(
         None => (3, FEEDBACK_V3_LEN),
     };
     put_header(out, b"HCFB", version, flags, epoch, fb.seq);
+    out[6] = mode_code(fb.mode_request);
     out[16..24].copy_from_slice(&fb.time_s.to_le_bytes());
     out[24..32].copy_from_slice(&fb.position_rev.to_le_bytes());
     out[32..40].copy_from_slice(&fb.tension_n.unwrap_or(0.0).to_le_bytes());
@@ -187,6 +192,7 @@ pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
         ),
     };
     open(b, len, b"HCFB", version, key)?;
+    let mode_request = mode_of(b[6])?;
     let fb = Feedback {
         restarted: b[5] & RESTARTED != 0,
         seq: u32_at(b, 12),
@@ -195,6 +201,7 @@ pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
         tension_n: (b[5] & TENSION_VALID != 0).then(|| f64_at(b, 32)),
         operator_mps: (b[5] & OPERATOR_VALID != 0).then(|| f64_at(b, 40)),
         emergency_stop: b[5] & EMERGENCY_STOP != 0,
+        mode_request,
     };
     let finite = fb.time_s.is_finite() && fb.position_rev.is_finite();
     if b[5] & !flags != 0
@@ -248,9 +255,34 @@ fn sign(out: &mut [u8], key: &Key) {
     out[body..].copy_from_slice(&tag);
 }
 
+/// A mode request's byte 6: 0 none, 1 manual, 2 AHC, 3 constant tension.
+fn mode_code(m: Option<Mode>) -> u8 {
+    match m {
+        None => 0,
+        Some(Mode::Manual) => 1,
+        Some(Mode::Ahc) => 2,
+        Some(Mode::ConstantTension) => 3,
+    }
+}
+
+/// The mode request of byte 6 (any other value is refused).
+fn mode_of(b: u8) -> Result<Option<Mode>, Bad> {
+    Ok(match b {
+        0 => None,
+        1 => Some(Mode::Manual),
+        2 => Some(Mode::Ahc),
+        3 => Some(Mode::ConstantTension),
+        _ => return Err(Bad::Field),
+    })
+}
+
 /// Length, magic, version and reserved bytes, then the tag.
 fn open(b: &[u8], len: usize, magic: &[u8; 4], version: u8, key: &Key) -> Result<(), Bad> {
     header(b, len, magic, version)?;
+    // (a feedback's byte 6 is its mode request, checked by its decoder)
+    if b[6] != 0 && magic != b"HCFB" {
+        return Err(Bad::Field);
+    }
     if !key.verify(&b[..len - TAG_LEN], &b[len - TAG_LEN..]) {
         return Err(Bad::Auth);
     }
@@ -267,7 +299,7 @@ fn header(b: &[u8], len: usize, magic: &[u8; 4], version: u8) -> Result<(), Bad>
     if b[4] != version {
         return Err(Bad::Version);
     }
-    if b[6] != 0 || b[7] != 0 {
+    if b[7] != 0 {
         return Err(Bad::Field);
     }
     Ok(())
@@ -290,6 +322,7 @@ pub mod test_vector {
         tension_n: Some(9000.0),
         operator_mps: None,
         emergency_stop: false,
+        mode_request: None,
     };
 
     /// Command seq 9, control, 7.5 V.
@@ -407,6 +440,43 @@ mod tests {
         sign(&mut v3[..FEEDBACK_V3_LEN], &k);
         assert_eq!(decode_feedback(&v3[..FEEDBACK_V3_LEN], &k), Err(Bad::Field));
         assert_eq!(decode_feedback(&[0u8; 100], &k), Err(Bad::Length));
+    }
+
+    /// Byte 6 of an authenticated feedback carries the mode request (0 none … 3 constant
+    /// tension); any other value, or a non-zero byte 6 in a command, is a bad field.
+    #[test]
+    fn a_mode_request_travels_in_byte_6() {
+        let k = key();
+        for (m, code) in [
+            (None, 0),
+            (Some(Mode::Manual), 1),
+            (Some(Mode::Ahc), 2),
+            (Some(Mode::ConstantTension), 3),
+        ] {
+            let with = Feedback {
+                mode_request: m,
+                ..fb()
+            };
+            let mut out = [0u8; FEEDBACK_V4_LEN];
+            let n = encode_feedback(&with, 42, &k, &mut out);
+            assert_eq!(out[6], code);
+            assert_eq!(decode_feedback(&out[..n], &k), Ok((with, 42)));
+        }
+        let mut out = [0u8; FEEDBACK_V4_LEN];
+        let n = encode_feedback(&fb(), 42, &k, &mut out);
+        out[6] = 4;
+        sign(&mut out[..n], &k);
+        assert_eq!(decode_feedback(&out[..n], &k), Err(Bad::Field));
+        let mut cmd = [0u8; COMMAND_V2_LEN];
+        let c = Command {
+            hold: false,
+            seq: 1,
+            valve_v: 6.0,
+        };
+        encode_command(&c, 5, &k, &mut cmd);
+        cmd[6] = 1;
+        sign(&mut cmd, &k);
+        assert_eq!(decode_command(&cmd, &k), Err(Bad::Field));
     }
 
     #[test]

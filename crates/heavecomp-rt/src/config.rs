@@ -234,6 +234,11 @@ pub struct RtConfig {
     /// The operator's command the plant relays (feedback version 4).
     #[serde(default)]
     pub operator: OperatorConfig,
+    /// The operating modes the plant's mode requests switch between, and their transfer
+    /// ([`heavecomp_core::modes`]). Default none: AHC throughout, a request refused (counted as
+    /// `mode.unconfigured`).
+    #[serde(default)]
+    pub modes: Option<heavecomp_core::modes::ModeConfig>,
 }
 
 /// The operator's command (a joystick the plant relays in its feedback, version 4).
@@ -528,6 +533,9 @@ impl RtConfig {
         }
         if let Some(l) = &self.operator.limits {
             l.validate()?;
+        }
+        if let Some(m) = &self.modes {
+            m.validate()?;
         }
         let ts = self.control.controller.ts_s();
         if (ts * self.rate_hz - 1.0).abs() > 1e-9 {

@@ -57,6 +57,9 @@ pub struct Feedback {
     /// The emergency stop is pressed at the plant (authenticated feedback, flag bit 3): the
     /// runtime holds the valve neutral until it is released ([`crate::failsafe`]).
     pub emergency_stop: bool,
+    /// The operating mode the operator's selector asks for (authenticated feedback, byte 6),
+    /// taken with the runtime's `[modes]` ([`heavecomp_core::modes`]).
+    pub mode_request: Option<heavecomp_core::modes::Mode>,
 }
 
 /// Runtime → plant.
@@ -173,6 +176,7 @@ impl Feedback {
             tension_n: (b[5] & TENSION_VALID != 0 && version >= 2).then(|| f64_at(b, 28)),
             operator_mps: None,
             emergency_stop: false,
+            mode_request: None,
         };
         if b[5] & !flags != 0
             || !f.time_s.is_finite()
@@ -321,6 +325,7 @@ mod tests {
             tension_n: None,
             operator_mps: None,
             emergency_stop: false,
+            mode_request: None,
         };
         assert_eq!(s.judge(&at(500, false), 7, 0.0, 0.1), Order::Next);
         // a new epoch without the flag: refused; with it: a restart, its sequence from 0
@@ -341,6 +346,7 @@ mod tests {
             tension_n: None,
             operator_mps: None,
             emergency_stop: false,
+            mode_request: None,
         }
     }
 
@@ -393,6 +399,7 @@ mod tests {
             tension_n,
             operator_mps: None,
             emergency_stop: false,
+            mode_request: None,
         }
         .encode(&mut b);
         b
@@ -423,6 +430,7 @@ mod tests {
                 tension_n,
                 operator_mps: None,
                 emergency_stop: false,
+                mode_request: None,
             };
             let mut b = [0u8; FEEDBACK_LEN];
             f.encode(&mut b);
@@ -450,6 +458,7 @@ mod tests {
                 tension_n: None,
                 operator_mps: None,
                 emergency_stop: false,
+                mode_request: None,
             })
         );
         // version 1 has no tension flag

@@ -41,6 +41,7 @@ use crate::io::{Io, Sockets};
 use crate::motion::{Motion, MotionInput, Plausibility};
 use crate::protocol::{Command, Feedback, Order, Sequence, COMMAND_LEN};
 use crate::stats::{Counts, Percentiles, RunningStd};
+use heavecomp_core::modes::{Line, Mode as OperatingMode, ModeSwitch, Transfer};
 use heavecomp_core::mru::smoothing::LineFit;
 use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::pipeline::ControlLoop;
@@ -89,6 +90,8 @@ struct Tick {
     /// The operator's pay-out command the plant relayed [m/s], and the line commanded so far [rev].
     operator_mps: Option<f64>,
     line_rev: f64,
+    /// The operating mode (`ahc` without `[modes]`).
+    operating: &'static str,
     /// The heave predictor's state (`warming_up`, `ready`, ...), with a predicted preview.
     preview: Option<&'static str>,
     model_v: Option<f64>,
@@ -163,6 +166,16 @@ enum Record {
         t_s: f64,
         from: Mode,
         to: Mode,
+    },
+    /// A mode request the plant relayed, and what the switch did (`accepted`, `no_tension`,
+    /// `unconfigured`).
+    ModeRequest {
+        event: &'static str,
+        k: u64,
+        t_s: f64,
+        from: &'static str,
+        to: &'static str,
+        outcome: &'static str,
     },
     /// The payload damping switched on (a valid tension) or off (none: `no_tension`).
     Damping {
@@ -362,6 +375,16 @@ fn run_loop(
         });
     let mut with_operator =
         vec![0.0; heavecomp_core::pipeline::Controller::preview_len(lp.controller())];
+    // the mode the plant asks for (a level: the operator's selector), and the switch
+    let mut switch = cfg
+        .modes
+        .as_ref()
+        .map(ModeSwitch::new)
+        .transpose()
+        .map_err(|e| RtError::Control(e.to_string()))?;
+    let mut mode_request: Option<OperatingMode> = None;
+    // the last request's outcome, so that a refused request held by the plant is told once
+    let mut told: Option<(OperatingMode, &'static str)> = None;
     // the motion stream broke since the predictor last ran (it starts with nothing)
     let mut motion_broke = false;
     let damping = cfg.control.payload.is_some();
@@ -454,6 +477,7 @@ fn run_loop(
                     tension = f.tension_n;
                     operator = f.operator_mps;
                     emergency_stop = f.emergency_stop;
+                    mode_request = f.mode_request;
                     plant_time = f.time_s;
                     feedback_at = Some(now);
                     new_feedback = true;
@@ -512,6 +536,7 @@ fn run_loop(
             tension_n: tension,
             operator_mps: operator,
             line_rev: commanded.line_rev(),
+            operating: switch.as_ref().map_or("ahc", |s| s.mode().name()),
             preview: None,
             model_v: None,
             valve_v: VALVE_NEUTRAL_V,
@@ -522,11 +547,56 @@ fn run_loop(
                 commanded.command(operator.unwrap_or(0.0) / M_PER_REV);
                 let r = [h / M_PER_REV];
                 let window = preview.window_ahead(&r, cfg.motion.latency_s / period);
-                commanded.add_to(window, period, &mut with_operator);
-                let r = [r[0] + commanded.line_rev()];
+                let len = window.len();
+                if let Some(m) = mode_request {
+                    let (from, outcome) = match switch.as_mut() {
+                        Some(sw) => (
+                            sw.mode().name(),
+                            match sw.request(m, tension.unwrap_or(f64::NAN)) {
+                                Transfer::Unchanged => None,
+                                Transfer::Accepted => Some("accepted"),
+                                Transfer::NoTension => Some("no_tension"),
+                            },
+                        ),
+                        None => ("ahc", Some("unconfigured")),
+                    };
+                    // (the plant holds its request: each outcome is told once)
+                    if let Some(outcome) = outcome.filter(|&o| told != Some((m, o))) {
+                        told = Some((m, outcome));
+                        if outcome != "accepted" {
+                            rejected.count(("mode", outcome));
+                        }
+                        telemetry.write(Record::ModeRequest {
+                            event: "mode_request",
+                            k,
+                            t_s: now,
+                            from,
+                            to: m.name(),
+                            outcome,
+                        });
+                    }
+                }
+                match switch.as_mut() {
+                    Some(sw) => {
+                        let line = Line {
+                            line_rev: commanded.line_rev(),
+                            speed_rps: commanded.speed_rps(),
+                        };
+                        sw.set_points(
+                            window,
+                            line,
+                            tension.unwrap_or(f64::NAN),
+                            period,
+                            &mut with_operator,
+                        );
+                    }
+                    None => commanded.add_to(window, period, &mut with_operator),
+                }
+                let r = [with_operator[0]];
+                tick.setpoint_rev = Some(r[0]);
                 let obs = Observation {
                     position_rev: p,
-                    reference_rev: &with_operator[..window.len()],
+                    reference_rev: &with_operator[..len],
                 };
                 let out = lp.step_with_tension(&obs, tension.unwrap_or(f64::NAN));
                 if damping {

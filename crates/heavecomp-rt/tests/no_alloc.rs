@@ -9,6 +9,7 @@
 //! counted; the summary after the last period allocates, by design, so that period is not
 //! measured.)
 #![allow(unsafe_code)] // the counting allocator only
+use heavecomp_core::modes::Mode;
 use heavecomp_core::mru::tss1;
 use heavecomp_core::pipeline::PayloadCompensation;
 use heavecomp_rt::auth::{self, Key, FEEDBACK_V3_LEN, FEEDBACK_V4_LEN};
@@ -126,6 +127,13 @@ impl World {
             tension_n: Some(8856.0 + 300.0 * (self.now_s * 4.0).sin()),
             operator_mps: None,
             emergency_stop: false,
+            // the mode selector: none, then manual, constant tension and AHC in turn
+            mode_request: [
+                None,
+                Some(Mode::Manual),
+                Some(Mode::ConstantTension),
+                Some(Mode::Ahc),
+            ][(self.k / 700 % 4) as usize],
         };
         let from = match (i, phase) {
             (0, _) => {
@@ -211,7 +219,7 @@ fn the_runtime_period_does_not_allocate() {
     let mut cfg = RtConfig::from_toml(&format!(
         "rate_hz = 20.0\nduration_s = {}\npreview = {{predicted = \"ar\"}}\n\
          [motion]\nformat = \"tss1\"\n[plant]\nkey_file = {key_path:?}\n\
-         [telemetry]\npath = {:?}\n",
+         [telemetry]\npath = {:?}\n[modes]\n",
         PERIODS as f64 * PERIOD,
         dir.join("telemetry.jsonl")
     ))

@@ -45,6 +45,7 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
         tension_n: Some(9000.0),
         operator_mps: None,
         emergency_stop: false,
+        mode_request: None,
     };
     let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
     let n = auth::encode_feedback(&fb, 0x0a0b_0c0d, &key(), &mut buf);
@@ -126,6 +127,44 @@ fn the_header_describes_version_4_with_the_operators_command() {
     );
     // the tag was computed independently, with Python's hmac
     assert_eq!(hex(&buf[..n]), h["HC_TEST_FEEDBACK_V4_HEX"]);
+}
+
+#[test]
+fn the_header_describes_the_mode_request() {
+    use heavecomp_core::modes::Mode;
+    let h = header();
+    for (mode, name) in [
+        (Mode::Manual, "HC_MODE_MANUAL"),
+        (Mode::Ahc, "HC_MODE_AHC"),
+        (Mode::ConstantTension, "HC_MODE_CONSTANT_TENSION"),
+    ] {
+        let fb = Feedback {
+            mode_request: Some(mode),
+            ..test_vector::FEEDBACK
+        };
+        let mut buf = [0u8; auth::FEEDBACK_V4_LEN];
+        let n = auth::encode_feedback(&fb, test_vector::EPOCH, &key(), &mut buf);
+        assert_eq!(
+            buf[num(&h, "HC_FB_OFF_MODE_REQUEST")] as usize,
+            num(&h, name)
+        );
+        assert_eq!(
+            auth::decode_feedback(&buf[..n], &key())
+                .unwrap()
+                .0
+                .mode_request,
+            Some(mode)
+        );
+    }
+    assert_eq!(
+        test_vector_byte(&h, num(&h, "HC_FB_OFF_MODE_REQUEST")),
+        num(&h, "HC_MODE_NONE")
+    );
+}
+
+/// A byte of the header's feedback test vector.
+fn test_vector_byte(h: &HashMap<String, String>, at: usize) -> usize {
+    usize::from_str_radix(&h["HC_TEST_FEEDBACK_HEX"][2 * at..2 * at + 2], 16).unwrap()
 }
 
 #[test]
