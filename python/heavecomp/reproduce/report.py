@@ -326,19 +326,28 @@ def _summary(results: dict[str, Any], exps) -> list[str]:
     out.append("</table>")
     b = led["beyond"]
     if b["total"]:
+        per = {}
+        for r in b["rows"]:
+            met, total = per.get(r["experiment"], (0, 0))
+            per[r["experiment"]] = (met + (r["ratio"] is not None and r["ratio"] <= r["target"]), total + 1)
+        parts = ", ".join(
+            f"<a href='#{html.escape(name)}'>{html.escape(name)}</a> {met} of {total}"
+            for name, (met, total) in per.items()
+        )
         out.append(
-            f"<p class='summary'><b>Beyond the thesis</b> (<a href='#best'>best</a>: heavecomp's controller against "
-            f"its own runs of the thesis's MPC and PID on the same case, plant and preview): the target is met on "
-            f"<b>{b['met']} of {b['total']}</b> comparisons.</p>"
+            "<p class='summary'><b>Beyond the thesis</b> (heavecomp against its own baselines: best against its runs "
+            "of the thesis's MPC and PID on the same case, plant and preview; the operation experiments against "
+            f"their own targets): the target is met on <b>{b['met']} of {b['total']}</b> comparisons ({parts}).</p>"
         )
     return out
 
 
 LEGEND = (
     "<p class='legend'><b>Colours.</b> In a reproduction table the ratio is green when heavecomp is within ±25 % "
-    "of the thesis and red when it is not. In the beyond-the-thesis table (best) green means the target is met "
-    "and red that it is missed. The tag column says whether a thesis number was <i>calibration</i> (heavecomp "
-    "fitted or built a parameter from it; hover for why) or <i>validation</i> (nothing was fitted to it). On the "
+    "of the thesis and red when it is not. In the beyond-the-thesis tables (best and the operation experiments) "
+    "green means the target is met and red that it is missed. The tag column says whether a thesis number was "
+    "<i>calibration</i> (heavecomp fitted or built a parameter from it; hover for why) or <i>validation</i> "
+    "(nothing was fitted to it). On the "
     "traces the scored window is shaded grey.</p>"
 )
 
