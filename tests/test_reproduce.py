@@ -48,7 +48,8 @@ def _check_ledger(res: dict) -> None:
     for name, e in res["experiments"].items():
         for r in e["rows"]:
             if EXPERIMENTS[name].targets:
-                assert r["tag"] == "beyond" and r["target"] > 0, r
+                # beyond the thesis: a row with a target, or one shown beside them (a baseline's own)
+                assert (r["tag"] == "beyond" and r["target"] > 0) or r["tag"] is None, r
             elif r["thesis"] is not None and EXPERIMENTS[name].in_ledger:
                 assert r["tag"] in ("calibration", "validation"), r
                 assert (r["tag"] == "calibration") == bool(r.get("why")), r

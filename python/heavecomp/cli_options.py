@@ -264,8 +264,8 @@ OPTIONS: tuple[Opt, ...] = (
         "motion_profile",
         "--motion-profile",
         SensorProfile,
-        "A motion sensor as vendors specify one, for the motion options not given: realistic = its heave "
-        "filter's (corner 200 s), whole centimetres, 200 Hz, 5 ms late; scored against the true heave too.",
+        "A motion sensor as vendors specify one, for the motion options not given: realistic = a heave filter, "
+        "whole centimetres, a fast rate, a few ms late (docs/scenarios.md); scored against the true heave too.",
         "scenario",
         "motion.profile",
         fields=("motion.profile",),
@@ -328,7 +328,7 @@ OPTIONS: tuple[Opt, ...] = (
                 "--drum-layers",
                 int,
                 "Wind the line onto the drum in this many layers: the set-point follows the radius of the layer "
-                "the wire is on, and the error is scored in metres through it. [default: one 0.4064 m layer]",
+                "the wire is on, and the error is scored in metres through it. [default: the testbed's single layer]",
                 "layers",
             ),
             ("drum_width_m", "--drum-width-m", float, "The layered drum's width between flanges [m].", "width_m"),

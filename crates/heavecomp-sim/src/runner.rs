@@ -307,7 +307,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
             stop,
         ),
         AnyPlant::Hydraulic(p) => simulate(
-            p.as_ref(),
+            &p.on_drum(drum),
             &mut lp,
             Environment {
                 drive: &drive,

@@ -7,13 +7,16 @@
 //! (J += m r_d²).
 //!
 //! **Cable**: an elastic cable to a payload of mass m; it pulls but never pushes (OrcaFlex's winch
-//! wire law, [OrcaFlex-winch]):
+//! wire law, [OrcaFlex-winch]), its length growing with the line paid out:
 //!
 //! ```text
-//! s = s₀ − r_d (θ − θ₀) − y    stretch (θ pays out, y is the payload height from rest)
-//! k = E_r A_r / l,  A_r = φ π d²/4,  c = 2 ζ √(k m)
-//! F = max(0, k s + c ṡ),   m ÿ = F − m g − m a_z,   T_L = r_d F,   s₀ = m g / k
+//! ℓ(θ) = r_d (θ − θ₀)          the line paid out (on a layered drum, its map: heavecomp_core::drum)
+//! s = s₀ − ℓ − y               stretch (θ pays out, y is the payload height from rest)
+//! k = E_r A_r / (l + ℓ),  A_r = φ π d²/4,  c = 2 ζ √(k m)
+//! F = max(0, k s + c ṡ),   m ÿ = F − m g − m a_z,   T_L = r F,   s₀ = m g / k(0)
 //! ```
+//!
+//! with r the radius the wire leaves the drum at (r_d, or the layer's).
 //!
 //! y is the payload's height relative to the winch, whose frame heaves with the ship (acceleration
 //! a_z, set each sample by the runner from the set-point: the heave the winch compensates); in the
@@ -109,10 +112,12 @@ pub enum Load {
     Cable {
         /// Payload mass [kg].
         m: f64,
-        /// Stiffness [N/m].
+        /// Stiffness at the start's length [N/m].
         k: f64,
-        /// Damping [N·s/m].
+        /// Damping at the start's length [N·s/m].
         c: f64,
+        /// The start's length l [m].
+        l: f64,
     },
 }
 
@@ -148,16 +153,30 @@ impl Load {
                     m: c.payload_kg,
                     k,
                     c: 2.0 * c.damping_ratio * (k * c.payload_kg).sqrt(),
+                    l: c.length_m,
                 })
             }
         }
     }
 
-    /// The torque the load holds at rest [N·m].
-    pub fn static_torque(&self) -> f64 {
+    /// The torque the load holds at rest with the wire leaving at `radius_m` [N·m].
+    pub fn static_torque(&self, radius_m: f64) -> f64 {
         match *self {
             Load::Torque(t, _) => t,
-            Load::Cable { m, .. } => m * G * DRUM_RADIUS_M,
+            Load::Cable { m, .. } => m * G * radius_m,
+        }
+    }
+
+    /// A cable's stiffness and damping with `paid_m` paid out since the start [N/m, N·s/m]: k l /
+    /// (l + ℓ), and c scaled by √ of it (the same ζ); a length under 1 % of the start's is held
+    /// there (the line hauled in past the payload). Zeros for a torque load.
+    pub fn cable_at(&self, paid_m: f64) -> (f64, f64) {
+        match *self {
+            Load::Torque(..) => (0.0, 0.0),
+            Load::Cable { k, c, l, .. } => {
+                let f = l / (l + paid_m).max(0.01 * l);
+                (k * f, c * f.sqrt())
+            }
         }
     }
 }

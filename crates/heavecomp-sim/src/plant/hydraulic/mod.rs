@@ -35,6 +35,7 @@ use super::{Plant, PlantFault};
 use cbv::{Cbv, CbvParams};
 use check::{non_negative, positive};
 use fluid::{Oil, OilParams};
+use heavecomp_core::drum::Drum;
 use heavecomp_core::error::ConfigError;
 use heavecomp_core::units::ENCODER_COUNTS_PER_REV;
 use integrate::{Jacobian, Ros2, N};
@@ -303,6 +304,8 @@ pub struct HydraulicPlant {
     motor: Motor,
     cbv: Option<Cbv>,
     load: Load,
+    /// The drum the cable winds on, if layered (else the testbed's, radius r_d).
+    drum: Option<Drum>,
     j_tot: f64,
     /// Volumes [m³]: A, B (motor side), B at the valve.
     v_a: f64,
@@ -407,10 +410,31 @@ impl HydraulicPlant {
             motor,
             cbv,
             load,
+            drum: None,
             j_tot,
             ros: Ros2::new(integrated, depends, scale, atol, 1e-2),
             active,
         })
+    }
+
+    /// The plant with its cable on `drum` (a scenario's `drum`): the line paid out and the radius
+    /// the wire leaves at follow the drum's layers (module docs of [`load`]).
+    pub fn on_drum(mut self, drum: Option<Drum>) -> Self {
+        self.drum = drum;
+        self
+    }
+
+    /// The line paid out since the start [m] and the radius the wire leaves the drum at [m].
+    #[inline]
+    fn paid_out(&self, theta: f64) -> (f64, f64) {
+        let turns = theta - self.p.initial_position_rev * core::f64::consts::TAU;
+        match &self.drum {
+            None => (DRUM_RADIUS_M * turns, DRUM_RADIUS_M),
+            Some(d) => {
+                let paid = d.line_for_rev(turns / core::f64::consts::TAU);
+                (paid, d.radius_at_line_m(paid))
+            }
+        }
     }
 
     /// The parameters.
@@ -513,26 +537,25 @@ impl HydraulicPlant {
         fl.t_fric = m.friction(w, dp);
         fl.t_load = match self.load {
             Load::Torque(t, _) => t,
-            Load::Cable { k, c, m: _ } => {
-                let (s, ds) = self.stretch(y);
-                fl.f_cable = (k * s + c * ds).max(0.0);
-                DRUM_RADIUS_M * fl.f_cable
+            Load::Cable { .. } => {
+                fl.f_cable = self.cable_force(y);
+                self.paid_out(y[THETA]).1 * fl.f_cable
             }
         };
         fl
     }
 
-    /// Cable stretch [m] and its rate [m/s].
+    /// The cable's tension F = max(0, k s + c ṡ) [N] at its length now (0 for a torque load).
     #[inline]
-    fn stretch(&self, y: &[f64; N]) -> (f64, f64) {
+    fn cable_force(&self, y: &[f64; N]) -> f64 {
         let Load::Cable { m, k, .. } = self.load else {
-            return (0.0, 0.0);
+            return 0.0;
         };
-        let theta0 = self.p.initial_position_rev * core::f64::consts::TAU;
-        (
-            m * G / k - DRUM_RADIUS_M * (y[THETA] - theta0) - y[Y],
-            -DRUM_RADIUS_M * y[OMEGA] - y[V],
-        )
+        let (paid, r) = self.paid_out(y[THETA]);
+        let (k_now, c_now) = self.load.cable_at(paid);
+        let s = m * G / k - paid - y[Y];
+        let ds = -r * y[OMEGA] - y[V];
+        (k_now * s + c_now * ds).max(0.0)
     }
 
     /// Net inflow [m³/s] into each pressure slot, from the flows.
@@ -767,7 +790,7 @@ impl Plant for HydraulicPlant {
         let mut y = [0.0; N];
         y[THETA] = self.p.initial_position_rev * core::f64::consts::TAU;
         y[P_A] = self.p_t;
-        y[P_B] = self.p_t + self.load.static_torque() / self.motor.d;
+        y[P_B] = self.p_t + self.load.static_torque(self.paid_out(y[THETA]).1) / self.motor.d;
         y[P_BV] = self.p_t;
         y[P_P] = self.p_t + self.pump.margin;
         let mut x = HydraulicState {
@@ -825,10 +848,7 @@ impl Plant for HydraulicPlant {
 
     fn tension_n(&self, x: &HydraulicState) -> f64 {
         match self.load {
-            Load::Cable { k, c, .. } => {
-                let (s, ds) = self.stretch(&x.y);
-                (k * s + c * ds).max(0.0)
-            }
+            Load::Cable { .. } => self.cable_force(&x.y),
             Load::Torque(..) => f64::NAN,
         }
     }

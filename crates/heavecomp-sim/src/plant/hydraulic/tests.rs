@@ -344,6 +344,59 @@ fn a_heaving_winch_is_felt_by_the_payload_as_added_weight() {
     assert!(torque.payload_m(&xt).is_nan() && torque.tension_n(&xt).is_nan());
 }
 
+/// Paying out lengthens the cable: after the winch pays out ℓ and stops, the payload has sunk by
+/// ℓ plus the extra static stretch of the longer, softer cable, m g (1/k(ℓ) − 1/k(0)), and on a
+/// layered drum ℓ is the drum's line for the turns (more per turn on an outer layer) and the load's
+/// torque is the tension at the outer layer's radius.
+#[test]
+fn a_cable_paid_out_grows_longer_and_softer() {
+    use heavecomp_core::drum::{Drum, DrumConfig};
+    let params = HydraulicParams {
+        load: LoadParams::Cable(load::CableParams {
+            length_m: 10.0,
+            damping_ratio: 0.3,
+            ..Default::default()
+        }),
+        cbv: CbvParams {
+            enabled: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let drum = Drum::new(&DrumConfig::default()).unwrap();
+    for on in [None, Some(drum)] {
+        let pl = plant(params.clone()).on_drum(on);
+        let mut x = pl.initial_state();
+        hold(&pl, &mut x, 7.8, 1e-3, 4000, |_| {});
+        hold(&pl, &mut x, 6.0, 1e-3, 6000, |_| {});
+        let turns = pl.position_rev(&x);
+        let paid = on.map_or(turns * core::f64::consts::PI * 0.4064, |d| {
+            d.line_for_rev(turns)
+        });
+        assert!(paid > 3.0, "{paid} m");
+        let Load::Cable { m, k, .. } = pl.load else {
+            unreachable!()
+        };
+        let (k_now, _) = pl.load.cable_at(paid);
+        assert!((k_now - k * 10.0 / (10.0 + paid)).abs() < 1e-6 * k);
+        let sag = paid + m * load::G * (1.0 / k_now - 1.0 / k);
+        assert!(
+            (pl.payload_m(&x) + sag).abs() < 2e-3,
+            "{:?}: payload {} m, expected {} m",
+            on.is_some(),
+            pl.payload_m(&x),
+            -sag
+        );
+        // the load's torque arm is the radius the wire leaves from: the outer layer's
+        let r = on.map_or(0.2032, |d| d.radius_at_line_m(paid));
+        assert_eq!(pl.paid_out(x.y[THETA]), (paid, r));
+    }
+    let outer = Drum::new(&DrumConfig::default())
+        .unwrap()
+        .radius_at_line_m(0.0);
+    assert!(outer > 0.24, "{outer}");
+}
+
 #[test]
 fn non_physical_parameters_name_their_field() {
     let cases: Vec<(HydraulicParams, &str)> = vec![
