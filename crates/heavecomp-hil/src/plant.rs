@@ -429,8 +429,7 @@ impl<P: Plant> HilWorld<P> {
         };
         self.emit_motion(send);
         if let Some(ship) = self.ship.as_ref() {
-            let a = ship.acceleration_mps2(t);
-            self.plant.set_support_acceleration(&mut self.x, a);
+            self.plant.set_support(&mut self.x, ship.support(t));
         }
         self.plant
             .step(&mut self.x, self.valve.with_dither(v, t), Self::DT_S);

@@ -17,6 +17,7 @@ use heavecomp_rt::config::{address, MotionFormat};
 use heavecomp_rt::replay::{encode, Sample};
 use heavecomp_rt::runtime::RtError;
 use heavecomp_rt::stats::RunningStd;
+use heavecomp_sim::plant::Support;
 use heavecomp_sim::reference::{Drive, ReferenceConfig};
 use heavecomp_sim::winch;
 use serde::{Deserialize, Serialize};
@@ -167,11 +168,11 @@ impl ShipMotion {
         &self.datagram
     }
 
-    /// The winch's acceleration at plant time `t_s` [m/s², up] (module docs).
-    pub fn acceleration_mps2(&self, t_s: f64) -> f64 {
+    /// The winch's motion at plant time `t_s` (module docs): what the payload feels.
+    pub fn support(&self, t_s: f64) -> Support {
         let s = (t_s / self.ts).max(0.0);
         let k = s.floor();
-        winch::acceleration_mps2(&self.true_rev, self.ts, k as usize, s - k)
+        winch::support(&self.true_rev, self.ts, k as usize, s - k)
     }
 
     /// The winch's height at sample j from where it started [m].
@@ -240,7 +241,7 @@ mod tests {
             let t = j as f64 * 0.05;
             for dt in [0.0, 0.013, 0.031] {
                 let exact = -w * w * a * M_PER_REV * (w * (t + dt)).sin();
-                let got = s.acceleration_mps2(t + dt);
+                let got = s.support(t + dt).accel_mps2;
                 assert!(
                     (got - exact).abs() < 2e-3 * w * w * a * M_PER_REV,
                     "{t} + {dt}: {got}"
@@ -248,7 +249,7 @@ mod tests {
             }
             assert!((s.winch_m(j) - a * M_PER_REV * (w * t).sin()).abs() < 1e-12);
         }
-        assert_eq!(s.acceleration_mps2(0.0), 0.0);
+        assert_eq!(s.support(0.0).accel_mps2, 0.0);
     }
 
     #[test]

@@ -8,7 +8,7 @@
 //!     θ_meas = encoder(θ(t_k))
 //!     (u, v, status) = loop.step(θ_meas, r(k … k+Np))
 //!     for s = 0 … ts/dt − 1:             t = t_k + s·dt
-//!         plant.set_support_acceleration(a_winch(t))      (a payload on a cable; `winch`)
+//!         plant.set_support(z, ż, a of the winch at t)    (a payload on a cable; `winch`)
 //!         plant.step(clamp(v' + dither(t)), dt)    v' = v(k−1) for the first `command_delay_s`, then v
 //! ```
 
@@ -567,8 +567,7 @@ fn simulate<P: Plant, C: Controller>(
         for s in 0..substeps {
             let t = t_k + s as f64 * dt;
             if !h.is_empty() {
-                let a = winch::acceleration_mps2(h, ts, k, s as f64 / substeps as f64);
-                plant.set_support_acceleration(&mut x, a);
+                plant.set_support(&mut x, winch::support(h, ts, k, s as f64 / substeps as f64));
             }
             let v = match profile {
                 Some(p) => p.at(t),

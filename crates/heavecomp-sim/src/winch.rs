@@ -15,6 +15,7 @@
 //! central-difference velocity to the next. Holding a_k over the sample instead makes the winch the
 //! payload feels lag the samples by ts/2 (25 ms at 20 Hz).
 
+use crate::plant::Support;
 use heavecomp_core::units::M_PER_REV;
 
 /// The winch's vertical acceleration [m/s², up] at t = (k + f)·ts, from the heave set-point samples
@@ -44,6 +45,20 @@ pub fn velocity_mps(h: &[f64], ts_s: f64, k: usize) -> f64 {
         return 0.0;
     }
     (h[hi] - h[lo]) * M_PER_REV / ((hi - lo) as f64 * ts_s)
+}
+
+/// The winch's motion at t = (k + f)·ts for a payload ([`crate::plant::Support`]): its height
+/// M (h − h₀) and velocity ([`velocity_mps`]) interpolated linearly between samples (they set the
+/// payload's depth and its drag, [`crate::plant::hydraulic::payload`]), its acceleration
+/// [`acceleration_mps2`].
+pub fn support(h: &[f64], ts_s: f64, k: usize, f: f64) -> Support {
+    let at = |j: usize| h[j.min(h.len() - 1)];
+    let lerp = |a: f64, b: f64| (1.0 - f) * a + f * b;
+    Support {
+        height_m: lerp(at(k) - h[0], at(k + 1) - h[0]) * M_PER_REV,
+        velocity_mps: lerp(velocity_mps(h, ts_s, k), velocity_mps(h, ts_s, k + 1)),
+        accel_mps2: acceleration_mps2(h, ts_s, k, f),
+    }
 }
 
 #[cfg(test)]

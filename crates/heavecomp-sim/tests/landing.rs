@@ -94,3 +94,50 @@ fn no_touchdown_above_the_seabed_and_a_seabed_needs_a_payload() {
     .to_string();
     assert!(e.starts_with("seabed"), "{e}");
 }
+
+/// Hauling the payload up through the splash zone (from 4 m deep at 0.5 m/s, a still ship): deep
+/// down the cable carries its weight less its buoyancy (m g − ρ g V), out of the water all of it,
+/// and the change happens as the payload crosses the surface.
+#[test]
+fn lifting_through_the_splash_zone_takes_the_buoyancy_away() {
+    use heavecomp_sim::plant::hydraulic::payload::WaterParams;
+    let water = WaterParams {
+        start_depth_m: 4.0,
+        ..Default::default()
+    };
+    let plant = PlantConfig::Hydraulic(Box::new(HydraulicParams {
+        load: LoadParams::Cable(CableParams {
+            length_m: 50.0,
+            damping_ratio: 0.2,
+            water: Some(water),
+            ..Default::default()
+        }),
+        cbv: CbvParams {
+            enabled: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    }));
+    let r = run(&Scenario {
+        plant,
+        reference: ReferenceConfig::Sine {
+            freq_hz: 0.1,
+            amplitude_rev: 0.0,
+            offset_rev: 0.0,
+        },
+        operator: Some(OperatorCommand {
+            pay_out_mps: vec![[2.0, -0.5]],
+            limits: None,
+        }),
+        duration_s: Some(20.0),
+        ..Default::default()
+    })
+    .unwrap();
+    let at = |t: f64| r.trace.tension_n[(t / 0.05) as usize];
+    let g = heavecomp_core::units::G;
+    let (wet, dry) = (903.0 * g - 1025.0 * g * 0.5, 903.0 * g);
+    assert!((at(1.5) - wet).abs() < 0.03 * wet, "{} vs {wet}", at(1.5));
+    assert!((at(19.0) - dry).abs() < 0.03 * dry, "{} vs {dry}", at(19.0));
+    // the payload reaches the surface (its top at 3.5 m) at about 9 s and is out by about 11 s
+    assert!(at(8.0) < wet + 0.2 * (dry - wet) && at(12.5) > dry - 0.2 * (dry - wet));
+}

@@ -20,6 +20,18 @@ pub struct PlantFault {
     pub value: f64,
 }
 
+/// The winch's vertical motion in the earth's frame from where it started (the ship's heave at the
+/// winch, positive up).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Support {
+    /// Height z [m].
+    pub height_m: f64,
+    /// Velocity ż [m/s].
+    pub velocity_mps: f64,
+    /// Acceleration a_z [m/s²].
+    pub accel_mps2: f64,
+}
+
 /// A fixed-step plant driven by the valve signal.
 pub trait Plant {
     /// The plant's state.
@@ -34,9 +46,9 @@ pub trait Plant {
     fn velocity_rps(&self, x: &Self::State) -> f64;
     /// Position as the encoder reports it [rev].
     fn measured_position_rev(&self, x: &Self::State) -> f64;
-    /// Sets the winch's vertical acceleration [m/s²] (the ship's heave at the winch, positive up)
-    /// for the next steps: a hanging payload feels it. No effect on a plant without one.
-    fn set_support_acceleration(&self, _x: &mut Self::State, _a_mps2: f64) {}
+    /// Sets the winch's vertical motion (the ship's heave at the winch, positive up) for the next
+    /// steps: a hanging payload feels it. No effect on a plant without one.
+    fn set_support(&self, _x: &mut Self::State, _s: Support) {}
     /// The payload's height relative to the winch, from rest [m]; NaN for a plant without one.
     fn payload_m(&self, _x: &Self::State) -> f64 {
         f64::NAN

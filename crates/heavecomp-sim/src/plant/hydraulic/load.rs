@@ -28,6 +28,7 @@ use heavecomp_core::units::DRUM_DIAMETER_M;
 use serde::{Deserialize, Serialize};
 
 use super::check::{check, non_negative, positive};
+use super::payload::{Cable, WaterParams};
 
 pub use heavecomp_core::units::G;
 
@@ -73,6 +74,13 @@ pub struct CableParams {
     pub fill_factor: f64,
     /// Structural damping ratio ζ, ≥ 0. Default 0.02 **[A]** (§9: 0.01–0.05).
     pub damping_ratio: f64,
+    /// The cable's own mass per metre μ [kg/m], ≥ 0: its weight hangs on the drum and a third of
+    /// it moves with the payload ([`super::payload`]). Default 0 (massless); a 12 mm steel wire
+    /// rope is about 0.58 kg/m (3000 m: 1.7 t).
+    pub mass_per_m_kg: f64,
+    /// The payload in the sea: its buoyancy, added mass and drag, and the splash zone
+    /// ([`super::payload::WaterParams`]). Default none: in air.
+    pub water: Option<WaterParams>,
 }
 
 impl CableParams {
@@ -84,7 +92,8 @@ impl CableParams {
     }
 
     /// Payload control for this cable ([`PayloadCompensation`], its default damping), from its
-    /// stiffness and the payload's weight.
+    /// stiffness and the payload's weight (in air and massless: a cable in water or with its own
+    /// mass keeps these, the controller's model).
     pub fn payload_compensation(&self) -> PayloadCompensation {
         PayloadCompensation::new(self.stiffness_n_per_m(), self.payload_kg * G)
     }
@@ -99,6 +108,8 @@ impl Default for CableParams {
             modulus_gpa: 100.0,
             fill_factor: 0.58,
             damping_ratio: 0.02,
+            mass_per_m_kg: 0.0,
+            water: None,
         }
     }
 }
@@ -108,17 +119,8 @@ impl Default for CableParams {
 pub enum Load {
     /// Constant torque [N·m] and the added inertia [kg·m²].
     Torque(f64, f64),
-    /// Elastic cable.
-    Cable {
-        /// Payload mass [kg].
-        m: f64,
-        /// Stiffness at the start's length [N/m].
-        k: f64,
-        /// Damping at the start's length [N·s/m].
-        c: f64,
-        /// The start's length l [m].
-        l: f64,
-    },
+    /// Elastic cable and its payload.
+    Cable(Cable),
 }
 
 /// Drum radius r_d [m] (16 in drum, §3.2).
@@ -149,34 +151,23 @@ impl Load {
                 )?;
                 non_negative("plant.load.damping_ratio", c.damping_ratio)?;
                 let k = c.stiffness_n_per_m();
-                Ok(Load::Cable {
-                    m: c.payload_kg,
+                Ok(Load::Cable(Cable::new(
+                    c.payload_kg,
                     k,
-                    c: 2.0 * c.damping_ratio * (k * c.payload_kg).sqrt(),
-                    l: c.length_m,
-                })
+                    2.0 * c.damping_ratio * (k * c.payload_kg).sqrt(),
+                    c.length_m,
+                    c.mass_per_m_kg,
+                    c.water,
+                )?))
             }
         }
     }
 
     /// The torque the load holds at rest with the wire leaving at `radius_m` [N·m].
     pub fn static_torque(&self, radius_m: f64) -> f64 {
-        match *self {
-            Load::Torque(t, _) => t,
-            Load::Cable { m, .. } => m * G * radius_m,
-        }
-    }
-
-    /// A cable's stiffness and damping with `paid_m` paid out since the start [N/m, N·s/m]: k l /
-    /// (l + ℓ), and c scaled by √ of it (the same ζ); a length under 1 % of the start's is held
-    /// there (the line hauled in past the payload). Zeros for a torque load.
-    pub fn cable_at(&self, paid_m: f64) -> (f64, f64) {
-        match *self {
-            Load::Torque(..) => (0.0, 0.0),
-            Load::Cable { k, c, l, .. } => {
-                let f = l / (l + paid_m).max(0.01 * l);
-                (k * f, c * f.sqrt())
-            }
+        match self {
+            Load::Torque(t, _) => *t,
+            Load::Cable(c) => c.static_tension_n() * radius_m,
         }
     }
 }

@@ -28,10 +28,11 @@ pub mod integrate;
 pub mod load;
 pub mod motor;
 pub mod orifice;
+pub mod payload;
 pub mod pump;
 pub mod valve;
 
-use super::{Plant, PlantFault};
+use super::{Plant, PlantFault, Support};
 use cbv::{Cbv, CbvParams};
 use check::{non_negative, positive};
 use fluid::{Oil, OilParams};
@@ -39,7 +40,7 @@ use heavecomp_core::drum::Drum;
 use heavecomp_core::error::ConfigError;
 use heavecomp_core::units::ENCODER_COUNTS_PER_REV;
 use integrate::{Jacobian, Ros2, N};
-use load::{Load, LoadParams, DRUM_RADIUS_M, G};
+use load::{Load, LoadParams, DRUM_RADIUS_M};
 use motor::{Motor, MotorParams};
 use orifice::{OrificeFluid, Transition};
 use pump::{Pump, PumpModel, PumpParams};
@@ -205,9 +206,10 @@ pub struct HydraulicState {
     pub fault: Option<PlantFault>,
     /// The integrator's Jacobian, reused for a few steps.
     pub jacobian: Jacobian,
-    /// The winch's vertical acceleration a_z [m/s²] (the ship's heave at the winch, positive up),
-    /// held over a step: a hanging payload feels it as −m a_z in the winch's frame ([`load`]).
-    pub support_accel_mps2: f64,
+    /// The winch's vertical motion (the ship's heave at the winch), held over a step: a hanging
+    /// payload feels its acceleration as −m a_z in the winch's frame, and the sea at its depth
+    /// ([`payload`]).
+    pub support: Support,
 }
 
 /// Every flow [m³/s] and torque [N·m] at one state, the single source of the right-hand side, the
@@ -365,7 +367,7 @@ impl HydraulicPlant {
         let j_tot = motor.j
             + match load {
                 Load::Torque(_, j) => j,
-                Load::Cable { .. } => 0.0,
+                Load::Cable(_) => 0.0,
             };
         let mut active = [false; N];
         for i in [THETA, OMEGA, P_A, P_B] {
@@ -379,7 +381,7 @@ impl HydraulicPlant {
             active[P_P] = true;
             active[EPS] = true;
         }
-        let cable = matches!(load, Load::Cable { .. });
+        let cable = matches!(load, Load::Cable(_));
         if cable {
             active[Y] = true;
             active[V] = true;
@@ -537,7 +539,7 @@ impl HydraulicPlant {
         fl.t_fric = m.friction(w, dp);
         fl.t_load = match self.load {
             Load::Torque(t, _) => t,
-            Load::Cable { .. } => {
+            Load::Cable(_) => {
                 fl.f_cable = self.cable_force(y);
                 self.paid_out(y[THETA]).1 * fl.f_cable
             }
@@ -548,12 +550,12 @@ impl HydraulicPlant {
     /// The cable's tension F = max(0, k s + c ṡ) [N] at its length now (0 for a torque load).
     #[inline]
     fn cable_force(&self, y: &[f64; N]) -> f64 {
-        let Load::Cable { m, k, .. } = self.load else {
+        let Load::Cable(c) = &self.load else {
             return 0.0;
         };
         let (paid, r) = self.paid_out(y[THETA]);
-        let (k_now, c_now) = self.load.cable_at(paid);
-        let s = m * G / k - paid - y[Y];
+        let (k_now, c_now) = c.stiffness_at(paid);
+        let s = c.static_tension_n() / c.k - paid - y[Y];
         let ds = -r * y[OMEGA] - y[V];
         (k_now * s + c_now * ds).max(0.0)
     }
@@ -582,14 +584,7 @@ impl HydraulicPlant {
     }
 
     /// The right-hand side ẏ = f(y) at fixed openings.
-    fn rhs(
-        &self,
-        y: &[f64; N],
-        o: &Openings,
-        direction: i8,
-        support_accel: f64,
-        dy: &mut [f64; N],
-    ) {
+    fn rhs(&self, y: &[f64; N], o: &Openings, direction: i8, support: &Support, dy: &mut [f64; N]) {
         let fl = self.flows(y, o, direction);
         *dy = [0.0; N];
         dy[THETA] = y[OMEGA];
@@ -606,11 +601,16 @@ impl HydraulicPlant {
         if let Some(c) = &self.cbv {
             dy[CBV] = (fl.cbv_target - y[CBV]) / c.tau;
         }
-        if let Load::Cable { m, .. } = self.load {
-            dy[Y] = y[V];
+        if let Load::Cable(c) = &self.load {
             // y, v are the payload's height and velocity relative to the winch, whose frame
-            // accelerates at a_z
-            dy[V] = fl.f_cable / m - G - support_accel;
+            // moves with `support`
+            let f = c.forces(
+                self.paid_out(y[THETA]).0,
+                support.height_m + y[Y],
+                support.velocity_mps + y[V],
+            );
+            dy[Y] = y[V];
+            dy[V] = (fl.f_cable - f.down_n) / f.mass_kg - support.accel_mps2;
         }
     }
 
@@ -619,7 +619,13 @@ impl HydraulicPlant {
     pub fn derivative(&self, y: &[f64; N], spool_x: f64) -> [f64; N] {
         let mut dy = [0.0; N];
         let o = self.valve.openings(spool_x);
-        self.rhs(y, &o, self.valve.direction(spool_x), 0.0, &mut dy);
+        self.rhs(
+            y,
+            &o,
+            self.valve.direction(spool_x),
+            &Support::default(),
+            &mut dy,
+        );
         dy
     }
 
@@ -638,7 +644,7 @@ impl HydraulicPlant {
         let dir = self.valve.direction(x.spool.x);
         let fl = self.flows(y, &o, dir);
         let mut dy = [0.0; N];
-        self.rhs(y, &o, dir, x.support_accel_mps2, &mut dy);
+        self.rhs(y, &o, dir, &x.support, &mut dy);
         let (p_a, p_b, p_bv) = (y[P_A], y[P_B], self.p_bv(y));
         let pt = self.p_t;
         let throttling = (fl.p_pump - p_a) * fl.q_pa
@@ -735,9 +741,9 @@ impl HydraulicPlant {
         let xm = 0.5 * (x0 + x.spool.x);
         let o = self.valve.openings(xm);
         let dir = self.valve.direction(xm);
-        let a_z = x.support_accel_mps2;
+        let support = x.support;
         let err = self.ros.step(&mut x.y, h, &mut x.jacobian, |y, dy| {
-            self.rhs(y, &o, dir, a_z, dy)
+            self.rhs(y, &o, dir, &support, dy)
         });
         match err {
             Some(e) if e <= 1.0 || depth >= MAX_HALVINGS => {}
@@ -804,7 +810,7 @@ impl Plant for HydraulicPlant {
             },
             fault: None,
             jacobian: Jacobian::default(),
-            support_accel_mps2: 0.0,
+            support: Support::default(),
         };
         self.update_extremes(&mut x, 0.0);
         x
@@ -828,27 +834,27 @@ impl Plant for HydraulicPlant {
         x.y[THETA] / core::f64::consts::TAU
     }
 
-    fn set_support_acceleration(&self, x: &mut HydraulicState, a_mps2: f64) {
-        x.support_accel_mps2 = a_mps2;
+    fn set_support(&self, x: &mut HydraulicState, s: Support) {
+        x.support = s;
     }
 
     fn payload_m(&self, x: &HydraulicState) -> f64 {
         match self.load {
-            Load::Cable { .. } => x.y[Y],
+            Load::Cable(_) => x.y[Y],
             Load::Torque(..) => f64::NAN,
         }
     }
 
     fn payload_velocity_mps(&self, x: &HydraulicState) -> f64 {
         match self.load {
-            Load::Cable { .. } => x.y[V],
+            Load::Cable(_) => x.y[V],
             Load::Torque(..) => f64::NAN,
         }
     }
 
     fn tension_n(&self, x: &HydraulicState) -> f64 {
         match self.load {
-            Load::Cable { .. } => self.cable_force(&x.y),
+            Load::Cable(_) => self.cable_force(&x.y),
             Load::Torque(..) => f64::NAN,
         }
     }

@@ -329,7 +329,13 @@ fn a_heaving_winch_is_felt_by_the_payload_as_added_weight() {
     });
     let mut x = pl.initial_state();
     let a_z = 1.5;
-    pl.set_support_acceleration(&mut x, a_z);
+    pl.set_support(
+        &mut x,
+        crate::plant::Support {
+            accel_mps2: a_z,
+            ..Default::default()
+        },
+    );
     hold(&pl, &mut x, 6.0, 1e-3, 3000, |_| {});
     let expected = 903.0 * (load::G + a_z);
     let t = pl.tension_n(&x);
@@ -374,12 +380,12 @@ fn a_cable_paid_out_grows_longer_and_softer() {
             d.line_for_rev(turns)
         });
         assert!(paid > 3.0, "{paid} m");
-        let Load::Cable { m, k, .. } = pl.load else {
+        let Load::Cable(c) = pl.load else {
             unreachable!()
         };
-        let (k_now, _) = pl.load.cable_at(paid);
-        assert!((k_now - k * 10.0 / (10.0 + paid)).abs() < 1e-6 * k);
-        let sag = paid + m * load::G * (1.0 / k_now - 1.0 / k);
+        let (k_now, _) = c.stiffness_at(paid);
+        assert!((k_now - c.k * 10.0 / (10.0 + paid)).abs() < 1e-6 * c.k);
+        let sag = paid + c.m * load::G * (1.0 / k_now - 1.0 / c.k);
         assert!(
             (pl.payload_m(&x) + sag).abs() < 2e-3,
             "{:?}: payload {} m, expected {} m",
