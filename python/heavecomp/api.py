@@ -107,7 +107,7 @@ def scenario(
     compensation: ``[(time_s, speed_mps), ...]`` steps of line speed (+ pays out), which the
     controller tracks and previews held (the Rust ``OperatorCommand``). ``seabed_depth_m`` puts the
     seabed that far below where the payload on a cable hung at the start: the run reports the
-    payload's ``touchdown`` and ends there. ``drum`` winds the line onto
+    payload's ``touchdown`` (its first contact), and the seabed holds it from then on. ``drum`` winds the line onto
     the drum in layers (fields of the Rust ``DrumConfig``: ``layers``, ``width_m``,
     ``wire_diameter_mm``, ``first_layer_diameter_m``, ``paid_out_m``, ``fixed_radius``; the given
     ones override the base's): the set-point follows the layer's radius and ``error_std_m`` is in

@@ -550,7 +550,7 @@ def _print_summary(res, s: dict[str, Any]) -> None:
     t.add_row("scored", f"{s['n_scored']} samples", f"{s['score_from_s']:g}–{s['score_to_s']:g} s")
     if "touchdown" in s:
         td = s["touchdown"]
-        t.add_row("touchdown", f"{td['speed_mps']:.3f} m/s", f"at {td['time_s']:.2f} s (the run ends there)")
+        t.add_row("touchdown", f"{td['speed_mps']:.3f} m/s", f"at {td['time_s']:.2f} s")
     elif res.scenario.get("seabed"):
         t.add_row("touchdown", "none", "the payload never reached the seabed")
     st = s["solve_time_us"]

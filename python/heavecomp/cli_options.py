@@ -255,7 +255,7 @@ OPTIONS: tuple[Opt, ...] = (
         "--seabed-depth-m",
         float,
         "Land the payload on a seabed this far below where it hung at the start [m] (a payload on a cable): "
-        "the run reports its touchdown speed and ends there.",
+        "the run reports its touchdown speed, and the seabed holds it from then on.",
         "scenario",
         fields=("seabed.depth_m", "seabed"),
     ),

@@ -138,7 +138,7 @@ class RunResult:
     the controller read less the true set-point). On an elastic cable ``payload_metrics`` are the
     statistics of the payload's own motion in the earth's frame (``trace.payload_m``), what heave
     compensation is for. ``transitions`` report each mode request. With a seabed, ``touchdown`` is
-    the payload's first contact with it, where the run ended (``None`` if it never reached it)."""
+    the payload's first contact with it (``None`` if it never reached it)."""
 
     trace: Trace
     metrics: Metrics

@@ -5,10 +5,12 @@
 //! ```text
 //! AHC      S(i) = ĥ(i) + ℓ + i·v·ts         the heave's preview plus the operator's line, held
 //! manual   S(i) = ℓ + i·v·ts                the operator's line alone: the winch does not compensate
-//! CT       c(k+1) = c(k) + g (T − T*) ts / M,  S(i) = c + i·g (T − T*) ts / M
-//!                                           constant tension: pay out while the tension T is above
-//!                                           its set-point T* (the tension when CT was entered, unless
-//!                                           given), haul in while below (M = π · 0.4064 m)
+//! CT       c(k+1) = c(k) + g (T − T*) ts / M,  S(i) = ĥ(i) + c + i·g (T − T*) ts / M
+//!                                           constant tension: the heave compensated (so the cable
+//!                                           to a landed payload or a mooring keeps its length), and
+//!                                           the line trimmed out while the tension T is above its
+//!                                           set-point T* (the tension when CT was entered, unless
+//!                                           given), in while below (M = π · 0.4064 m)
 //! out(i) = S(i) + o(t + i·ts)               the set-point, with the transfer's offset
 //! o(t) = (o₀ + (ȯ₀ + o₀/τ) t) e^{−t/τ}      critically damped from the step o₀ and the rate step ȯ₀
 //!                                           the new source would make; τ = 0: abrupt (o ≡ 0)
@@ -18,7 +20,10 @@
 //! keeps its value and its rate and reaches the new source within a few τ; the offset is known in
 //! advance, so it is previewed exactly. A rate is the window's first difference, or with a one-sample
 //! (held) preview the last sample's backward difference. Commercial AHC winches switch modes the
-//! same way (a ramp of the compensation in and out); τ is the configured transfer time.
+//! same way (a ramp of the compensation in and out); τ is the configured transfer time. Their
+//! constant-tension modes compensate the heave too and trim the line slowly from the load cell:
+//! a tension loop alone would need a gain far above what the winch can follow to hold a taut
+//! cable to the seabed against metres of heave.
 
 use crate::error::{check_range, ConfigError};
 use crate::units::M_PER_REV;
@@ -154,6 +159,13 @@ impl ModeSwitch {
         self.mode
     }
 
+    /// Whether the payload damping from the tension may act (`pipeline::PayloadCompensation`):
+    /// not in constant tension, where the tension is the set-point's own and the payload rests or
+    /// is moored rather than bouncing on the cable.
+    pub fn damps_payload(&self) -> bool {
+        self.mode != Mode::ConstantTension
+    }
+
     /// Asks for `mode`; it takes effect at the next [`Self::set_points`]. Constant tension needs a
     /// finite `tension_n` now.
     pub fn request(&mut self, mode: Mode, tension_n: f64) -> Transfer {
@@ -188,7 +200,10 @@ impl ModeSwitch {
                 };
                 (heave[0] + line.line_rev, rate + line.speed_rps)
             }
-            Mode::ConstantTension => (self.ct_rev, self.ct_speed(tension_n)),
+            Mode::ConstantTension => {
+                let (h, dh) = self.source(Mode::Ahc, heave, Line::default(), tension_n, ts);
+                (h + self.ct_rev, dh + self.ct_speed(tension_n))
+            }
         }
     }
 
@@ -230,7 +245,8 @@ impl ModeSwitch {
                 _ => rate,
             };
             if next == Mode::ConstantTension {
-                self.ct_rev = now;
+                // the trim starts where the set-point is, less the heave CT compensates
+                self.ct_rev = now - heave[0];
                 self.ct_tension_n = self.cfg.tension_set_point_n.unwrap_or(tension_n);
             }
             self.mode = next;
@@ -239,19 +255,20 @@ impl ModeSwitch {
             self.do0 = rate - ds_new;
             self.since_s = 0.0;
         }
-        let (s, ds) = self.source(self.mode, heave, line, tension_n, ts_s);
+        let trim = self.ct_speed(tension_n);
         for (i, o) in out[..n].iter_mut().enumerate() {
             let t = i as f64 * ts_s;
             let source = match self.mode {
                 Mode::Ahc => heave[i] + line.line_rev + t * line.speed_rps,
-                _ => s + t * ds,
+                Mode::Manual => line.line_rev + t * line.speed_rps,
+                Mode::ConstantTension => heave[i] + self.ct_rev + t * trim,
             };
             *o = source + self.offset(self.since_s + t);
         }
         self.last = Some((out[0], heave[0]));
         self.since_s += ts_s;
         if self.mode == Mode::ConstantTension {
-            self.ct_rev += ds * ts_s;
+            self.ct_rev += trim * ts_s;
         }
         &out[..n]
     }
@@ -349,8 +366,10 @@ mod tests {
         let (s, _) = run(Mode::Ahc, Mode::Manual, 1.0, 8);
         assert!((s[end] - 0.1 * t).abs() < 1e-3);
         let (s, _) = run(Mode::Ahc, Mode::ConstantTension, 1.0, 8);
-        // T − T* = 1 kN/s × (t − 8 s): the set-point rate grows by g · 1 kN/s per second
-        let rate = (s[end] - s[end - 1]) / TS;
+        // CT compensates the heave, and with T − T* = 1 kN/s × (t − 8 s) its trim's rate grows by
+        // g · 1 kN/s per second
+        let trim = |k: usize| s[k] - heave_at(k as f64 * TS);
+        let rate = (trim(end) - trim(end - 1)) / TS;
         let expected = 0.05 * (t - 8.0 - TS) / M_PER_REV;
         assert!(
             (rate - expected).abs() < 0.01 * expected,
@@ -358,8 +377,8 @@ mod tests {
         );
     }
 
-    /// Started in CT, the switch holds the tension of its first sample: with the tension 1 kN
-    /// above it, the set-point pays out at g · 1 kN.
+    /// Started in CT, the switch holds the tension of its first sample: it compensates the heave,
+    /// and with the tension 1 kN above it trims the line out at g · 1 kN.
     #[test]
     fn starting_in_constant_tension_takes_the_first_tension() {
         let cfg = ModeConfig {
@@ -370,10 +389,14 @@ mod tests {
         let mut out = [0.0; 1];
         let line = Line::default();
         sw.set_points(&[0.5], line, TENSION, TS, &mut out);
-        assert_eq!(out[0], 0.0);
+        assert_eq!(out[0], 0.5);
         sw.set_points(&[0.5], line, TENSION + 1000.0, TS, &mut out);
         let w = sw.set_points(&[0.5], line, TENSION + 1000.0, TS, &mut out);
-        assert!((w[0] - 0.05 * TS / M_PER_REV).abs() < 1e-12, "{}", w[0]);
+        assert!(
+            (w[0] - 0.5 - 0.05 * TS / M_PER_REV).abs() < 1e-12,
+            "{}",
+            w[0]
+        );
     }
 
     #[test]

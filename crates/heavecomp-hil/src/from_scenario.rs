@@ -123,6 +123,7 @@ pub fn hil_config(
         key_file: Some(key_file.into()),
         operator: s.operator.clone(),
         mode_requests: s.mode_requests.clone(),
+        seabed: s.seabed,
         ..Default::default()
     })
 }

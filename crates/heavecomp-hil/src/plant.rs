@@ -28,6 +28,7 @@ use heavecomp_rt::runtime::{sender, RtError};
 use heavecomp_sim::plant::hydraulic::HydraulicPlant;
 use heavecomp_sim::plant::identified::IdentifiedPlant;
 use heavecomp_sim::plant::{AnyPlant, Plant, PlantConfig};
+use heavecomp_sim::seabed::PayloadState;
 use serde::{Deserialize, Serialize};
 use std::net::UdpSocket;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -90,6 +91,9 @@ pub struct HilConfig {
     /// `[time_s, mode]` on the plant asks for that mode (a scenario's `mode_requests`). Default
     /// none.
     pub mode_requests: Vec<(f64, heavecomp_core::modes::Mode)>,
+    /// The seabed under the payload on a cable (a scenario's `seabed`): the plant reports the
+    /// payload's touchdown and the seabed holds it from then on. Default none.
+    pub seabed: Option<heavecomp_sim::seabed::Seabed>,
     /// The ship's heave: MRU datagrams to the runtime and the winch's motion, until `duration_s`,
     /// else the end of the reference's scored span (a thesis case's 240 s) or its own length.
     /// Default none: the winch stands still and the motion comes from elsewhere (`replay`).
@@ -112,6 +116,7 @@ impl Default for HilConfig {
             epoch: 1,
             operator: None,
             mode_requests: Vec::new(),
+            seabed: None,
             heave: None,
         }
     }
@@ -134,6 +139,8 @@ pub struct HilSummary {
     pub position_rev: f64,
     /// With a `[heave]`: the datagrams sent and the runtime's scores against the true heave.
     pub heave: Option<HeaveSummary>,
+    /// With a `seabed`: the payload's first contact with it.
+    pub touchdown: Option<heavecomp_sim::seabed::Touchdown>,
 }
 
 /// Runs the HIL plant at real time (1 ms steps on the wall clock) on its sockets until
@@ -224,6 +231,17 @@ fn prepare(
             ));
         }
     }
+    if let Some(bed) = &cfg.seabed {
+        bed.validate()
+            .map_err(|e| RtError::Control(e.to_string()))?;
+        if !cfg.plant.has_payload() {
+            return Err(RtError::Control(
+                "seabed: a seabed needs a payload on an elastic cable (the hydraulic plant with \
+                 load.kind = cable)"
+                    .into(),
+            ));
+        }
+    }
     if !cfg.mode_requests.is_empty() && cfg.key_file.is_none() {
         return Err(RtError::Control(
             "mode_requests: a mode request travels in the authenticated feedback: give key_file"
@@ -304,6 +322,8 @@ pub struct HilWorld<P: Plant> {
     /// The line the operator has commanded so far, within its limits ([`HilConfig::operator`]):
     /// what the ship scores the drum about.
     line: CommandedLine,
+    /// The payload in the earth's frame at the last step (with a seabed, until it touches down).
+    payload_before: Option<PayloadState>,
 }
 
 impl<P: Plant> HilWorld<P> {
@@ -345,6 +365,7 @@ impl<P: Plant> HilWorld<P> {
             key,
             epoch: first_epoch,
             line: cfg_line,
+            payload_before: None,
         }
     }
 
@@ -429,7 +450,17 @@ impl<P: Plant> HilWorld<P> {
         };
         self.emit_motion(send);
         if let Some(ship) = self.ship.as_ref() {
-            self.plant.set_support(&mut self.x, ship.support(t));
+            let support = ship.support(t);
+            self.plant.set_support(&mut self.x, support);
+            if let (Some(bed), None) = (&self.cfg.seabed, self.summary.touchdown) {
+                let now = PayloadState {
+                    time_s: t,
+                    height_m: support.height_m + self.plant.payload_m(&self.x),
+                    velocity_mps: support.velocity_mps + self.plant.payload_velocity_mps(&self.x),
+                };
+                self.summary.touchdown = self.payload_before.and_then(|b| bed.touchdown(&b, &now));
+                self.payload_before = Some(now);
+            }
         }
         self.plant
             .step(&mut self.x, self.valve.with_dither(v, t), Self::DT_S);
@@ -525,7 +556,10 @@ impl AnyWorld {
             AnyPlant::Identified(p) => {
                 AnyWorld::Identified(HilWorld::new(p, valve, cfg, ship, key))
             }
-            AnyPlant::Hydraulic(p) => AnyWorld::Hydraulic(HilWorld::new(*p, valve, cfg, ship, key)),
+            AnyPlant::Hydraulic(p) => {
+                let p = p.on_seabed(cfg.seabed);
+                AnyWorld::Hydraulic(HilWorld::new(p, valve, cfg, ship, key))
+            }
         })
     }
 

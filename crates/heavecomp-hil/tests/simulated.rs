@@ -176,3 +176,71 @@ fn the_runtime_pays_out_the_operators_command_as_offline() {
     let ratio = plant.heave.unwrap().error_std_rev / offline.true_metrics.unwrap().error_std_rev;
     assert!((0.9..=1.1).contains(&ratio), "limited: {ratio}");
 }
+
+/// A landing on the HIL rig (simulated time): best lowers the 903 kg payload on 300 m of cable at
+/// 0.2 m/s through a Hs 2.5 m sea (the plant relays the joystick), it touches down on the seabed
+/// 6 m below, the operator stops, and the plant's mode selector asks for constant tension at
+/// 3 kN: the runtime takes it and holds the cable taut at about that while the ship heaves, the
+/// payload resting on the seabed.
+#[test]
+fn the_runtime_lands_a_payload_and_holds_it_in_constant_tension() {
+    let s = landing_scenario();
+    let (mut rt, hil) = (
+        rt_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
+        hil_config(&s, TSS1_20HZ, &rig_key()).unwrap(),
+    );
+    assert!(hil.seabed.is_some() && rt.modes.is_some());
+    let path = std::env::temp_dir().join(format!("heavecomp-landing-{}.jsonl", std::process::id()));
+    rt.telemetry.path = Some(path.clone());
+    let (summary, plant) = sim::run(&rt, &hil).unwrap();
+    let touchdown = plant.touchdown.expect("the payload reaches the seabed");
+    eprintln!("HIL landing: {touchdown:?}; runtime {summary:?}");
+    assert!((55.0..65.0).contains(&touchdown.time_s), "{touchdown:?}");
+    assert!(touchdown.speed_mps < 0.3, "{touchdown:?}");
+    // the offline run of the same scenario lands about as fast
+    let offline = heavecomp_sim::run(&s).unwrap().touchdown.unwrap();
+    eprintln!("offline: {offline:?}");
+    assert!((touchdown.speed_mps - offline.speed_mps).abs() < 0.1);
+    let ticks: Vec<serde_json::Value> = std::fs::read_to_string(&path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let told = ticks.iter().find(|r| r["event"] == "mode_request").unwrap();
+    assert_eq!(
+        (told["to"].as_str(), told["outcome"].as_str()),
+        (Some("constant_tension"), Some("accepted"))
+    );
+    let held: Vec<f64> = ticks
+        .iter()
+        .filter(|r| r["operating"] == "constant_tension" && r["t_s"].as_f64().unwrap() > 80.0)
+        .map(|r| r["tension_n"].as_f64().unwrap())
+        .collect();
+    assert!(held.len() > 300);
+    let mean = held.iter().sum::<f64>() / held.len() as f64;
+    eprintln!(
+        "CT tension from 80 s: mean {mean:.0} N, min {:.0}, max {:.0}",
+        held.iter().cloned().fold(f64::INFINITY, f64::min),
+        held.iter().cloned().fold(0.0, f64::max)
+    );
+    assert!((mean - 3000.0).abs() < 500.0, "{mean}");
+    assert!(
+        held.iter().all(|&t| t > 500.0),
+        "the cable never goes slack in CT"
+    );
+}
+
+/// The landing of [`the_runtime_lands_a_payload_and_holds_it_in_constant_tension`].
+fn landing_scenario() -> Scenario {
+    serde_json::from_str(
+        r#"{"plant": {"kind": "hydraulic", "load": {"kind": "cable", "length_m": 300.0}, "cbv": {"enabled": true}},
+            "controller": {"kind": "best"}, "preview": {"predicted": "ar-adaptive"},
+            "reference": {"kind": "sea", "spectrum": {"kind": "jonswap", "hs_m": 2.5, "tp_s": 8.0}, "seed": 31},
+            "duration_s": 110.0, "score_from_s": 20.0, "motion": {"resolution_m": 0.01},
+            "operator": {"pay_out_mps": [[30.0, 0.2], [62.0, 0.0]]},
+            "seabed": {"depth_m": 6.0},
+            "modes": {"tension_set_point_n": 3000.0},
+            "mode_requests": [[64.0, "constant_tension"]]}"#,
+    )
+    .unwrap()
+}

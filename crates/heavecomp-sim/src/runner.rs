@@ -64,8 +64,7 @@ pub struct RunResult {
     pub fault: Option<RunFault>,
     /// Peak pressures, cavitation and relief (hydraulic plant).
     pub hydraulics: Option<HydraulicReport>,
-    /// With a seabed, the payload's first contact with it, where the trace ends; `None` if it
-    /// never reached it.
+    /// With a seabed, the payload's first contact with it; `None` if it never reached it.
     pub touchdown: Option<Touchdown>,
     /// Each mode request and what followed it ([`TransitionReport`]).
     pub transitions: Vec<TransitionReport>,
@@ -159,7 +158,7 @@ struct Simulated {
     wanted: Vec<f64>,
     /// The mode requests: when, from, to, and what the switch did.
     transitions: Vec<(f64, Mode, Mode, Transfer)>,
-    /// The payload's first contact with the seabed, where the run ended.
+    /// The payload's first contact with the seabed.
     touchdown: Option<Touchdown>,
     fault: Option<RunFault>,
     hydraulics: Option<HydraulicReport>,
@@ -307,7 +306,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
             stop,
         ),
         AnyPlant::Hydraulic(p) => simulate(
-            &p.on_drum(drum),
+            &p.on_drum(drum).on_seabed(s.seabed),
             &mut lp,
             Environment {
                 drive: &drive,
@@ -510,12 +509,14 @@ fn simulate<P: Plant, C: Controller>(
                     heave_window
                 };
                 let t0 = Instant::now();
+                // (constant tension holds the payload by its tension: no damping from it)
+                let damping = switch.as_ref().is_none_or(ModeSwitch::damps_payload);
                 let out = lp.step_with_tension(
                     &Observation {
                         position_rev: theta,
                         reference_rev: window,
                     },
-                    plant.tension_n(&x),
+                    if damping { tension } else { f64::NAN },
                 );
                 let ns = t0.elapsed().as_nanos() as f64;
                 wanted.push(nominal0);
@@ -552,22 +553,23 @@ fn simulate<P: Plant, C: Controller>(
         tr.payload_m
             .push(z + plant.payload_m(&x) + line * M_PER_REV);
         tr.tension_n.push(plant.tension_n(&x));
-        if let Some(bed) = seabed {
-            let now = PayloadState {
-                time_s: t_k,
-                height_m: z + plant.payload_m(&x),
-                velocity_mps: winch::velocity_mps(h, ts, k) + plant.payload_velocity_mps(&x),
-            };
-            touchdown = payload_before.and_then(|before| bed.touchdown(&before, &now));
-            if touchdown.is_some() {
-                break;
-            }
-            payload_before = Some(now);
-        }
         for s in 0..substeps {
             let t = t_k + s as f64 * dt;
+            let f = s as f64 / substeps as f64;
             if !h.is_empty() {
-                plant.set_support(&mut x, winch::support(h, ts, k, s as f64 / substeps as f64));
+                let support = winch::support(h, ts, k, f);
+                plant.set_support(&mut x, support);
+                if let (Some(bed), None) = (seabed, touchdown) {
+                    // the payload in the earth's frame at every plant step: the first contact, at
+                    // the plant's resolution (the seabed stops it within a sample)
+                    let now = PayloadState {
+                        time_s: t,
+                        height_m: support.height_m + plant.payload_m(&x),
+                        velocity_mps: support.velocity_mps + plant.payload_velocity_mps(&x),
+                    };
+                    touchdown = payload_before.and_then(|before| bed.touchdown(&before, &now));
+                    payload_before = Some(now);
+                }
             }
             let v = match profile {
                 Some(p) => p.at(t),

@@ -75,7 +75,7 @@ pub struct Scenario {
     /// metres of line through it. Default none: the testbed's single-layer 0.4064 m drum.
     pub drum: Option<DrumConfig>,
     /// The seabed the payload on an elastic cable is landed on ([`Seabed`]): the run reports the
-    /// touchdown and ends there. Default none.
+    /// touchdown, and the seabed holds it from then on. Default none.
     pub seabed: Option<Seabed>,
     /// The operating modes and their transfer ([`heavecomp_core::modes`]). Default none: AHC
     /// throughout, as the thesis ran it.

@@ -3,17 +3,23 @@
 //! structure is landed at a few tenths of a metre per second at most).
 //!
 //! ```text
-//! zₚ(k) = z(k) + y(k)            the payload's height in the earth's frame from where it hung at the
-//!                                start: the winch's heave z = M (h(k) − h(0)) plus the payload's
-//!                                height y relative to the winch
-//! vₚ(k) = ż(k) + ẏ(k)            ż = M (h(k+1) − h(k−1)) / (2 ts), the winch velocity the payload
-//!                                feels (crate::winch)
-//! touchdown: the first k with zₚ(k) ≤ −D, interpolated linearly between samples k−1 and k:
-//!     f = (zₚ(k−1) + D) / (zₚ(k−1) − zₚ(k)),  t = t(k−1) + f ts,  speed = −((1 − f) vₚ(k−1) + f vₚ(k))
+//! zₚ = z + y                     the payload's height in the earth's frame from where it hung at the
+//!                                start: the winch's heave z plus the payload's height y relative to
+//!                                the winch, at every plant step
+//! vₚ = ż + ẏ                     its velocity (ż the winch velocity the payload feels, crate::winch)
+//! touchdown: the first step j with zₚ(j) ≤ −D, interpolated linearly between steps j−1 and j:
+//!     f = (zₚ(j−1) + D) / (zₚ(j−1) − zₚ(j)),  t = t(j−1) + f dt,  speed = −((1 − f) vₚ(j−1) + f vₚ(j))
 //! ```
 //!
-//! The run ends at the touchdown: the seabed's reaction (a payload resting on it, a constant-tension
-//! mode) is not modelled.
+//! The seabed then holds the payload up, as a spring and damper under it (a mud mat on soft soil):
+//!
+//! ```text
+//! p = −D − zₚ                        how far the payload is pressed into the seabed
+//! R = max(0, k_s p − c_s vₚ) for p > 0, else 0,   c_s = 2 ζ_s √(k_s m)
+//! ```
+//!
+//! so a payload landed and still lowered slackens its cable, and a constant-tension mode can hold
+//! it there (heavecomp_core::modes).
 
 use heavecomp_core::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -24,6 +30,21 @@ use serde::{Deserialize, Serialize};
 pub struct Seabed {
     /// Its depth below where the payload hung at the start, D [m], in (0, 10 000].
     pub depth_m: f64,
+    /// Its stiffness under the payload k_s [N/m], > 0. Default 1e6 **[A]** (a mud mat on soft
+    /// clay: a few centimetres of settlement under a tonne).
+    #[serde(default = "default_stiffness")]
+    pub stiffness_n_per_m: f64,
+    /// Its damping ratio with the payload ζ_s, ≥ 0. Default 0.5 **[A]**.
+    #[serde(default = "default_damping")]
+    pub damping_ratio: f64,
+}
+
+fn default_stiffness() -> f64 {
+    1e6
+}
+
+fn default_damping() -> f64 {
+    0.5
 }
 
 /// The payload's first contact with the seabed.
@@ -35,7 +56,7 @@ pub struct Touchdown {
     pub speed_mps: f64,
 }
 
-/// The payload in the earth's frame at one sample.
+/// The payload in the earth's frame at one instant.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PayloadState {
     /// Time [s].
@@ -47,17 +68,50 @@ pub struct PayloadState {
 }
 
 impl Seabed {
-    /// Checks the depth (field `seabed.depth_m`).
+    /// A seabed `depth_m` below the payload's start with the default soil.
+    pub fn at(depth_m: f64) -> Self {
+        Self {
+            depth_m,
+            stiffness_n_per_m: default_stiffness(),
+            damping_ratio: default_damping(),
+        }
+    }
+
+    /// Checks the fields (paths `seabed.*`).
     pub fn validate(&self) -> Result<(), ConfigError> {
-        heavecomp_core::error::check_range(
+        use heavecomp_core::error::check_range;
+        check_range(
             "seabed.depth_m",
             self.depth_m,
             self.depth_m > 0.0 && self.depth_m <= 10_000.0,
             "in (0, 10000] m",
+        )?;
+        check_range(
+            "seabed.stiffness_n_per_m",
+            self.stiffness_n_per_m,
+            self.stiffness_n_per_m > 0.0,
+            "> 0 N/m",
+        )?;
+        check_range(
+            "seabed.damping_ratio",
+            self.damping_ratio,
+            self.damping_ratio >= 0.0,
+            ">= 0",
         )
     }
 
-    /// The touchdown between two consecutive samples, if the payload reaches the seabed at the
+    /// The seabed's push on a payload of `mass_kg` at `height_m`, moving at `velocity_mps` (up),
+    /// in the earth's frame from where it started (module docs) [N, up].
+    pub fn reaction_n(&self, height_m: f64, velocity_mps: f64, mass_kg: f64) -> f64 {
+        let pressed = -self.depth_m - height_m;
+        if pressed <= 0.0 {
+            return 0.0;
+        }
+        let c = 2.0 * self.damping_ratio * (self.stiffness_n_per_m * mass_kg).sqrt();
+        (self.stiffness_n_per_m * pressed - c * velocity_mps).max(0.0)
+    }
+
+    /// The touchdown between two consecutive states, if the payload reaches the seabed at the
     /// later one (module docs).
     pub fn touchdown(&self, before: &PayloadState, now: &PayloadState) -> Option<Touchdown> {
         let floor = -self.depth_m;
@@ -86,7 +140,7 @@ mod tests {
 
     #[test]
     fn the_crossing_is_interpolated_between_samples() {
-        let bed = Seabed { depth_m: 10.0 };
+        let bed = Seabed::at(10.0);
         let t = bed
             .touchdown(&at(1.0, -9.9, -0.2), &at(1.05, -10.3, -0.6))
             .unwrap();
@@ -104,9 +158,19 @@ mod tests {
     }
 
     #[test]
+    fn the_seabed_pushes_only_on_a_payload_pressed_into_it() {
+        let bed = Seabed::at(10.0);
+        assert_eq!(bed.reaction_n(-9.99, -1.0, 903.0), 0.0);
+        assert!((bed.reaction_n(-10.01, 0.0, 903.0) - 1e4).abs() < 1e-6);
+        // moving down into it, its damping adds; bouncing off fast, it lets go (never pulls)
+        assert!(bed.reaction_n(-10.01, -0.1, 903.0) > 1e4);
+        assert_eq!(bed.reaction_n(-10.001, 5.0, 903.0), 0.0);
+    }
+
+    #[test]
     fn a_bad_depth_names_the_field() {
         for d in [0.0, -1.0, f64::NAN, 2e4] {
-            let e = Seabed { depth_m: d }.validate().unwrap_err().to_string();
+            let e = Seabed::at(d).validate().unwrap_err().to_string();
             assert!(e.starts_with("seabed.depth_m"), "{e}");
         }
     }

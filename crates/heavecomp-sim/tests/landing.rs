@@ -1,5 +1,5 @@
 //! Landing a payload on the seabed (a scenario's `seabed`): lowered at a steady speed through a
-//! sea while the winch compensates, it touches down near that speed; the run ends there.
+//! sea while the winch compensates, it touches down near that speed, and the seabed then holds it.
 
 use heavecomp_core::pipeline::ControllerConfig;
 use heavecomp_sim::operator::OperatorCommand;
@@ -53,41 +53,57 @@ fn earth_height_m(r: &RunResult, k: usize, line_mps: f64, from_s: f64) -> f64 {
 
 #[test]
 fn a_still_ship_lands_the_payload_near_the_lowering_speed() {
-    let r = run(&lowering(0.0, Some(Seabed { depth_m: 3.0 }), cable())).unwrap();
+    let r = run(&lowering(0.0, Some(Seabed::at(3.0)), cable())).unwrap();
     let t = r.touchdown.expect("it reaches the seabed");
     // 3 m at 0.2 m/s from 2 s, the winch's lag behind the command, the payload's bounce on 300 m
     assert!((16.0..18.0).contains(&t.time_s), "{t:?}");
     assert!((0.1..0.35).contains(&t.speed_mps), "{t:?}");
-    assert!(*r.trace.time_s.last().unwrap() < t.time_s + 0.05);
+    // the seabed holds it (pressed in by its weight over k_s) and the line paid out on slackens
+    let end = r.trace.len() - 1;
+    let rest = -3.0 - 903.0 * heavecomp_core::units::G / 1e6;
+    assert!(
+        (earth_height_m(&r, end, 0.2, 2.0) - rest).abs() < 0.01,
+        "{}",
+        earth_height_m(&r, end, 0.2, 2.0)
+    );
+    assert!(r.trace.tension_n[end] < 100.0, "{}", r.trace.tension_n[end]);
 }
 
 #[test]
 fn the_touchdown_speed_is_the_payloads_own_in_the_earths_frame() {
-    // a heaving ship: the payload's earth-frame speed over the last sample before it lands
+    // a heaving ship: the payload's earth-frame speed over the sample in which it reaches the
+    // seabed's depth, in the same run without a seabed there (its motion up to the contact is the
+    // same; the seabed stops it within the sample)
     for amplitude in [0.5, 1.0] {
-        let r = run(&lowering(amplitude, Some(Seabed { depth_m: 3.0 }), cable())).unwrap();
-        let t = r.touchdown.unwrap();
-        let k = r.trace.len() - 1;
-        let fall = earth_height_m(&r, k - 1, 0.2, 2.0) - earth_height_m(&r, k, 0.2, 2.0);
-        assert!(
-            earth_height_m(&r, k, 0.2, 2.0) <= -3.0 && earth_height_m(&r, k - 1, 0.2, 2.0) > -3.0
+        let t = run(&lowering(amplitude, Some(Seabed::at(3.0)), cable()))
+            .unwrap()
+            .touchdown
+            .unwrap();
+        let free = run(&lowering(amplitude, None, cable())).unwrap();
+        let k = free
+            .trace
+            .time_s
+            .iter()
+            .position(|&s| s >= t.time_s)
+            .unwrap();
+        let (before, after) = (
+            earth_height_m(&free, k - 1, 0.2, 2.0),
+            earth_height_m(&free, k, 0.2, 2.0),
         );
-        assert!(
-            (t.speed_mps - fall / 0.05).abs() < 0.05,
-            "{t:?} {}",
-            fall / 0.05
-        );
+        assert!(before > -3.0 && after <= -3.0, "{before} {after}");
+        let fall = (before - after) / 0.05;
+        assert!((t.speed_mps - fall).abs() < 0.05, "{t:?} {fall}");
     }
 }
 
 #[test]
 fn no_touchdown_above_the_seabed_and_a_seabed_needs_a_payload() {
-    let r = run(&lowering(0.0, Some(Seabed { depth_m: 100.0 }), cable())).unwrap();
+    let r = run(&lowering(0.0, Some(Seabed::at(100.0)), cable())).unwrap();
     assert_eq!(r.touchdown, None);
     assert_eq!(r.trace.len(), 601);
     let e = run(&lowering(
         0.0,
-        Some(Seabed { depth_m: 3.0 }),
+        Some(Seabed::at(3.0)),
         PlantConfig::default(),
     ))
     .unwrap_err()

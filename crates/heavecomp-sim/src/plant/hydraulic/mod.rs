@@ -33,6 +33,7 @@ pub mod pump;
 pub mod valve;
 
 use super::{Plant, PlantFault, Support};
+use crate::seabed::Seabed;
 use cbv::{Cbv, CbvParams};
 use check::{non_negative, positive};
 use fluid::{Oil, OilParams};
@@ -308,6 +309,8 @@ pub struct HydraulicPlant {
     load: Load,
     /// The drum the cable winds on, if layered (else the testbed's, radius r_d).
     drum: Option<Drum>,
+    /// The seabed under the payload, if any.
+    seabed: Option<Seabed>,
     j_tot: f64,
     /// Volumes [m³]: A, B (motor side), B at the valve.
     v_a: f64,
@@ -413,6 +416,7 @@ impl HydraulicPlant {
             cbv,
             load,
             drum: None,
+            seabed: None,
             j_tot,
             ros: Ros2::new(integrated, depends, scale, atol, 1e-2),
             active,
@@ -423,6 +427,12 @@ impl HydraulicPlant {
     /// the wire leaves at follow the drum's layers (module docs of [`load`]).
     pub fn on_drum(mut self, drum: Option<Drum>) -> Self {
         self.drum = drum;
+        self
+    }
+
+    /// The plant with a seabed under its payload ([`Seabed::reaction_n`]).
+    pub fn on_seabed(mut self, seabed: Option<Seabed>) -> Self {
+        self.seabed = seabed;
         self
     }
 
@@ -604,13 +614,13 @@ impl HydraulicPlant {
         if let Load::Cable(c) = &self.load {
             // y, v are the payload's height and velocity relative to the winch, whose frame
             // moves with `support`
-            let f = c.forces(
-                self.paid_out(y[THETA]).0,
-                support.height_m + y[Y],
-                support.velocity_mps + y[V],
-            );
+            let (height, velocity) = (support.height_m + y[Y], support.velocity_mps + y[V]);
+            let f = c.forces(self.paid_out(y[THETA]).0, height, velocity);
+            let bed = self
+                .seabed
+                .map_or(0.0, |b| b.reaction_n(height, velocity, c.m));
             dy[Y] = y[V];
-            dy[V] = (fl.f_cable - f.down_n) / f.mass_kg - support.accel_mps2;
+            dy[V] = (fl.f_cable + bed - f.down_n) / f.mass_kg - support.accel_mps2;
         }
     }
 
