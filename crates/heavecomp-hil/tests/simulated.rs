@@ -230,17 +230,8 @@ fn the_runtime_lands_a_payload_and_holds_it_in_constant_tension() {
     );
 }
 
-/// The landing of [`the_runtime_lands_a_payload_and_holds_it_in_constant_tension`].
+/// The landing of [`the_runtime_lands_a_payload_and_holds_it_in_constant_tension`]: the scenario
+/// file users run.
 fn landing_scenario() -> Scenario {
-    serde_json::from_str(
-        r#"{"plant": {"kind": "hydraulic", "load": {"kind": "cable", "length_m": 300.0}, "cbv": {"enabled": true}},
-            "controller": {"kind": "best"}, "preview": {"predicted": "ar-adaptive"},
-            "reference": {"kind": "sea", "spectrum": {"kind": "jonswap", "hs_m": 2.5, "tp_s": 8.0}, "seed": 31},
-            "duration_s": 110.0, "score_from_s": 20.0, "motion": {"resolution_m": 0.01},
-            "operator": {"pay_out_mps": [[30.0, 0.2], [62.0, 0.0]]},
-            "seabed": {"depth_m": 6.0},
-            "modes": {"tension_set_point_n": 3000.0},
-            "mode_requests": [[64.0, "constant_tension"]]}"#,
-    )
-    .unwrap()
+    toml::from_str(include_str!("../../../examples/scenarios/landing.toml")).unwrap()
 }
