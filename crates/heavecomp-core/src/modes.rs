@@ -159,11 +159,10 @@ impl ModeSwitch {
         self.mode
     }
 
-    /// Whether the payload damping from the tension may act (`pipeline::PayloadCompensation`):
-    /// not in constant tension, where the tension is the set-point's own and the payload rests or
-    /// is moored rather than bouncing on the cable.
-    pub fn damps_payload(&self) -> bool {
-        self.mode != Mode::ConstantTension
+    /// The tension constant tension holds [N], in that mode (`None` in the others): what the
+    /// payload damping takes its estimate about then ([`crate::pipeline::ControlLoop::take_tension_about`]).
+    pub fn held_tension_n(&self) -> Option<f64> {
+        (self.mode == Mode::ConstantTension).then_some(self.ct_tension_n)
     }
 
     /// Asks for `mode`; it takes effect at the next [`Self::set_points`]. Constant tension needs a

@@ -298,6 +298,8 @@ pub struct ControlLoop<C: Controller = AnyController> {
     payload: Option<PayloadCompensation>,
     /// the payload velocity estimate ṗ [m/s] ([`PayloadCompensation`])
     payload_velocity: f64,
+    /// the tension the velocity estimate is taken about, if not the configured static one
+    tension_reference: Option<f64>,
     /// the shifted set-point window (allocated once, the controller's preview length)
     shifted: Vec<f64>,
 }
@@ -327,8 +329,17 @@ impl<C: Controller> ControlLoop<C> {
             valve: ValveCorrection::new(valve)?,
             payload: None,
             payload_velocity: 0.0,
+            tension_reference: None,
             shifted,
         })
+    }
+
+    /// With [`PayloadCompensation`], the tension its velocity estimate is taken about from now on
+    /// [N]; `None`: its configured static tension. A constant-tension mode holds the payload at
+    /// its own set-point ([`crate::modes`]), so a payload held there counts as still, and the
+    /// change is smooth (the estimate is a state, only its rate changes).
+    pub fn take_tension_about(&mut self, tension_n: Option<f64>) {
+        self.tension_reference = tension_n.filter(|t| t.is_finite());
     }
 
     /// One controller sample with the cable tension measured at the same instant [N] (NaN: not
@@ -344,7 +355,7 @@ impl<C: Controller> ControlLoop<C> {
         };
         let ts = self.controller.ts_s();
         self.payload_velocity = libm::exp(-ts / p.leak_s) * self.payload_velocity
-            + ts * (tension_n - p.static_tension_n) / p.mass_kg();
+            + ts * (tension_n - self.tension_reference.unwrap_or(p.static_tension_n)) / p.mass_kg();
         let shift = p.shift_rev(self.payload_velocity);
         let n = obs.reference_rev.len().min(self.shifted.len());
         for (dst, r) in self.shifted[..n].iter_mut().zip(obs.reference_rev) {
@@ -472,6 +483,17 @@ mod tests {
             lp.step_with_tension(&obs, f64::NAN).model_v,
             plain.step(&obs).model_v
         );
+        assert_eq!(lp.payload_velocity, 0.0);
+        // about another tension (constant tension's, 3 kN): at it the estimate stays 0, 903 N over
+        // it integrates as 903 N over the weight did; back to the weight's reference with None
+        lp.take_tension_about(Some(3000.0));
+        lp.step_with_tension(&obs, 3000.0);
+        assert_eq!(lp.payload_velocity, 0.0);
+        lp.step_with_tension(&obs, 3903.0);
+        assert!((lp.payload_velocity - 0.05).abs() < 1e-12);
+        lp.take_tension_about(None);
+        lp.step_with_tension(&obs, f64::NAN);
+        lp.step_with_tension(&obs, payload.static_tension_n);
         assert_eq!(lp.payload_velocity, 0.0);
         let bad = LoopConfig {
             payload: Some(PayloadCompensation {

@@ -120,7 +120,7 @@ pub struct Summary {
     pub hold_periods: u64,
     /// Tracking error std over the periods in `Run` [rev].
     pub error_std_rev: f64,
-    /// With `control.payload`: periods in `Run` undamped (no valid tension, or constant tension).
+    /// With `control.payload`: periods in `Run` without a valid tension, so undamped.
     pub undamped_periods: u64,
 }
 
@@ -598,12 +598,11 @@ fn run_loop(
                     position_rev: p,
                     reference_rev: &with_operator[..len],
                 };
-                // (constant tension holds the payload by its tension: no damping from it)
-                let held = switch.as_ref().is_some_and(|s| !s.damps_payload());
-                let damping_tension = tension.filter(|_| !held);
-                let out = lp.step_with_tension(&obs, damping_tension.unwrap_or(f64::NAN));
+                // (constant tension holds the payload still at its own tension)
+                lp.take_tension_about(switch.as_ref().and_then(ModeSwitch::held_tension_n));
+                let out = lp.step_with_tension(&obs, tension.unwrap_or(f64::NAN));
                 if damping {
-                    let on = damping_tension.is_some();
+                    let on = tension.is_some();
                     undamped += u64::from(!on);
                     if damped != Some(on) {
                         damped = Some(on);
@@ -612,11 +611,7 @@ fn run_loop(
                             k,
                             t_s: now,
                             on,
-                            reason: match (on, held) {
-                                (true, _) => "tension",
-                                (false, true) => "constant_tension",
-                                (false, false) => "no_tension",
-                            },
+                            reason: if on { "tension" } else { "no_tension" },
                         });
                     }
                 }

@@ -509,14 +509,14 @@ fn simulate<P: Plant, C: Controller>(
                     heave_window
                 };
                 let t0 = Instant::now();
-                // (constant tension holds the payload by its tension: no damping from it)
-                let damping = switch.as_ref().is_none_or(ModeSwitch::damps_payload);
+                // (constant tension holds the payload still at its own tension)
+                lp.take_tension_about(switch.as_ref().and_then(ModeSwitch::held_tension_n));
                 let out = lp.step_with_tension(
                     &Observation {
                         position_rev: theta,
                         reference_rev: window,
                     },
-                    if damping { tension } else { f64::NAN },
+                    tension,
                 );
                 let ns = t0.elapsed().as_nanos() as f64;
                 wanted.push(nominal0);
