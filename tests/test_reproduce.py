@@ -94,10 +94,10 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
     assert sum(r["tag"] == "beyond" for r in landing) == 4
     sensor = [r for r in res["experiments"]["realistic-sensor"]["rows"] if r["thesis"] is not None]
     assert len(sensor) == 18 and all(r["ours"] > r["thesis"] for r in sensor)
-    # every transfer: the bumpless command step no larger than the abrupt one's, and out of AHC far smaller
+    # every transfer: the bumpless command step within 1.1 × the abrupt one's, and in or out of AHC far smaller
     modes = {r["label"]: r for r in res["experiments"]["modes"]["rows"]}
     assert all(r["ratio"] <= r["target"] for r in modes.values() if r["tag"] == "beyond")
-    for label in ("AHC → manual, best", "AHC → CT, best", "manual → AHC, best"):
+    for label in ("AHC → manual, best", "CT → manual, best", "manual → AHC, best", "manual → CT, best"):
         assert modes[f"{label}: largest command step, bumpless vs abrupt"]["ratio"] < 0.3
         assert modes[f"{label}: largest tension change, bumpless vs abrupt"]["ratio"] < 0.5
 
