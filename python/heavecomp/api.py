@@ -72,6 +72,7 @@ def scenario(
     seabed_depth_m: float | None = None,
     motion: dict[str, Any] | None = None,
     drum: dict[str, Any] | None = None,
+    safety: dict[str, Any] | None = None,
     preview: str | None = None,
     load_nm: float | None = None,
     cbv: bool | None = None,
@@ -111,9 +112,12 @@ def scenario(
     the drum in layers (fields of the Rust ``DrumConfig``: ``layers``, ``width_m``,
     ``wire_diameter_mm``, ``first_layer_diameter_m``, ``paid_out_m``, ``fixed_radius``; the given
     ones override the base's): the set-point follows the layer's radius and ``error_std_m`` is in
-    metres of line through it. ``tuned`` (``controller="best"`` only) replaces
-    the default recorded tuned values: a recorded profile's name (``"noisy-sensor"``,
-    :data:`heavecomp.tuned.PROFILES`), a file ``heavecomp tune`` wrote, or a dict of values.
+    metres of line through it. ``safety`` guards the line (fields of the Rust ``SafetyConfig``:
+    ``overload_n`` and ``render_mps`` render above a tension, ``slack_n`` reports a slack wire,
+    ``min_line_m``/``max_line_m`` are the drum's end limits on the whole set-point). ``tuned``
+    (``controller="best"`` only) replaces the default recorded tuned values: a recorded profile's
+    name (``"noisy-sensor"``, :data:`heavecomp.tuned.PROFILES`), a file ``heavecomp tune`` wrote, or
+    a dict of values.
     """
     if base:
         check_nesting(base, "scenario")
@@ -194,7 +198,7 @@ def scenario(
         s["operator"] = {"pay_out_mps": [list(step) for step in pay_out_mps]}
     if seabed_depth_m is not None:
         s["seabed"] = {"depth_m": seabed_depth_m}
-    for table, fields in (("motion", motion), ("drum", drum)):
+    for table, fields in (("motion", motion), ("drum", drum), ("safety", safety)):
         given = {k: v for k, v in (fields or {}).items() if v is not None}
         if given:
             s[table] = {**(s.get(table) or {}), **given}

@@ -553,6 +553,10 @@ def _print_summary(res, s: dict[str, Any]) -> None:
         t.add_row("touchdown", f"{td['speed_mps']:.3f} m/s", f"at {td['time_s']:.2f} s")
     elif res.scenario.get("seabed"):
         t.add_row("touchdown", "none", "the payload never reached the seabed")
+    if "safety" in s:
+        g = s["safety"]
+        t.add_row("line guard", f"rendered {g['rendered_m']:.2f} m in {g['rendering_s']:.2f} s",
+                  f"slack {g['slack_s']:.2f} s, at an end limit {g['at_limit_s']:.2f} s")  # fmt: skip
     st = s["solve_time_us"]
     if st["median"] == st["median"]:
         t.add_row("control step", f"median {st['median']:.2f} µs", f"p99 {st['p99']:.2f} µs")

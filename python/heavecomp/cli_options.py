@@ -319,6 +319,25 @@ OPTIONS: tuple[Opt, ...] = (
         fields=("motion.latency_s",),
         default=("default", "motion.latency_s"),
     ),
+    # the line guard
+    *(
+        _opt(name, flag, float, text, "scenario", f"safety.{name}", fields=(f"safety.{name}",))
+        for name, flag, text in (
+            ("overload_n", "--overload-n", "Render (pay out) while the cable tension is above this [N]."),
+            ("render_mps", "--render-mps", "The rendering speed [m/s of line]."),
+            ("slack_n", "--slack-n", "Report the wire slack below this tension [N]."),
+            (
+                "min_line_m",
+                "--min-line-m",
+                "The drum's end limit hauling in [m from the start, <= 0], the compensation in it.",
+            ),
+            (
+                "max_line_m",
+                "--max-line-m",
+                "The drum's end limit paying out [m from the start, >= 0], the compensation in it.",
+            ),
+        )
+    ),
     # the drum's layers
     *(
         _opt(name, flag, kind, text, "scenario", f"drum.{field}", fields=(f"drum.{field}",))

@@ -129,6 +129,17 @@ class TransitionReport:
 
 
 @dataclass(frozen=True)
+class SafetyReport:
+    """What the line guard (a scenario's ``safety``) did: the time it rendered, saw the wire slack and
+    held the set-point at an end limit [s], and the line it rendered [m]."""
+
+    rendering_s: float
+    slack_s: float
+    at_limit_s: float
+    rendered_m: float
+
+
+@dataclass(frozen=True)
 class RunResult:
     """Everything one run produced, plus the fully resolved scenario that produced it.
 
@@ -137,7 +148,8 @@ class RunResult:
     noise-free set-point: the load's own motion, and ``sensor_metrics`` the sensor's own error (what
     the controller read less the true set-point). On an elastic cable ``payload_metrics`` are the
     statistics of the payload's own motion in the earth's frame (``trace.payload_m``), what heave
-    compensation is for. ``transitions`` report each mode request. With a seabed, ``touchdown`` is
+    compensation is for. ``transitions`` report each mode request, ``safety`` what the line guard
+    did. With a seabed, ``touchdown`` is
     the payload's first contact with it (``None`` if it never reached it)."""
 
     trace: Trace
@@ -154,6 +166,7 @@ class RunResult:
     payload_metrics: Metrics | None = None
     touchdown: Touchdown | None = None
     transitions: tuple[TransitionReport, ...] = ()
+    safety: SafetyReport | None = None
 
     @classmethod
     def _from_core(cls, d: dict[str, Any], scenario: dict[str, Any]) -> RunResult:
@@ -184,6 +197,7 @@ class RunResult:
                 )
                 for t in d.get("transitions") or ()
             ),
+            safety=SafetyReport(**d["safety"]) if d.get("safety") else None,
         )
 
     def summary(self) -> dict[str, Any]:
@@ -210,6 +224,8 @@ class RunResult:
             out["touchdown"] = asdict(self.touchdown)
         if self.transitions:
             out["transitions"] = [asdict(t) for t in self.transitions]
+        if self.safety is not None:
+            out["safety"] = asdict(self.safety)
         out["fault"] = asdict(self.fault) if self.fault else None
         return out
 

@@ -15,6 +15,7 @@
 //! * [`operator`] — the operator's pay-out command superposed on the compensation, previewed held.
 //! * [`drum`] — a layered winch drum: the revolutions that pay out a length of line.
 //! * [`modes`] — manual, AHC and constant tension, and the bumpless transfer between them.
+//! * [`safety`] — the line guard: overload rendering, slack-wire detection, the drum's end limits.
 //!
 //! Rules: SI units inside (the thesis's motor revolutions and volts are kept where the thesis's
 //! models are written in them, and every such field says so in its name); configuration is validated
@@ -41,6 +42,7 @@ pub mod pipeline;
 pub mod predict;
 pub mod preview;
 pub mod qp;
+pub mod safety;
 pub mod signals;
 pub mod units;
 pub mod valve;

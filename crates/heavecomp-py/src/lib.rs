@@ -262,6 +262,7 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
     out.set_item("hydraulics", pythonize::pythonize(py, &r.hydraulics)?)?;
     out.set_item("touchdown", pythonize::pythonize(py, &r.touchdown)?)?;
     out.set_item("transitions", pythonize::pythonize(py, &r.transitions)?)?;
+    out.set_item("safety", pythonize::pythonize(py, &r.safety)?)?;
     Ok(out)
 }
 
@@ -270,7 +271,7 @@ fn result_to_py<'py>(py: Python<'py>, r: RunResult) -> PyResult<Bound<'py, PyDic
 /// reference's, against the noise-free set-point; else None), `payload_metrics` (an elastic
 /// cable's payload motion; else None), `touchdown` (with a seabed, the payload's first contact;
 /// else None), `transitions` (each mode request and the largest command step and tension change
-/// after it), `solve_time`, `wall_time_s`,
+/// after it), `safety` (with a line guard, what it did; else None), `solve_time`, `wall_time_s`,
 /// `controller` and `plant`, and `scenario`: the scenario as it ran (`Scenario::resolve`).
 /// Releases the GIL while simulating.
 #[pyfunction]

@@ -27,6 +27,7 @@ use heavecomp_core::modes::{Line, Mode, ModeConfig, ModeSwitch, Transfer};
 use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::pipeline::{ControlLoop, Controller};
 use heavecomp_core::preview::Previewer;
+use heavecomp_core::safety::{LineGuard, SafetyConfig};
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
 use serde::Serialize;
@@ -68,6 +69,21 @@ pub struct RunResult {
     pub touchdown: Option<Touchdown>,
     /// Each mode request and what followed it ([`TransitionReport`]).
     pub transitions: Vec<TransitionReport>,
+    /// With a line guard (`safety`), what it did.
+    pub safety: Option<SafetyReport>,
+}
+
+/// What the line guard did over a run ([`heavecomp_core::safety`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct SafetyReport {
+    /// Time spent rendering [s].
+    pub rendering_s: f64,
+    /// Time the wire was slack [s].
+    pub slack_s: f64,
+    /// Time the set-point was held at an end limit [s].
+    pub at_limit_s: f64,
+    /// The line rendered [m].
+    pub rendered_m: f64,
 }
 
 /// A mode request and the [`TRANSFER_WINDOW_S`] after it.
@@ -158,6 +174,8 @@ struct Simulated {
     wanted: Vec<f64>,
     /// The mode requests: when, from, to, and what the switch did.
     transitions: Vec<(f64, Mode, Mode, Transfer)>,
+    /// What the line guard did.
+    safety: Option<SafetyReport>,
     /// The payload's first contact with the seabed.
     touchdown: Option<Touchdown>,
     fault: Option<RunFault>,
@@ -263,6 +281,13 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
             *m
         }
     };
+    if s.safety.is_some() && matches!(drive, Drive::Valve(_)) {
+        return Err(heavecomp_core::ConfigError::Inconsistent {
+            field: "safety",
+            reason: "an open-loop run has no set-point to guard".into(),
+        }
+        .into());
+    }
     if let Some(bed) = &s.seabed {
         bed.validate()?;
         if !s.plant.has_payload() {
@@ -282,6 +307,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         delay_steps: s.command_delay_steps(ts)?,
     };
     let Simulated {
+        safety,
         trace,
         lines,
         wanted,
@@ -300,6 +326,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
                 drum: drum.as_ref(),
                 seabed: s.seabed.as_ref(),
                 modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
+                safety: s.safety.as_ref(),
             },
             &mut preview,
             timing,
@@ -315,6 +342,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
                 drum: drum.as_ref(),
                 seabed: s.seabed.as_ref(),
                 modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
+                safety: s.safety.as_ref(),
             },
             &mut preview,
             timing,
@@ -358,6 +386,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         metrics,
         touchdown,
         transitions: transition_reports(&trace, &transitions),
+        safety,
         true_metrics,
         sensor_metrics,
         payload_metrics,
@@ -401,6 +430,7 @@ struct Environment<'a> {
     drum: Option<&'a Drum>,
     seabed: Option<&'a Seabed>,
     modes: Option<(&'a ModeConfig, &'a [(f64, Mode)])>,
+    safety: Option<&'a SafetyConfig>,
 }
 
 /// The operator's commanded speed per controller sample [rev of drum per s]
@@ -436,7 +466,10 @@ fn simulate<P: Plant, C: Controller>(
         drum,
         seabed,
         modes,
+        safety,
     } = env;
+    let mut guard = safety.map(LineGuard::new).transpose()?;
+    let mut guarded = SafetyReport::default();
     let mut switch = modes.map(|(c, _)| ModeSwitch::new(c)).transpose()?;
     let requests = modes.map_or(&[][..], |(_, r)| r);
     let (mut next_request, mut transitions) = (0, Vec::new());
@@ -497,8 +530,15 @@ fn simulate<P: Plant, C: Controller>(
                     true
                 } else {
                     combined[..len].copy_from_slice(heave_window);
-                    drum.is_some()
+                    drum.is_some() || guard.is_some()
                 };
+                if let Some(g) = guard.as_mut() {
+                    let state = g.apply(&mut combined[..len], tension, ts);
+                    guarded.rendering_s += ts * f64::from(u8::from(state.rendering));
+                    guarded.slack_s += ts * f64::from(u8::from(state.slack));
+                    guarded.at_limit_s += ts * f64::from(u8::from(state.at_limit));
+                    guarded.rendered_m = g.rendered_m();
+                }
                 let nominal0 = combined[0];
                 for w in &mut combined[..len] {
                     *w = on_drum(*w);
@@ -590,6 +630,7 @@ fn simulate<P: Plant, C: Controller>(
         }
     }
     Ok(Simulated {
+        safety: guard.map(|_| guarded),
         trace: tr,
         lines,
         wanted,

@@ -17,6 +17,7 @@ use heavecomp_core::drum::DrumConfig;
 use heavecomp_core::modes::{Mode, ModeConfig};
 use heavecomp_core::pipeline::{ControllerConfig, LoopConfig, PayloadCompensation};
 pub use heavecomp_core::preview::PreviewMode;
+use heavecomp_core::safety::SafetyConfig;
 use heavecomp_core::valve::ValveCorrectionConfig;
 use heavecomp_core::ConfigError;
 use serde::{Deserialize, Serialize};
@@ -83,6 +84,9 @@ pub struct Scenario {
     /// Mode requests, `[time_s, mode]` (`"manual"`, `"ahc"`, `"constant_tension"`), times
     /// increasing: each asks the switch for that mode from then on. Needs `modes`. Default none.
     pub mode_requests: Vec<(f64, Mode)>,
+    /// The line guard: overload rendering, slack-wire detection and the drum's end limits
+    /// ([`heavecomp_core::safety`]), on the whole set-point. Default none.
+    pub safety: Option<SafetyConfig>,
 }
 
 impl Default for Scenario {
@@ -106,6 +110,7 @@ impl Default for Scenario {
             seabed: None,
             modes: None,
             mode_requests: Vec::new(),
+            safety: None,
         }
     }
 }

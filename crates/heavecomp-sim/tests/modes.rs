@@ -55,8 +55,7 @@ fn a_bumpless_transfer_steps_the_command_less_than_an_abrupt_one() {
     for (from, to) in [
         (Mode::Ahc, Mode::Manual),
         (Mode::Manual, Mode::Ahc),
-        (Mode::Ahc, Mode::ConstantTension),
-        (Mode::ConstantTension, Mode::Ahc),
+        (Mode::ConstantTension, Mode::Manual),
     ] {
         let smooth = report(&switching(from, to, 1.0));
         let abrupt = report(&switching(from, to, 0.0));
@@ -66,6 +65,11 @@ fn a_bumpless_transfer_steps_the_command_less_than_an_abrupt_one() {
             "{from:?} → {to:?}: {smooth:?} vs {abrupt:?}"
         );
     }
+    // AHC and constant tension both compensate the heave: between them nothing steps
+    let smooth = report(&switching(Mode::Ahc, Mode::ConstantTension, 1.0));
+    let abrupt = report(&switching(Mode::Ahc, Mode::ConstantTension, 0.0));
+    assert!(smooth.max_command_step_v <= 1.1 * abrupt.max_command_step_v);
+    assert!(abrupt.max_command_step_v < 0.2, "{abrupt:?}");
 }
 
 #[test]

@@ -1,0 +1,121 @@
+//! The line guard in the simulator (a scenario's `safety`, `heavecomp_core::safety`): rendering
+//! takes the edge off a snap load, and the drum's end limits hold the whole line, the
+//! compensation's motion included.
+
+use heavecomp_core::modes::{Mode, ModeConfig};
+use heavecomp_core::safety::SafetyConfig;
+use heavecomp_core::units::M_PER_REV;
+use heavecomp_sim::operator::OperatorCommand;
+use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
+use heavecomp_sim::plant::hydraulic::load::{CableParams, LoadParams};
+use heavecomp_sim::plant::hydraulic::HydraulicParams;
+use heavecomp_sim::plant::PlantConfig;
+use heavecomp_sim::reference::ReferenceConfig;
+use heavecomp_sim::{run, RunResult, Scenario};
+
+fn cable() -> PlantConfig {
+    PlantConfig::Hydraulic(Box::new(HydraulicParams {
+        load: LoadParams::Cable(CableParams {
+            length_m: 300.0,
+            ..Default::default()
+        }),
+        cbv: CbvParams {
+            enabled: true,
+            ..Default::default()
+        },
+        ..Default::default()
+    }))
+}
+
+/// A 0.125 Hz, 1 rev heave; AHC switched to manual abruptly at its fastest instant (16 s), which
+/// slackens the cable and snaps it taut again.
+fn snapping(safety: Option<SafetyConfig>) -> RunResult {
+    let r = run(&Scenario {
+        plant: cable(),
+        reference: ReferenceConfig::Sine {
+            freq_hz: 0.125,
+            amplitude_rev: 1.0,
+            offset_rev: 0.0,
+        },
+        modes: Some(ModeConfig {
+            transfer_time_s: 0.0,
+            ..Default::default()
+        }),
+        mode_requests: vec![(16.0, Mode::Manual)],
+        safety,
+        duration_s: Some(26.0),
+        ..Default::default()
+    })
+    .unwrap();
+    assert!(r.fault.is_none());
+    r
+}
+
+fn peak_tension(r: &RunResult, from_s: f64) -> f64 {
+    r.trace
+        .time_s
+        .iter()
+        .zip(&r.trace.tension_n)
+        .filter(|(t, _)| **t >= from_s)
+        .fold(0.0, |m, (_, &f)| m.max(f))
+}
+
+#[test]
+fn rendering_takes_the_edge_off_a_snap_load() {
+    let free = snapping(None);
+    let limit = 10_000.0;
+    let guarded = snapping(Some(SafetyConfig {
+        overload_n: Some(limit),
+        render_mps: 1.0,
+        slack_n: Some(5_000.0),
+        ..Default::default()
+    }));
+    let (p0, p1) = (peak_tension(&free, 15.0), peak_tension(&guarded, 15.0));
+    let report = guarded.safety.unwrap();
+    eprintln!("snap load {p0:.0} N unguarded, {p1:.0} N rendering above {limit} N: {report:?}");
+    assert!(p0 > 1.2 * limit, "{p0}");
+    assert!(p1 < p0 - 0.25 * (p0 - limit), "{p1} vs {p0}");
+    assert!(report.rendering_s > 0.0 && report.rendered_m > 0.0);
+    assert!(
+        report.slack_s > 0.0,
+        "the tension dips after the snap: {report:?}"
+    );
+    assert!(free.safety.is_none());
+}
+
+#[test]
+fn the_end_limit_holds_the_line_with_the_compensation_in_it() {
+    // paying out 0.4 m/s towards a 2 m end limit while compensating a ±1.3 m heave: the drum's
+    // line stays within the limit (its tracking error aside), though the heave would take it over
+    let r = run(&Scenario {
+        reference: ReferenceConfig::Sine {
+            freq_hz: 0.1,
+            amplitude_rev: 1.0,
+            offset_rev: 0.0,
+        },
+        operator: Some(OperatorCommand {
+            pay_out_mps: vec![[1.0, 0.4]],
+            limits: None,
+        }),
+        safety: Some(SafetyConfig {
+            max_line_m: Some(2.0),
+            ..Default::default()
+        }),
+        duration_s: Some(30.0),
+        ..Default::default()
+    })
+    .unwrap();
+    let most = r.trace.position_rev.iter().fold(f64::MIN, |m, &p| m.max(p)) * M_PER_REV;
+    assert!(most < 2.05 && most > 1.9, "{most} m");
+    assert!(r.safety.unwrap().at_limit_s > 10.0);
+    let e = run(&Scenario {
+        safety: Some(SafetyConfig {
+            render_mps: 0.0,
+            ..Default::default()
+        }),
+        ..Default::default()
+    })
+    .unwrap_err()
+    .to_string();
+    assert!(e.starts_with("safety.render_mps"), "{e}");
+}
