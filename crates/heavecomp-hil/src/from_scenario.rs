@@ -91,6 +91,7 @@ pub fn rt_config(
             limits: s.operator.as_ref().and_then(|o| o.limits),
         },
         modes: s.modes,
+        safety: s.safety,
     };
     cfg.check()?;
     Ok(cfg)

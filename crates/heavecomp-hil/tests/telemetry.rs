@@ -346,3 +346,42 @@ fn the_runtime_switches_modes_on_the_plants_request_without_a_bump() {
     // (the MPC weighs its command's steps itself: the abrupt step is already small)
     assert!(s < 0.7 * a, "{s} vs {a}");
 }
+
+/// The runtime's line guard (`[safety]`, from a scenario): the operator pays out 0.4 m/s towards
+/// a 2 m end limit while the winch compensates a ±0.5 m heave (identified plant, thesis MPC); the
+/// drum's line stops at the limit with the compensation in it, and the telemetry says when.
+#[test]
+fn the_runtimes_end_limit_holds_the_compensated_line() {
+    use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
+    let sensor = Sensor {
+        format: heavecomp_rt::config::MotionFormat::Tss1,
+        rate_hz: 20.0,
+        smoothing_samples: None,
+    };
+    let s: heavecomp_sim::Scenario = serde_json::from_str(
+        r#"{"controller": {"kind": "mpc"}, "preview": "hold",
+            "reference": {"kind": "sine", "freq_hz": 0.1, "amplitude_rev": 0.3916},
+            "duration_s": 30.0, "motion": {"resolution_m": 0.01},
+            "operator": {"pay_out_mps": [[2.0, 0.4]]},
+            "safety": {"max_line_m": 2.0}}"#,
+    )
+    .unwrap();
+    let mut rt = rt_config(&s, sensor, &rig_key()).unwrap();
+    assert!(rt.safety.is_some());
+    let hil = hil_config(&s, sensor, &rig_key()).unwrap();
+    let path = telemetry_path("end-limit");
+    rt.telemetry.path = Some(path.clone());
+    run(&rt, &hil, |_| {});
+    let recs = lines(&path);
+    let most = recs
+        .iter()
+        .filter_map(|r| r["position_rev"].as_f64())
+        .fold(f64::MIN, f64::max)
+        * heavecomp_core::units::M_PER_REV;
+    assert!((1.9..2.08).contains(&most), "{most} m");
+    let first = recs
+        .iter()
+        .find(|r| r["event"] == "guard" && r["at_limit"] == true)
+        .expect("the guard tells the limit");
+    assert!(first["t_s"].as_f64().unwrap() > 5.0);
+}

@@ -239,6 +239,10 @@ pub struct RtConfig {
     /// `mode.unconfigured`).
     #[serde(default)]
     pub modes: Option<heavecomp_core::modes::ModeConfig>,
+    /// The line guard: overload rendering, slack-wire detection, the drum's end limits on the
+    /// whole set-point ([`heavecomp_core::safety`], a scenario's `safety`). Default none.
+    #[serde(default)]
+    pub safety: Option<heavecomp_core::safety::SafetyConfig>,
 }
 
 /// The operator's command (a joystick the plant relays in its feedback, version 4).
@@ -536,6 +540,9 @@ impl RtConfig {
         }
         if let Some(m) = &self.modes {
             m.validate()?;
+        }
+        if let Some(g) = &self.safety {
+            g.validate()?;
         }
         let ts = self.control.controller.ts_s();
         if (ts * self.rate_hz - 1.0).abs() > 1e-9 {

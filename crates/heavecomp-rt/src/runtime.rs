@@ -46,6 +46,7 @@ use heavecomp_core::mru::smoothing::LineFit;
 use heavecomp_core::operator::CommandedLine;
 use heavecomp_core::pipeline::ControlLoop;
 use heavecomp_core::preview::Previewer;
+use heavecomp_core::safety::{GuardState, LineGuard};
 use heavecomp_core::signals::Observation;
 use heavecomp_core::units::{M_PER_REV, VALVE_NEUTRAL_V};
 use serde::Serialize;
@@ -176,6 +177,16 @@ enum Record {
         from: &'static str,
         to: &'static str,
         outcome: &'static str,
+    },
+    /// The line guard's state changed: rendering, the wire slack, the set-point at an end limit.
+    Guard {
+        event: &'static str,
+        k: u64,
+        t_s: f64,
+        rendering: bool,
+        slack: bool,
+        at_limit: bool,
+        rendered_m: f64,
     },
     /// The payload damping switched on (a valid tension) or off (none: `no_tension`).
     Damping {
@@ -383,6 +394,14 @@ fn run_loop(
         .transpose()
         .map_err(|e| RtError::Control(e.to_string()))?;
     let mut mode_request: Option<OperatingMode> = None;
+    // the line guard, and its state as last told
+    let mut guard = cfg
+        .safety
+        .as_ref()
+        .map(LineGuard::new)
+        .transpose()
+        .map_err(|e| RtError::Control(e.to_string()))?;
+    let mut guarded = GuardState::default();
     // the last request's outcome, so that a refused request held by the plant is told once
     let mut told: Option<(OperatingMode, &'static str)> = None;
     // the motion stream broke since the predictor last ran (it starts with nothing)
@@ -591,6 +610,25 @@ fn run_loop(
                         );
                     }
                     None => commanded.add_to(window, period, &mut with_operator),
+                }
+                if let Some(g) = guard.as_mut() {
+                    let state = g.apply(
+                        &mut with_operator[..len],
+                        tension.unwrap_or(f64::NAN),
+                        period,
+                    );
+                    if state != guarded {
+                        guarded = state;
+                        telemetry.write(Record::Guard {
+                            event: "guard",
+                            k,
+                            t_s: now,
+                            rendering: state.rendering,
+                            slack: state.slack,
+                            at_limit: state.at_limit,
+                            rendered_m: g.rendered_m(),
+                        });
+                    }
                 }
                 let r = [with_operator[0]];
                 tick.setpoint_rev = Some(r[0]);

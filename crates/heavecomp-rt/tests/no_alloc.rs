@@ -219,7 +219,7 @@ fn the_runtime_period_does_not_allocate() {
     let mut cfg = RtConfig::from_toml(&format!(
         "rate_hz = 20.0\nduration_s = {}\npreview = {{predicted = \"ar\"}}\n\
          [motion]\nformat = \"tss1\"\n[plant]\nkey_file = {key_path:?}\n\
-         [telemetry]\npath = {:?}\n[modes]\n",
+         [telemetry]\npath = {:?}\n[modes]\n[safety]\noverload_n = 9000.0\nslack_n = 100.0\nmax_line_m = 50.0\n",
         PERIODS as f64 * PERIOD,
         dir.join("telemetry.jsonl")
     ))
