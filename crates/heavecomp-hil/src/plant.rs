@@ -133,6 +133,8 @@ pub struct HilSummary {
     pub rejected: u64,
     /// Steps with the valve forced neutral for lack of commands.
     pub timed_out_steps: u64,
+    /// Commands that asked for the brake (the runtime holding for an emergency stop).
+    pub brake_commands: u64,
     /// Steps that woke more than 1 ms late.
     pub late_steps: u64,
     /// Final position [rev].
@@ -436,6 +438,7 @@ impl<P: Plant> HilWorld<P> {
                     self.cmd_at = t;
                     self.last_seq = Some(c.seq);
                     self.summary.commands += 1;
+                    self.summary.brake_commands += u64::from(c.brake);
                 }
                 _ => self.summary.rejected += 1,
             }

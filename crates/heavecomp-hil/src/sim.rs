@@ -210,7 +210,8 @@ impl Io for SimRig {
             }
             heavecomp_rt::auth::COMMAND_V2_LEN => {
                 let v = f64::from_le_bytes(datagram[16..24].try_into().unwrap_or_default());
-                Some((v, datagram[5] == 1))
+                // (mode 1 hold, 2 hold and brake)
+                Some((v, datagram[5] >= 1))
             }
             _ => None,
         };

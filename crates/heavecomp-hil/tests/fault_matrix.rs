@@ -382,7 +382,10 @@ fn the_emergency_stop_holds_neutral_in_its_first_period_and_control_resumes_afte
         emergency_stop_s: Some([AT, AT + 1.0]),
         ..Default::default()
     };
-    let (s, cmds, _) = run_keyed(k, k, faults, |_| {});
+    let (s, cmds, plant) = run_keyed(k, k, faults, |_| {});
+    // every command while it is pressed (1 s) and through the clean wait after it (0.5 s) asks
+    // the plant for its brake, and none other
+    assert!((29..=31).contains(&plant.brake_commands), "{plant:?}");
     assert_eq!(
         s.transitions.get("hold.emergency_stop"),
         Some(&1),

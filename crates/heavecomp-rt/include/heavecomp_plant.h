@@ -18,7 +18,8 @@
  *     reading is not valid.
  *   - While its emergency stop is pressed, set HC_FLAG_EMERGENCY_STOP (and put the valve to
  *     neutral and apply the brake yourself): the runtime holds neutral from the first feedback
- *     that says so until one that does not, then waits its usual clean time before control.
+ *     that says so until one that does not, then waits its usual clean time before control; its
+ *     commands meanwhile have mode HC_CM_MODE_BRAKE (apply the brake, valve neutral).
  *   - A plant that relays the operator's joystick sends version 4 with HC_FLAG_OPERATOR_VALID
  *     and the pay-out speed; the runtime adds the line it commands to the heave's set-point
  *     while it controls (never while it holds).
@@ -67,7 +68,8 @@
 #define HC_COMMAND_VERSION 2
 #define HC_COMMAND_LEN 40
 #define HC_CM_OFF_VERSION 4       /* u8 = HC_COMMAND_VERSION */
-#define HC_CM_OFF_MODE 5          /* u8: 0 control, 1 hold (the runtime holds the valve itself) */
+#define HC_CM_OFF_MODE 5          /* u8: 0 control, 1 hold (the runtime holds the valve itself), 2 hold and brake */
+#define HC_CM_MODE_BRAKE 2        /* the runtime holds for an emergency stop: apply the brake */
 #define HC_CM_OFF_RESERVED 6      /* 2 bytes = 0 */
 #define HC_CM_OFF_EPOCH 8         /* u32: the plant's epoch, echoed */
 #define HC_CM_OFF_SEQ 12          /* u32 */

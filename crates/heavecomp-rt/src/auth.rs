@@ -8,7 +8,7 @@
 //! feedback, plant → runtime (version 3: 56 bytes)    command, runtime → plant (version 2: 40 bytes)
 //!  0  4  magic  "HCFB"                                 0  4  magic  "HCCM"
 //!  4  1  version = 3                                   4  1  version = 2
-//!  5  1  flags: bit 0 plant (re)started                5  1  mode: 0 control, 1 hold
+//!  5  1  flags: bit 0 plant (re)started                5  1  mode: 0 control, 1 hold, 2 hold + brake
 //!           bit 1 tension valid                        6  2  reserved = 0
 //!  6  1  mode request (0 none)                          8  4  epoch u32: the plant's, echoed
 //!  7  1  reserved = 0
@@ -218,7 +218,8 @@ pub fn decode_feedback(b: &[u8], key: &Key) -> Result<(Feedback, u32), Bad> {
 
 /// Encodes a command for plant epoch `epoch` (version 2).
 pub fn encode_command(c: &Command, epoch: u32, key: &Key, out: &mut [u8; COMMAND_V2_LEN]) {
-    put_header(out, b"HCCM", 2, u8::from(c.hold), epoch, c.seq);
+    let mode = if c.brake { 2 } else { u8::from(c.hold) };
+    put_header(out, b"HCCM", 2, mode, epoch, c.seq);
     out[16..24].copy_from_slice(&c.valve_v.to_le_bytes());
     sign(out, key);
 }
@@ -227,11 +228,12 @@ pub fn encode_command(c: &Command, epoch: u32, key: &Key, out: &mut [u8; COMMAND
 pub fn decode_command(b: &[u8], key: &Key) -> Result<(Command, u32), Bad> {
     open(b, COMMAND_V2_LEN, b"HCCM", 2, key)?;
     let c = Command {
-        hold: b[5] == 1,
+        hold: b[5] >= 1,
+        brake: b[5] == 2,
         seq: u32_at(b, 12),
         valve_v: f64_at(b, 16),
     };
-    if b[5] > 1 || !(3.0..=9.0).contains(&c.valve_v) {
+    if b[5] > 2 || !(3.0..=9.0).contains(&c.valve_v) {
         return Err(Bad::Field);
     }
     Ok((c, u32_at(b, 8)))
@@ -328,6 +330,7 @@ pub mod test_vector {
     /// Command seq 9, control, 7.5 V.
     pub const COMMAND: Command = Command {
         hold: false,
+        brake: false,
         seq: 9,
         valve_v: 7.5,
     };
@@ -395,6 +398,7 @@ mod tests {
         }
         let c = Command {
             hold: true,
+            brake: false,
             seq: 3,
             valve_v: 6.0,
         };
@@ -470,6 +474,7 @@ mod tests {
         let mut cmd = [0u8; COMMAND_V2_LEN];
         let c = Command {
             hold: false,
+            brake: false,
             seq: 1,
             valve_v: 6.0,
         };

@@ -67,6 +67,9 @@ pub struct Feedback {
 pub struct Command {
     /// The runtime is holding (fail-safe): `valve_v` is the hold value.
     pub hold: bool,
+    /// The runtime asks the plant to apply its brake (it holds for an emergency stop; the
+    /// authenticated command only: mode 2).
+    pub brake: bool,
     /// Sequence number.
     pub seq: u32,
     /// Valve signal [V].
@@ -208,6 +211,7 @@ impl Command {
         check(b, &[(COMMAND_VERSION, COMMAND_LEN)], COMMAND_MAGIC)?;
         let c = Command {
             hold: b[5] == 1,
+            brake: false,
             seq: u32_at(b, 8),
             valve_v: f64_at(b, 12),
         };
@@ -438,6 +442,7 @@ mod tests {
         }
         let c = Command {
             hold: false,
+            brake: false,
             seq: 9,
             valve_v: 7.5,
         };
@@ -493,6 +498,7 @@ mod tests {
         let mut cmd = [0u8; COMMAND_LEN];
         Command {
             hold: false,
+            brake: false,
             seq: 1,
             valve_v: 12.0,
         }

@@ -36,7 +36,7 @@
 
 use crate::auth;
 use crate::config::{address, RtConfig, RtConfigError};
-use crate::failsafe::{Failsafe, Mode, Observed, Transition};
+use crate::failsafe::{Failsafe, Mode, Observed, Reason, Transition};
 use crate::io::{Io, Sockets};
 use crate::motion::{Motion, MotionInput, Plausibility};
 use crate::protocol::{Command, Feedback, Order, Sequence, COMMAND_LEN};
@@ -672,6 +672,8 @@ fn run_loop(
         tick.preview = preview.status().map(|s| s.name());
         let command = Command {
             hold: failsafe.mode() != Mode::Run,
+            // an emergency stop asks the plant for its brake too
+            brake: failsafe.mode() == Mode::Hold(Reason::EmergencyStop),
             seq: cmd_seq,
             valve_v: cmd,
         };
@@ -693,6 +695,7 @@ fn run_loop(
     // leave the valve neutral
     let neutral = Command {
         hold: true,
+        brake: false,
         seq: cmd_seq,
         valve_v: VALVE_NEUTRAL_V,
     };

@@ -72,6 +72,7 @@ fn the_header_describes_the_datagrams_the_runtime_makes() {
 
     let c = Command {
         hold: true,
+        brake: false,
         seq: 77,
         valve_v: 6.0,
     };
@@ -165,6 +166,24 @@ fn the_header_describes_the_mode_request() {
 /// A byte of the header's feedback test vector.
 fn test_vector_byte(h: &HashMap<String, String>, at: usize) -> usize {
     usize::from_str_radix(&h["HC_TEST_FEEDBACK_HEX"][2 * at..2 * at + 2], 16).unwrap()
+}
+
+#[test]
+fn the_header_describes_the_brake_request() {
+    let h = header();
+    let c = Command {
+        hold: true,
+        brake: true,
+        seq: 3,
+        valve_v: 6.0,
+    };
+    let mut m = [0u8; auth::COMMAND_V2_LEN];
+    auth::encode_command(&c, test_vector::EPOCH, &key(), &mut m);
+    assert_eq!(
+        m[num(&h, "HC_CM_OFF_MODE")] as usize,
+        num(&h, "HC_CM_MODE_BRAKE")
+    );
+    assert_eq!(auth::decode_command(&m, &key()).unwrap().0, c);
 }
 
 #[test]
