@@ -228,13 +228,18 @@ def test_a_layered_drum_converts_the_set_point_through_the_layer_the_wire_is_on(
     assert json.loads(p.stdout)["error_std_m"] == pytest.approx(r.metrics.error_std_m, rel=1e-12)
 
 
-def test_a_payload_lowered_onto_the_seabed_reports_its_touchdown_and_the_run_ends_there():
+def test_a_payload_lowered_onto_the_seabed_reports_its_touchdown_and_rests_there():
     base = dict(controller="mpc", plant="hydraulic", cable_length_m=300, cbv=True, reference="sea", hs_m=2.5)
     base.update(tp_s=8, seed=3, duration_s=100, pay_out_mps=[(10.0, 0.2)])
     r = heavecomp.run_scenario(heavecomp.scenario(**base, seabed_depth_m=4.0))
     td = r.touchdown
     assert td is not None and 28 < td.time_s < 34 and 0.05 < td.speed_mps < 0.5
-    assert r.trace.time_s[-1] == pytest.approx(td.time_s, abs=0.05)
+    # the seabed holds it: 4 m below where it started (its weight presses it in a little), the cable
+    # slack as the line pays on; payload_m is its motion about the commanded line
+    end = len(r.trace.time_s) - 1
+    assert r.trace.time_s[end] == 100.0
+    height = r.trace.payload_m[end] - 0.2 * (r.trace.time_s[end] - 10.0)
+    assert height == pytest.approx(-4.0, abs=0.05) and r.trace.tension_n[end] < 100.0
     assert heavecomp.run_scenario(heavecomp.scenario(**base)).touchdown is None
     with pytest.raises(ConfigError, match="seabed: a seabed needs a payload"):
         heavecomp.run_scenario(heavecomp.scenario(reference="sine", seabed_depth_m=4.0))
@@ -268,3 +273,25 @@ def test_the_heave_filter_is_scipys_butterworth_and_the_realistic_profile_fills_
     assert real.true_metrics.error_std_m > real.metrics.error_std_m
     with pytest.raises(ConfigError, match="motion.heave_filter_period_s"):
         heavecomp.run_scenario(heavecomp.scenario(**base, motion={"heave_filter_period_s": 1.0}))
+
+
+def test_the_line_guard_holds_an_end_limit_and_says_so():
+    """Paying out towards a 2 m end limit while compensating a ±2.6 m heave: the limit bounds the
+    set-point, so the drum passes it only by its tracking error at the stop (the thesis MPC's 1 cm,
+    the PID's 0.2 m)."""
+    base = dict(reference="sine", freq_hz=0.1, duration_s=30, pay_out_mps=[(1.0, 0.4)])
+    most = {}
+    for c in ("mpc", "pid"):
+        r = heavecomp.run_scenario(heavecomp.scenario(**base, controller=c, safety={"max_line_m": 2.0}))
+        assert r.safety.at_limit_s > 10 and r.safety.rendered_m == 0.0
+        most[c] = r.trace.position_rev.max() * heavecomp.M_PER_REV
+    assert 2.0 < most["mpc"] < 2.03 and 2.1 < most["pid"] < 2.3, most
+    base["controller"] = "pid"
+    assert heavecomp.run_scenario(heavecomp.scenario(**base)).safety is None
+    with pytest.raises(ConfigError, match="safety.max_line_m"):
+        heavecomp.run_scenario(heavecomp.scenario(**base, safety={"max_line_m": -1.0}))
+    p = cli("run", "--controller", "pid", "--reference", "sine", "--duration-s", "30", "--pay-out-mps", "1:0.4",
+            "--max-line-m", "2")  # fmt: skip
+    assert p.returncode == 0, p.stderr
+    shown = " ".join(p.stdout.split())  # (the table wraps its cells)
+    assert "line guard" in shown and f"at an end limit {r.safety.at_limit_s:.2f} s" in shown
