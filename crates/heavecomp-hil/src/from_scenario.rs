@@ -92,6 +92,7 @@ pub fn rt_config(
         },
         modes: s.modes,
         safety: s.safety,
+        drum: s.drum,
     };
     cfg.check()?;
     Ok(cfg)

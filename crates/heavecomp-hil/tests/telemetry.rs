@@ -385,3 +385,45 @@ fn the_runtimes_end_limit_holds_the_compensated_line() {
         .expect("the guard tells the limit");
     assert!(first["t_s"].as_f64().unwrap() > 5.0);
 }
+
+/// The runtime's layered drum (`drum`, from a scenario): paying out 25 m from a full 5-layer drum,
+/// its set-point in revolutions is the drum's own, as the offline run's is, and not the testbed
+/// drum's (the HIL plant here keeps its single layer: this checks the runtime's conversion).
+#[test]
+fn the_runtimes_set_point_follows_the_drums_layers() {
+    use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
+    let sensor = Sensor {
+        format: heavecomp_rt::config::MotionFormat::Tss1,
+        rate_hz: 20.0,
+        smoothing_samples: None,
+    };
+    let s: heavecomp_sim::Scenario = serde_json::from_str(
+        r#"{"controller": {"kind": "mpc"}, "preview": "hold",
+            "reference": {"kind": "sine", "freq_hz": 0.1, "amplitude_rev": 0.3916},
+            "duration_s": 32.0, "motion": {"resolution_m": 0.01},
+            "operator": {"pay_out_mps": [[2.0, 1.0], [27.0, 0.0]]},
+            "drum": {"layers": 5}}"#,
+    )
+    .unwrap();
+    let mut rt = rt_config(&s, sensor, &rig_key()).unwrap();
+    assert!(rt.drum.is_some());
+    let hil = hil_config(&s, sensor, &rig_key()).unwrap();
+    let path = telemetry_path("drum");
+    rt.telemetry.path = Some(path.clone());
+    run(&rt, &hil, |_| {});
+    let at_30 = lines(&path)
+        .iter()
+        .find(|r| r["t_s"].as_f64().is_some_and(|t| (t - 30.0).abs() < 1e-6))
+        .and_then(|r| r["setpoint_rev"].as_f64())
+        .unwrap();
+    let offline = heavecomp_sim::run(&s).unwrap().trace.reference_rev[600];
+    let testbed = 25.0 / heavecomp_core::units::M_PER_REV;
+    assert!(
+        (at_30 - offline).abs() < 0.1,
+        "runtime {at_30} rev, offline {offline} rev"
+    );
+    assert!(
+        testbed - at_30 > 2.0,
+        "{at_30} rev against the testbed drum's {testbed}"
+    );
+}

@@ -243,6 +243,11 @@ pub struct RtConfig {
     /// whole set-point ([`heavecomp_core::safety`], a scenario's `safety`). Default none.
     #[serde(default)]
     pub safety: Option<heavecomp_core::safety::SafetyConfig>,
+    /// The winch drum, if its line winds on in layers ([`heavecomp_core::drum`], a scenario's
+    /// `drum`): the set-point in revolutions follows the radius of the layer the wire is on.
+    /// Default none: the testbed's single 0.4064 m layer.
+    #[serde(default)]
+    pub drum: Option<heavecomp_core::drum::DrumConfig>,
 }
 
 /// The operator's command (a joystick the plant relays in its feedback, version 4).
@@ -543,6 +548,9 @@ impl RtConfig {
         }
         if let Some(g) = &self.safety {
             g.validate()?;
+        }
+        if let Some(d) = &self.drum {
+            heavecomp_core::drum::Drum::new(d)?;
         }
         let ts = self.control.controller.ts_s();
         if (ts * self.rate_hz - 1.0).abs() > 1e-9 {

@@ -41,6 +41,7 @@ use crate::io::{Io, Sockets};
 use crate::motion::{Motion, MotionInput, Plausibility};
 use crate::protocol::{Command, Feedback, Order, Sequence, COMMAND_LEN};
 use crate::stats::{Counts, Percentiles, RunningStd};
+use heavecomp_core::drum::Drum;
 use heavecomp_core::modes::{Line, Mode as OperatingMode, ModeSwitch, Transfer};
 use heavecomp_core::mru::smoothing::LineFit;
 use heavecomp_core::operator::CommandedLine;
@@ -402,6 +403,13 @@ fn run_loop(
         .transpose()
         .map_err(|e| RtError::Control(e.to_string()))?;
     let mut guarded = GuardState::default();
+    // the layered drum the set-point is converted through
+    let drum = cfg
+        .drum
+        .as_ref()
+        .map(Drum::new)
+        .transpose()
+        .map_err(|e| RtError::Control(e.to_string()))?;
     // the last request's outcome, so that a refused request held by the plant is told once
     let mut told: Option<(OperatingMode, &'static str)> = None;
     // the motion stream broke since the predictor last ran (it starts with nothing)
@@ -628,6 +636,12 @@ fn run_loop(
                             at_limit: state.at_limit,
                             rendered_m: g.rendered_m(),
                         });
+                    }
+                }
+                if let Some(d) = &drum {
+                    // metres of line (as revolutions of the testbed drum) → the drum's revolutions
+                    for w in &mut with_operator[..len] {
+                        *w = d.set_point_rev(*w * M_PER_REV);
                     }
                 }
                 let r = [with_operator[0]];
