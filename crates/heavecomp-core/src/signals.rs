@@ -42,16 +42,19 @@ pub enum StepStatus {
     /// The QP was infeasible (contradictory position bounds) or hit its iteration limit; the
     /// command is the input-bound-only solution instead.
     SolverFallback = 4,
+    /// The loop did not run: the winch was held (an emergency stop), the valve neutral.
+    Held = 5,
 }
 
 impl StepStatus {
     /// Every status, by code.
-    pub const ALL: [StepStatus; 5] = [
+    pub const ALL: [StepStatus; 6] = [
         StepStatus::Ok,
         StepStatus::Constrained,
         StepStatus::InvalidMeasurement,
         StepStatus::InvalidReference,
         StepStatus::SolverFallback,
+        StepStatus::Held,
     ];
 
     /// A stable name (`ok`, `constrained`, `invalid_measurement`, ...).
@@ -62,6 +65,7 @@ impl StepStatus {
             StepStatus::InvalidMeasurement => "invalid_measurement",
             StepStatus::InvalidReference => "invalid_reference",
             StepStatus::SolverFallback => "solver_fallback",
+            StepStatus::Held => "held",
         }
     }
 

@@ -15,6 +15,7 @@
 
 pub mod cases;
 pub mod error;
+pub mod estop;
 pub mod metrics;
 pub mod operator;
 pub mod plant;

@@ -13,6 +13,7 @@
 //! ```
 
 use crate::error::SimError;
+use crate::estop::EmergencyStop;
 use crate::metrics::{self, Metrics, SolveTime};
 use crate::plant::hydraulic::HydraulicReport;
 use crate::plant::{AnyPlant, Plant};
@@ -281,6 +282,9 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
             *m
         }
     };
+    if let Some(e) = &s.emergency_stop {
+        e.validate()?;
+    }
     if s.safety.is_some() && matches!(drive, Drive::Valve(_)) {
         return Err(heavecomp_core::ConfigError::Inconsistent {
             field: "safety",
@@ -327,6 +331,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
                 seabed: s.seabed.as_ref(),
                 modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
                 safety: s.safety.as_ref(),
+                estop: s.emergency_stop.as_ref(),
             },
             &mut preview,
             timing,
@@ -343,6 +348,7 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
                 seabed: s.seabed.as_ref(),
                 modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
                 safety: s.safety.as_ref(),
+                estop: s.emergency_stop.as_ref(),
             },
             &mut preview,
             timing,
@@ -431,6 +437,7 @@ struct Environment<'a> {
     seabed: Option<&'a Seabed>,
     modes: Option<(&'a ModeConfig, &'a [(f64, Mode)])>,
     safety: Option<&'a SafetyConfig>,
+    estop: Option<&'a EmergencyStop>,
 }
 
 /// The operator's commanded speed per controller sample [rev of drum per s]
@@ -467,7 +474,10 @@ fn simulate<P: Plant, C: Controller>(
         seabed,
         modes,
         safety,
+        estop,
     } = env;
+    // held by the emergency stop at the last sample (the loop starts afresh after it)
+    let mut held = false;
     let mut guard = safety.map(LineGuard::new).transpose()?;
     let mut guarded = SafetyReport::default();
     let mut switch = modes.map(|(c, _)| ModeSwitch::new(c)).transpose()?;
@@ -549,25 +559,42 @@ fn simulate<P: Plant, C: Controller>(
                     heave_window
                 };
                 let t0 = Instant::now();
-                // (constant tension holds the payload still at its own tension)
-                lp.take_tension_about(switch.as_ref().and_then(ModeSwitch::held_tension_n));
-                let out = lp.step_with_tension(
-                    &Observation {
-                        position_rev: theta,
-                        reference_rev: window,
-                    },
-                    tension,
-                );
-                let ns = t0.elapsed().as_nanos() as f64;
                 wanted.push(nominal0);
-                (
-                    on_drum(nominal0),
-                    out.model_v,
-                    out.valve_v,
-                    out.status.code(),
-                    ns,
-                    None,
-                )
+                if estop.is_some_and(|e| e.holds(t_k)) {
+                    // the plant's valve cut, the loop held (the set-point still followed)
+                    held = true;
+                    let code = heavecomp_core::signals::StepStatus::Held.code();
+                    (
+                        on_drum(nominal0),
+                        f64::NAN,
+                        VALVE_NEUTRAL_V,
+                        code,
+                        f64::NAN,
+                        None,
+                    )
+                } else {
+                    if std::mem::take(&mut held) {
+                        lp.reset();
+                    }
+                    // (constant tension holds the payload still at its own tension)
+                    lp.take_tension_about(switch.as_ref().and_then(ModeSwitch::held_tension_n));
+                    let out = lp.step_with_tension(
+                        &Observation {
+                            position_rev: theta,
+                            reference_rev: window,
+                        },
+                        tension,
+                    );
+                    let ns = t0.elapsed().as_nanos() as f64;
+                    (
+                        on_drum(nominal0),
+                        out.model_v,
+                        out.valve_v,
+                        out.status.code(),
+                        ns,
+                        None,
+                    )
+                }
             }
             Drive::Valve(p) => (f64::NAN, f64::NAN, p.at(t_k), 0, f64::NAN, Some(p)),
         };

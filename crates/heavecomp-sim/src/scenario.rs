@@ -3,6 +3,7 @@
 //! unknown fields.
 
 use crate::error::SimError;
+use crate::estop::EmergencyStop;
 use crate::operator::OperatorCommand;
 use crate::plant::hydraulic::cbv::CbvParams;
 use crate::plant::hydraulic::load::LoadParams;
@@ -87,6 +88,9 @@ pub struct Scenario {
     /// The line guard: overload rendering, slack-wire detection and the drum's end limits
     /// ([`heavecomp_core::safety`]), on the whole set-point. Default none.
     pub safety: Option<SafetyConfig>,
+    /// The emergency stop's presses ([`EmergencyStop`]): the valve neutral and the loop held,
+    /// then the runtime's clean wait. Default none.
+    pub emergency_stop: Option<EmergencyStop>,
 }
 
 impl Default for Scenario {
@@ -111,6 +115,7 @@ impl Default for Scenario {
             modes: None,
             mode_requests: Vec::new(),
             safety: None,
+            emergency_stop: None,
         }
     }
 }

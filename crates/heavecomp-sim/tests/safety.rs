@@ -119,3 +119,44 @@ fn the_end_limit_holds_the_line_with_the_compensation_in_it() {
     .to_string();
     assert!(e.starts_with("safety.render_mps"), "{e}");
 }
+
+/// An emergency stop pressed from 10 to 12 s: the valve neutral and the loop held until the
+/// runtime's clean wait after the release (12.5 s), the drum held by the counter-balance valve
+/// while the ship heaves, then control again.
+#[test]
+fn the_emergency_stop_holds_the_winch_then_control_resumes() {
+    use heavecomp_core::signals::StepStatus;
+    use heavecomp_sim::estop::EmergencyStop;
+    let r = run(&Scenario {
+        plant: cable(),
+        reference: ReferenceConfig::Sine {
+            freq_hz: 0.125,
+            amplitude_rev: 1.0,
+            offset_rev: 0.0,
+        },
+        emergency_stop: Some(EmergencyStop {
+            pressed_s: vec![[10.0, 12.0]],
+            resume_after_s: 0.5,
+        }),
+        duration_s: Some(20.0),
+        ..Default::default()
+    })
+    .unwrap();
+    let held: Vec<usize> = (0..r.trace.len())
+        .filter(|&k| r.trace.status[k] == StepStatus::Held.code())
+        .collect();
+    assert_eq!((held[0], held.len()), (200, 50), "{held:?}");
+    assert!(held
+        .iter()
+        .all(|&k| r.trace.valve_v[k] == 6.0 && r.trace.model_v[k].is_nan()));
+    // held: the drum creeps (leakage, and the valve's give under the bouncing payload) by a tenth
+    // of the heave's 2 rev swing
+    let drift = r.trace.position_rev[249] - r.trace.position_rev[201];
+    assert!(drift.abs() < 0.15, "{drift}");
+    // and compensates again after
+    let late = r.trace.error_rev[300..]
+        .iter()
+        .fold(0.0f64, |m, e| m.max(e.abs()));
+    for k in (240..400).step_by(10) { eprintln!("DBG {} {:.3} {:.3} {:.0}", r.trace.time_s[k], r.trace.error_rev[k], r.trace.valve_v[k], r.trace.tension_n[k]); }
+    assert!(late < 0.2, "{late}");
+}
