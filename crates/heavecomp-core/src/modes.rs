@@ -135,6 +135,8 @@ pub struct ModeSwitch {
     ct_tension_n: f64,
     /// The last sample's set-point and heave [rev] (for rates with a one-sample preview), if any.
     last: Option<(f64, f64)>,
+    /// Where the winch is and how fast it moves, for a resume after a hold ([`Self::resume_from`]).
+    resume: Option<(f64, f64)>,
 }
 
 impl ModeSwitch {
@@ -151,6 +153,7 @@ impl ModeSwitch {
             ct_rev: 0.0,
             ct_tension_n: f64::NAN,
             last: None,
+            resume: None,
         })
     }
 
@@ -176,6 +179,16 @@ impl ModeSwitch {
         }
         self.requested = Some(mode);
         Transfer::Accepted
+    }
+
+    /// After the loop was held (an emergency stop, a fail-safe hold) with the winch at
+    /// `position_rev` moving at `velocity_rps` [rev of drum, rev/s]: the next set-point starts
+    /// there, at that speed, and reaches the mode's source with the transfer (τ; 0: at once), so
+    /// the winch does not lurch to catch up with what the heave did meanwhile.
+    pub fn resume_from(&mut self, position_rev: f64, velocity_rps: f64) {
+        if position_rev.is_finite() && velocity_rps.is_finite() {
+            self.resume = Some((position_rev, velocity_rps));
+        }
     }
 
     /// The transfer's offset at `t` after it began [rev].
@@ -252,6 +265,12 @@ impl ModeSwitch {
             let (s_new, ds_new) = self.source(next, heave, line, tension_n, ts_s);
             self.o0 = now - s_new;
             self.do0 = rate - ds_new;
+            self.since_s = 0.0;
+        }
+        if let Some((p, v)) = self.resume.take() {
+            let (s_now, ds_now) = self.source(self.mode, heave, line, tension_n, ts_s);
+            self.o0 = p - s_now;
+            self.do0 = v - ds_now;
             self.since_s = 0.0;
         }
         let trim = self.ct_speed(tension_n);
@@ -396,6 +415,38 @@ mod tests {
             "{}",
             w[0]
         );
+    }
+
+    /// A resume after a hold starts at the winch, at rest, and reaches the heave within a few τ;
+    /// with τ = 0 it jumps to the heave at once.
+    #[test]
+    fn a_resume_starts_where_the_winch_is() {
+        for tau in [1.0, 0.0] {
+            let cfg = ModeConfig {
+                transfer_time_s: tau,
+                ..Default::default()
+            };
+            let mut sw = ModeSwitch::new(&cfg).unwrap();
+            let mut out = [0.0; 8];
+            let mut heave = [0.0; 8];
+            let mut first = Vec::new();
+            for k in 0..200 {
+                let t = 8.0 + k as f64 * TS;
+                for (i, h) in heave.iter_mut().enumerate() {
+                    *h = heave_at(t + i as f64 * TS);
+                }
+                if k == 0 {
+                    sw.resume_from(0.3, 0.0);
+                }
+                first.push(sw.set_points(&heave, Line::default(), TENSION, TS, &mut out)[0]);
+            }
+            if tau > 0.0 {
+                assert!((first[0] - 0.3).abs() < 1e-12 && (first[1] - first[0]).abs() < 0.01);
+            } else {
+                assert_eq!(first[0], heave_at(8.0));
+            }
+            assert!((first[199] - heave_at(8.0 + 199.0 * TS)).abs() < 1e-3);
+        }
     }
 
     #[test]

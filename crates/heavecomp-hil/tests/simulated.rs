@@ -117,8 +117,10 @@ fn the_runtime_damps_the_payload_as_offline_and_falls_back_without_a_load_cell()
         (damped / offline - 1.0).abs() < 0.05,
         "runtime {damped} vs offline {offline} rev"
     );
+    // (the runtime takes control at its start by a transfer, so the undamped cable is not set
+    // ringing by a lurch either)
     assert!(
-        damped < 0.7 * lost,
+        damped < 0.8 * lost,
         "damped {damped} vs undamped {lost} rev"
     );
     assert_eq!(rt_damped.undamped_periods, 0, "{rt_damped:?}");

@@ -388,11 +388,10 @@ fn run_loop(
     let mut with_operator =
         vec![0.0; heavecomp_core::pipeline::Controller::preview_len(lp.controller())];
     // the mode the plant asks for (a level: the operator's selector), and the switch
-    let mut switch = cfg
-        .modes
-        .as_ref()
-        .map(ModeSwitch::new)
-        .transpose()
+    // (always there: without [modes] it stays in AHC and refuses requests, and it makes every
+    // resume from a hold a transfer from where the winch is)
+    let modes_on = cfg.modes.is_some();
+    let mut switch = ModeSwitch::new(&cfg.modes.unwrap_or_default())
         .map_err(|e| RtError::Control(e.to_string()))?;
     let mut mode_request: Option<OperatingMode> = None;
     // the line guard, and its state as last told
@@ -541,6 +540,13 @@ fn run_loop(
             });
             if from != Mode::Run && to == Mode::Run {
                 lp.reset();
+                // take over from where the held winch is, at rest, not with a lurch to catch up
+                // with what the heave did meanwhile (metres of line, as revolutions of the
+                // testbed drum)
+                if let Some(p) = position {
+                    let at = drum.as_ref().map_or(p, |d| d.line_for_rev(p) / M_PER_REV);
+                    switch.resume_from(at, 0.0);
+                }
                 if motion_broke {
                     preview.reset();
                     motion_broke = false;
@@ -563,7 +569,7 @@ fn run_loop(
             tension_n: tension,
             operator_mps: operator,
             line_rev: commanded.line_rev(),
-            operating: switch.as_ref().map_or("ahc", |s| s.mode().name()),
+            operating: switch.mode().name(),
             preview: None,
             model_v: None,
             valve_v: VALVE_NEUTRAL_V,
@@ -576,16 +582,15 @@ fn run_loop(
                 let window = preview.window_ahead(&r, cfg.motion.latency_s / period);
                 let len = window.len();
                 if let Some(m) = mode_request {
-                    let (from, outcome) = match switch.as_mut() {
-                        Some(sw) => (
-                            sw.mode().name(),
-                            match sw.request(m, tension.unwrap_or(f64::NAN)) {
-                                Transfer::Unchanged => None,
-                                Transfer::Accepted => Some("accepted"),
-                                Transfer::NoTension => Some("no_tension"),
-                            },
-                        ),
-                        None => ("ahc", Some("unconfigured")),
+                    let from = switch.mode().name();
+                    let outcome = if modes_on {
+                        match switch.request(m, tension.unwrap_or(f64::NAN)) {
+                            Transfer::Unchanged => None,
+                            Transfer::Accepted => Some("accepted"),
+                            Transfer::NoTension => Some("no_tension"),
+                        }
+                    } else {
+                        Some("unconfigured")
                     };
                     // (the plant holds its request: each outcome is told once)
                     if let Some(outcome) = outcome.filter(|&o| told != Some((m, o))) {
@@ -603,22 +608,17 @@ fn run_loop(
                         });
                     }
                 }
-                match switch.as_mut() {
-                    Some(sw) => {
-                        let line = Line {
-                            line_rev: commanded.line_rev(),
-                            speed_rps: commanded.speed_rps(),
-                        };
-                        sw.set_points(
-                            window,
-                            line,
-                            tension.unwrap_or(f64::NAN),
-                            period,
-                            &mut with_operator,
-                        );
-                    }
-                    None => commanded.add_to(window, period, &mut with_operator),
-                }
+                let line = Line {
+                    line_rev: commanded.line_rev(),
+                    speed_rps: commanded.speed_rps(),
+                };
+                switch.set_points(
+                    window,
+                    line,
+                    tension.unwrap_or(f64::NAN),
+                    period,
+                    &mut with_operator,
+                );
                 if let Some(g) = guard.as_mut() {
                     let state = g.apply(
                         &mut with_operator[..len],
@@ -651,7 +651,7 @@ fn run_loop(
                     reference_rev: &with_operator[..len],
                 };
                 // (constant tension holds the payload still at its own tension)
-                lp.take_tension_about(switch.as_ref().and_then(ModeSwitch::held_tension_n));
+                lp.take_tension_about(switch.held_tension_n());
                 let out = lp.step_with_tension(&obs, tension.unwrap_or(f64::NAN));
                 if damping {
                     let on = tension.is_some();

@@ -480,7 +480,11 @@ fn simulate<P: Plant, C: Controller>(
     let mut held = false;
     let mut guard = safety.map(LineGuard::new).transpose()?;
     let mut guarded = SafetyReport::default();
-    let mut switch = modes.map(|(c, _)| ModeSwitch::new(c)).transpose()?;
+    // the modes' switch; with an emergency stop too, for its bumpless resume
+    let switch_cfg = modes
+        .map(|(c, _)| *c)
+        .or_else(|| estop.map(|_| ModeConfig::default()));
+    let mut switch = switch_cfg.as_ref().map(ModeSwitch::new).transpose()?;
     let requests = modes.map_or(&[][..], |(_, r)| r);
     let (mut next_request, mut transitions) = (0, Vec::new());
     // the command the valve still has while a new one is on its way
@@ -519,6 +523,14 @@ fn simulate<P: Plant, C: Controller>(
                 // (a held preview is one sample long)
                 let len = heave_window.len();
                 let tension = plant.tension_n(&x);
+                let held_now = estop.is_some_and(|e| e.holds(t_k));
+                if held && !held_now {
+                    if let Some(sw) = switch.as_mut() {
+                        // released: from where the held winch is, at rest (in metres of line)
+                        let at = drum.map_or(theta, |d| d.line_for_rev(theta) / M_PER_REV);
+                        sw.resume_from(at, 0.0);
+                    }
+                }
                 let given = if let Some(sw) = switch.as_mut() {
                     while let Some(&(at, mode)) = requests.get(next_request) {
                         if at > t_k + 1e-9 {
@@ -560,7 +572,7 @@ fn simulate<P: Plant, C: Controller>(
                 };
                 let t0 = Instant::now();
                 wanted.push(nominal0);
-                if estop.is_some_and(|e| e.holds(t_k)) {
+                if held_now {
                     // the plant's valve cut, the loop held (the set-point still followed)
                     held = true;
                     let code = heavecomp_core::signals::StepStatus::Held.code();

@@ -122,12 +122,10 @@ fn the_end_limit_holds_the_line_with_the_compensation_in_it() {
 
 /// An emergency stop pressed from 10 to 12 s: the valve neutral and the loop held until the
 /// runtime's clean wait after the release (12.5 s), the drum held by the counter-balance valve
-/// while the ship heaves, then control again.
-#[test]
-fn the_emergency_stop_holds_the_winch_then_control_resumes() {
-    use heavecomp_core::signals::StepStatus;
+/// while the ship heaves, then control again, taken over from where the winch was held.
+fn stopped(resume: Option<ModeConfig>) -> RunResult {
     use heavecomp_sim::estop::EmergencyStop;
-    let r = run(&Scenario {
+    run(&Scenario {
         plant: cable(),
         reference: ReferenceConfig::Sine {
             freq_hz: 0.125,
@@ -138,10 +136,17 @@ fn the_emergency_stop_holds_the_winch_then_control_resumes() {
             pressed_s: vec![[10.0, 12.0]],
             resume_after_s: 0.5,
         }),
+        modes: resume,
         duration_s: Some(20.0),
         ..Default::default()
     })
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn the_emergency_stop_holds_the_winch_then_control_resumes_without_a_lurch() {
+    use heavecomp_core::signals::StepStatus;
+    let r = stopped(None);
     let held: Vec<usize> = (0..r.trace.len())
         .filter(|&k| r.trace.status[k] == StepStatus::Held.code())
         .collect();
@@ -153,10 +158,22 @@ fn the_emergency_stop_holds_the_winch_then_control_resumes() {
     // of the heave's 2 rev swing
     let drift = r.trace.position_rev[249] - r.trace.position_rev[201];
     assert!(drift.abs() < 0.15, "{drift}");
-    // and compensates again after
+    // after: the resume is a transfer (τ = 1 s) from where the winch was; done at once (τ = 0)
+    // the winch lurches to catch up with the heave and snaps the cable
+    let lurch = stopped(Some(ModeConfig {
+        transfer_time_s: 0.0,
+        ..Default::default()
+    }));
+    let peak = |r: &RunResult| {
+        r.trace.tension_n[250..]
+            .iter()
+            .fold(0.0f64, |m, &t| m.max(t))
+    };
+    let (smooth, abrupt) = (peak(&r), peak(&lurch));
+    eprintln!("after an emergency stop: peak tension {smooth:.0} N resumed by a transfer, {abrupt:.0} N at once");
+    assert!(smooth < 0.75 * abrupt, "{smooth} vs {abrupt}");
     let late = r.trace.error_rev[300..]
         .iter()
         .fold(0.0f64, |m, e| m.max(e.abs()));
-    for k in (240..400).step_by(10) { eprintln!("DBG {} {:.3} {:.3} {:.0}", r.trace.time_s[k], r.trace.error_rev[k], r.trace.valve_v[k], r.trace.tension_n[k]); }
-    assert!(late < 0.2, "{late}");
+    assert!(late < 0.1, "{late}");
 }
