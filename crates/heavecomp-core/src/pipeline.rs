@@ -231,6 +231,10 @@ pub struct PayloadCompensation {
     /// bounce periods of a 1000 m cable, half a wave period).
     #[serde(default = "default_leak")]
     pub leak_s: f64,
+    /// The mass that moves with the payload m [kg], > 0: in the sea with its added mass, with a
+    /// third of a heavy cable's. Default F₀/g (a payload in air on a light cable).
+    #[serde(default)]
+    pub mass_kg: Option<f64>,
 }
 
 fn default_damping() -> f64 {
@@ -250,6 +254,7 @@ impl PayloadCompensation {
             static_tension_n,
             damping_ratio: default_damping(),
             leak_s: default_leak(),
+            mass_kg: None,
         }
     }
 
@@ -258,12 +263,16 @@ impl PayloadCompensation {
         crate::error::positive("payload.static_tension_n", self.static_tension_n)?;
         crate::error::positive("payload.damping_ratio", self.damping_ratio)?;
         crate::error::positive("payload.leak_s", self.leak_s)?;
+        if let Some(m) = self.mass_kg {
+            crate::error::positive("payload.mass_kg", m)?;
+        }
         Ok(())
     }
 
-    /// The payload's mass m = F₀/g [kg].
+    /// The payload's mass m [kg]: as given, else F₀/g.
     fn mass_kg(&self) -> f64 {
-        self.static_tension_n / crate::units::G
+        self.mass_kg
+            .unwrap_or(self.static_tension_n / crate::units::G)
     }
 
     /// The payload's bounce frequency √(k/m) / 2π [Hz].
@@ -443,6 +452,7 @@ mod tests {
             static_tension_n: 903.0 * crate::units::G,
             damping_ratio: 0.5,
             leak_s: 5.0,
+            mass_kg: None,
         };
         let cfg = LoopConfig {
             payload: Some(payload),

@@ -92,10 +92,29 @@ impl CableParams {
     }
 
     /// Payload control for this cable ([`PayloadCompensation`], its default damping), from its
-    /// stiffness and the payload's weight (in air and massless: a cable in water or with its own
-    /// mass keeps these, the controller's model).
+    /// stiffness and the tension and mass at rest at the start: the payload's weight, and in the
+    /// sea less its buoyancy and with its added mass, and a heavy cable's share
+    /// ([`super::payload`]). Parameters that do not validate give the in-air values (the plant
+    /// refuses them anyway).
     pub fn payload_compensation(&self) -> PayloadCompensation {
-        PayloadCompensation::new(self.stiffness_n_per_m(), self.payload_kg * G)
+        let at_rest = Cable::new(
+            self.payload_kg,
+            self.stiffness_n_per_m(),
+            0.0,
+            self.length_m,
+            self.mass_per_m_kg,
+            self.water,
+        )
+        .map(|c| (c.static_tension_n(), c.forces(0.0, 0.0, 0.0).mass_kg));
+        match at_rest {
+            Ok((tension, mass)) if self.water.is_some() || self.mass_per_m_kg > 0.0 => {
+                PayloadCompensation {
+                    mass_kg: Some(mass),
+                    ..PayloadCompensation::new(self.stiffness_n_per_m(), tension)
+                }
+            }
+            _ => PayloadCompensation::new(self.stiffness_n_per_m(), self.payload_kg * G),
+        }
     }
 }
 

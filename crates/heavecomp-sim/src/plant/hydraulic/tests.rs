@@ -403,6 +403,22 @@ fn a_cable_paid_out_grows_longer_and_softer() {
     assert!(outer > 0.24, "{outer}");
 }
 
+/// The payload damping's model of a payload in the sea: its rest tension is its weight less its
+/// buoyancy, and the mass that moves is its own with the added mass (in air: m g and m).
+#[test]
+fn the_payload_damping_knows_a_payload_in_the_sea() {
+    let wet = load::CableParams {
+        water: Some(payload::WaterParams::default()),
+        ..Default::default()
+    };
+    let p = wet.payload_compensation();
+    let (rho, v) = (1025.0, 0.5);
+    assert!((p.static_tension_n - (903.0 - rho * v) * load::G).abs() < 1e-9);
+    assert_eq!(p.mass_kg, Some(903.0 + rho * v));
+    let dry = load::CableParams::default().payload_compensation();
+    assert_eq!((dry.static_tension_n, dry.mass_kg), (903.0 * load::G, None));
+}
+
 #[test]
 fn non_physical_parameters_name_their_field() {
     let cases: Vec<(HydraulicParams, &str)> = vec![
