@@ -214,6 +214,10 @@ impl LoopConfig {
 /// ṗ(k) = e^{−ts/τ} ṗ(k−1) + ts (F(k) − F₀)/m,     r̃(k + i) = r(k + i) + c_a ṗ(k) / (k M)
 /// ```
 ///
+/// A payload whose rest tension changes (lifted out of the water, landed) would bias ṗ by
+/// τ ΔF/m for good with a fixed F₀: with `mean_tension_s` = τ_F, F₀ is instead the measured tension
+/// low-passed, F₀(k) = F₀(k−1) + (1 − e^{−ts/τ_F}) (F(k) − F₀(k−1)), so the bias fades.
+///
 /// Well below the bounce frequency p follows v, so the drum's tracking is the payload's; the
 /// damping acts near the bounce, which a long cable brings into the wave band.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -235,6 +239,10 @@ pub struct PayloadCompensation {
     /// third of a heavy cable's. Default F₀/g (a payload in air on a light cable).
     #[serde(default)]
     pub mass_kg: Option<f64>,
+    /// Track the rest tension F₀ as the measured tension low-passed with this time constant τ_F
+    /// [s], > 0 (a payload whose weight changes: through the splash zone). Default none: F₀ fixed.
+    #[serde(default)]
+    pub mean_tension_s: Option<f64>,
 }
 
 fn default_damping() -> f64 {
@@ -255,6 +263,7 @@ impl PayloadCompensation {
             damping_ratio: default_damping(),
             leak_s: default_leak(),
             mass_kg: None,
+            mean_tension_s: None,
         }
     }
 
@@ -265,6 +274,9 @@ impl PayloadCompensation {
         crate::error::positive("payload.leak_s", self.leak_s)?;
         if let Some(m) = self.mass_kg {
             crate::error::positive("payload.mass_kg", m)?;
+        }
+        if let Some(t) = self.mean_tension_s {
+            crate::error::positive("payload.mean_tension_s", t)?;
         }
         Ok(())
     }
@@ -309,6 +321,8 @@ pub struct ControlLoop<C: Controller = AnyController> {
     payload_velocity: f64,
     /// the tension the velocity estimate is taken about, if not the configured static one
     tension_reference: Option<f64>,
+    /// the tracked rest tension, with `mean_tension_s`
+    tension_mean: Option<f64>,
     /// the shifted set-point window (allocated once, the controller's preview length)
     shifted: Vec<f64>,
 }
@@ -339,6 +353,7 @@ impl<C: Controller> ControlLoop<C> {
             payload: None,
             payload_velocity: 0.0,
             tension_reference: None,
+            tension_mean: None,
             shifted,
         })
     }
@@ -364,7 +379,7 @@ impl<C: Controller> ControlLoop<C> {
         };
         let ts = self.controller.ts_s();
         self.payload_velocity = libm::exp(-ts / p.leak_s) * self.payload_velocity
-            + ts * (tension_n - self.tension_reference.unwrap_or(p.static_tension_n)) / p.mass_kg();
+            + ts * (tension_n - self.rest_tension(&p, tension_n, ts)) / p.mass_kg();
         let shift = p.shift_rev(self.payload_velocity);
         let n = obs.reference_rev.len().min(self.shifted.len());
         for (dst, r) in self.shifted[..n].iter_mut().zip(obs.reference_rev) {
@@ -406,6 +421,20 @@ impl<C: Controller> ControlLoop<C> {
     /// The valve corrections.
     pub fn valve(&self) -> &ValveCorrection {
         &self.valve
+    }
+
+    /// The tension the payload velocity is taken about now: constant tension's, else the tracked
+    /// or the configured rest tension F₀ ([`PayloadCompensation::mean_tension_s`]).
+    fn rest_tension(&mut self, p: &PayloadCompensation, tension_n: f64, ts: f64) -> f64 {
+        if let Some(t) = self.tension_reference {
+            return t;
+        }
+        let Some(tau) = p.mean_tension_s else {
+            return p.static_tension_n;
+        };
+        let mean = self.tension_mean.get_or_insert(p.static_tension_n);
+        *mean += (1.0 - libm::exp(-ts / tau)) * (tension_n - *mean);
+        *mean
     }
 
     /// Resets the controller (and the payload velocity estimate).
@@ -453,6 +482,7 @@ mod tests {
             damping_ratio: 0.5,
             leak_s: 5.0,
             mass_kg: None,
+            mean_tension_s: None,
         };
         let cfg = LoopConfig {
             payload: Some(payload),

@@ -130,7 +130,8 @@ impl Scenario {
     /// * a `best` controller ([`heavecomp_core::best`]): its profile made concrete and its values
     ///   filled from it, its model the plant's recorded one (default plant parameters; another
     ///   plant's must be given), the valve corrections its model's, and on an elastic cable the
-    ///   payload damping from the cable with the profile's ζ_a unless `payload` is given;
+    ///   payload damping from the cable with the profile's ζ_a unless `payload` is given (not for
+    ///   a payload in the sea, `plant.load.water`);
     /// * a motion sensor's `profile`: its values in the fields left at their defaults
     ///   ([`MotionSensor::resolved`]);
     /// * `duration_s`, `score_from_s`, `score_to_s`: the reference's own, else 20 s, 0, the end.
@@ -149,10 +150,12 @@ impl Scenario {
             });
         }
         if let ControllerConfig::Best(best) = &s.controller {
+            // (best's damping is tuned for a payload in air: in the sea it made the payload move
+            // more than without it, docs/scenarios.md, so there best does not damp unless told)
             let cable = match &s.plant {
                 PlantConfig::Hydraulic(p) => match &p.load {
-                    LoadParams::Cable(c) => Some(c.payload_compensation()),
-                    LoadParams::Torque { .. } => None,
+                    LoadParams::Cable(c) if c.water.is_none() => Some(c.payload_compensation()),
+                    LoadParams::Cable(_) | LoadParams::Torque { .. } => None,
                 },
                 PlantConfig::Identified(_) => None,
             };

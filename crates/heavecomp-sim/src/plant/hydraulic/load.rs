@@ -110,6 +110,8 @@ impl CableParams {
             Ok((tension, mass)) if self.water.is_some() || self.mass_per_m_kg > 0.0 => {
                 PayloadCompensation {
                     mass_kg: Some(mass),
+                    // (its weight changes through the splash zone)
+                    mean_tension_s: self.water.map(|_| MEAN_TENSION_S),
                     ..PayloadCompensation::new(self.stiffness_n_per_m(), tension)
                 }
             }
@@ -141,6 +143,10 @@ pub enum Load {
     /// Elastic cable and its payload.
     Cable(Cable),
 }
+
+/// The time constant the payload damping tracks the rest tension of a payload in the sea with
+/// [s] **[A]**: a few bounce periods, so a splash-zone passage does not bias it for good.
+pub const MEAN_TENSION_S: f64 = 2.0;
 
 /// Drum radius r_d [m] (16 in drum, §3.2).
 pub const DRUM_RADIUS_M: f64 = DRUM_DIAMETER_M / 2.0;
