@@ -535,6 +535,25 @@ mod tests {
         lp.step_with_tension(&obs, f64::NAN);
         lp.step_with_tension(&obs, payload.static_tension_n);
         assert_eq!(lp.payload_velocity, 0.0);
+        // a rest tension that changes for good (the payload out of the water): with a fixed F₀ the
+        // estimate settles at τ ΔF/m; tracking F₀ over 2 s, it fades
+        let settled = |mean_tension_s| {
+            let mut lp = ControlLoop::new(&LoopConfig {
+                payload: Some(PayloadCompensation {
+                    mean_tension_s,
+                    ..payload
+                }),
+                ..Default::default()
+            })
+            .unwrap();
+            for _ in 0..2000 {
+                lp.step_with_tension(&obs, payload.static_tension_n + 903.0);
+            }
+            lp.payload_velocity
+        };
+        let steady = 0.05 / (1.0 - (-0.01f64).exp()); // ts ΔF/m / (1 − e^{−ts/τ}) ≈ τ ΔF/m
+        assert!((settled(None) - steady).abs() < 1e-6, "{}", settled(None));
+        assert!(settled(Some(2.0)).abs() < 1e-6, "{}", settled(Some(2.0)));
         let bad = LoopConfig {
             payload: Some(PayloadCompensation {
                 stiffness_n_per_m: 0.0,
