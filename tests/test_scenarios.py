@@ -277,21 +277,22 @@ def test_the_heave_filter_is_scipys_butterworth_and_the_realistic_profile_fills_
 
 def test_the_line_guard_holds_an_end_limit_and_says_so():
     """Paying out towards a 2 m end limit while compensating a ±2.6 m heave: the limit bounds the
-    set-point, so the drum passes it only by its tracking error at the stop (the thesis MPC's 1 cm,
-    the PID's 0.2 m)."""
+    set-point, easing it towards the end over the last 0.5 m, so the drum passes it only by its
+    tracking error (the PID's 3 cm); stopped hard (no slow-down), the PID overshoots by 0.2 m."""
     base = dict(reference="sine", freq_hz=0.1, duration_s=30, pay_out_mps=[(1.0, 0.4)])
     most = {}
-    for c in ("mpc", "pid"):
-        r = heavecomp.run_scenario(heavecomp.scenario(**base, controller=c, safety={"max_line_m": 2.0}))
+    for c, slow in (("mpc", 0.5), ("pid", 0.5), ("pid", 0.0)):
+        guard = {"max_line_m": 2.0, "slow_down_m": slow}
+        r = heavecomp.run_scenario(heavecomp.scenario(**base, controller=c, safety=guard))
         assert r.safety.at_limit_s > 10 and r.safety.rendered_m == 0.0
-        most[c] = r.trace.position_rev.max() * heavecomp.M_PER_REV
-    assert 2.0 < most["mpc"] < 2.03 and 2.1 < most["pid"] < 2.3, most
+        most[c, slow] = r.trace.position_rev.max() * heavecomp.M_PER_REV
+    assert most["mpc", 0.5] < 2.005 and 2.0 < most["pid", 0.5] < 2.05 and 2.1 < most["pid", 0.0] < 2.3, most
     base["controller"] = "pid"
     assert heavecomp.run_scenario(heavecomp.scenario(**base)).safety is None
     with pytest.raises(ConfigError, match="safety.max_line_m"):
         heavecomp.run_scenario(heavecomp.scenario(**base, safety={"max_line_m": -1.0}))
     p = cli("run", "--controller", "pid", "--reference", "sine", "--duration-s", "30", "--pay-out-mps", "1:0.4",
-            "--max-line-m", "2")  # fmt: skip
+            "--max-line-m", "2", "--slow-down-m", "0")  # fmt: skip
     assert p.returncode == 0, p.stderr
     shown = " ".join(p.stdout.split())  # (the table wraps its cells)
     assert "line guard" in shown and f"at an end limit {r.safety.at_limit_s:.2f} s" in shown

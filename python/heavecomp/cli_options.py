@@ -336,6 +336,11 @@ OPTIONS: tuple[Opt, ...] = (
                 "--max-line-m",
                 "The drum's end limit paying out [m from the start, >= 0], the compensation in it.",
             ),
+            (
+                "slow_down_m",
+                "--slow-down-m",
+                "The set-point eases towards an end limit within this [m] (0: a hard stop).",
+            ),
         )
     ),
     # the drum's layers

@@ -237,11 +237,11 @@ pub struct PayloadCompensation {
     pub leak_s: f64,
     /// The mass that moves with the payload m [kg], > 0: in the sea with its added mass, with a
     /// third of a heavy cable's. Default F₀/g (a payload in air on a light cable).
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mass_kg: Option<f64>,
     /// Track the rest tension F₀ as the measured tension low-passed with this time constant τ_F
     /// [s], > 0 (a payload whose weight changes: through the splash zone). Default none: F₀ fixed.
-    #[serde(default)]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub mean_tension_s: Option<f64>,
 }
 

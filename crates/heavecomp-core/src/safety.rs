@@ -7,8 +7,11 @@
 //! overload:  T > T_max                → render: the set-point pays out at v_r until T < 0.9 T_max
 //! ρ(k+1) = ρ(k) + v_r ts / M  while rendering        the rendered line [rev of drum], kept
 //! slack:     T < T_slack              → reported (a slack wire can snap when it takes up again)
-//! window'(i) = clamp(window(i) + ρ(k) + i·v_r·ts/M [rendering], ℓ_min/M, ℓ_max/M)
-//!                                                     the end limits bound the line itself
+//! w(i) = window(i) + ρ(k) + i·v_r·ts/M [rendering]
+//! window'(i) = soft(w(i))                            the end limits bound the line itself:
+//! soft(w) = L − s e^{−(w − (L − s))/s}   for w > L − s (L = ℓ_max/M, s the slow-down), w below
+//!                                        (and mirrored at ℓ_min): the set-point slows as it nears
+//!                                        the end and never reaches it; s = 0 clamps hard
 //! ```
 //!
 //! (M = π · 0.4064 m; the limits are metres of line from where it was at the start.) DNV-ST-0378
@@ -34,6 +37,9 @@ pub struct SafetyConfig {
     pub min_line_m: Option<f64>,
     /// The most line the drum may pay out [m from the start, ≥ 0]. Default none.
     pub max_line_m: Option<f64>,
+    /// The slow-down before either end limit [m], ≥ 0: within it the set-point eases towards
+    /// the end (module docs). Default 0.5 **[A]**; 0 stops it hard at the end.
+    pub slow_down_m: f64,
 }
 
 impl Default for SafetyConfig {
@@ -44,6 +50,7 @@ impl Default for SafetyConfig {
             slack_n: None,
             min_line_m: None,
             max_line_m: None,
+            slow_down_m: 0.5,
         }
     }
 }
@@ -77,7 +84,29 @@ impl SafetyConfig {
         if let Some(m) = self.max_line_m {
             check_range("safety.max_line_m", m, m >= 0.0, ">= 0 m")?;
         }
-        Ok(())
+        check_range(
+            "safety.slow_down_m",
+            self.slow_down_m,
+            self.slow_down_m >= 0.0,
+            ">= 0 m",
+        )
+    }
+}
+
+/// The soft end limit (module docs): `w` eased towards `limit` within `slow` of it, from the side
+/// `up` says (true: an upper limit).
+fn soft_limit(w: f64, limit: f64, slow: f64, up: bool) -> f64 {
+    let (beyond, sign) = if up {
+        (w - (limit - slow), 1.0)
+    } else {
+        ((limit + slow) - w, -1.0)
+    };
+    if beyond <= 0.0 {
+        w
+    } else if slow == 0.0 {
+        limit
+    } else {
+        limit - sign * slow * libm::exp(-beyond / slow)
     }
 }
 
@@ -134,17 +163,21 @@ impl LineGuard {
         } else {
             0.0
         };
-        let lo = self
-            .cfg
-            .min_line_m
-            .map_or(f64::NEG_INFINITY, |m| m / M_PER_REV);
-        let hi = self.cfg.max_line_m.map_or(f64::INFINITY, |m| m / M_PER_REV);
+        let slow = self.cfg.slow_down_m / M_PER_REV;
+        let lo = self.cfg.min_line_m.map(|m| m / M_PER_REV);
+        let hi = self.cfg.max_line_m.map(|m| m / M_PER_REV);
         let mut at_limit = false;
         for (i, w) in window.iter_mut().enumerate() {
             let guarded = *w + self.rendered_rev + i as f64 * speed * ts_s;
-            let clamped = guarded.clamp(lo, hi);
-            at_limit |= i == 0 && clamped != guarded;
-            *w = clamped;
+            let mut eased = guarded;
+            if let Some(hi) = hi {
+                eased = soft_limit(eased, hi, slow, true);
+            }
+            if let Some(lo) = lo {
+                eased = soft_limit(eased, lo, slow, false);
+            }
+            at_limit |= i == 0 && eased != guarded;
+            *w = eased;
         }
         self.state.at_limit = at_limit;
         self.rendered_rev += speed * ts_s;
@@ -198,6 +231,7 @@ mod tests {
             slack_n: Some(500.0),
             min_line_m: Some(-1.0),
             max_line_m: Some(2.0),
+            slow_down_m: 0.0,
             ..Default::default()
         });
         let (lo, hi) = (-1.0 / M_PER_REV, 2.0 / M_PER_REV);
@@ -208,6 +242,37 @@ mod tests {
         let mut w = [lo - 1.0, 0.0];
         assert!(g.apply(&mut w, 9_000.0, TS).at_limit);
         assert_eq!(w, [lo, 0.0]);
+    }
+
+    /// Within the slow-down the set-point eases towards the end and never reaches it: continuous
+    /// and with its slope at the start of the slow-down, monotone, below the limit.
+    #[test]
+    fn the_slow_down_eases_the_set_point_towards_the_end() {
+        let mut g = guard(SafetyConfig {
+            max_line_m: Some(2.0),
+            min_line_m: Some(-2.0),
+            slow_down_m: 0.5,
+            ..Default::default()
+        });
+        let (hi, s) = (2.0 / M_PER_REV, 0.5 / M_PER_REV);
+        let xs: Vec<f64> = (0..400)
+            .map(|i| hi - 2.0 * s + i as f64 * 0.01 * s)
+            .collect();
+        let mut w = xs.clone();
+        g.apply(&mut w, f64::NAN, TS);
+        let mut last = f64::NEG_INFINITY;
+        for (x, y) in xs.iter().zip(&w) {
+            assert!(*y <= x.min(hi) + 1e-15 && *y > last && *y < hi);
+            last = *y;
+        }
+        assert_eq!(w[99], xs[99], "untouched before the slow-down");
+        assert!(
+            ((w[101] - w[100]) / (xs[101] - xs[100]) - 1.0).abs() < 0.02,
+            "no kink"
+        );
+        let mut low = [-hi - 0.3 * s];
+        g.apply(&mut low, f64::NAN, TS);
+        assert!(low[0] > -hi && low[0] < -hi + s);
     }
 
     #[test]
