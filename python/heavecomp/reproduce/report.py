@@ -147,26 +147,30 @@ def _best_bars(rows: list[dict]):
 
 
 def _baseline_bars(rows: list[dict]):
-    """Each row's value beside its baseline (the 'thesis' column) on a log axis, in the rows' unit
-    (a beyond-the-thesis experiment's: metres of line, a touchdown's m/s); a row's bar is green
-    where it meets its target, red where it misses it, grey where it has none."""
+    """Each row's value beside its baseline (the 'thesis' column), as horizontal bars on a log axis,
+    in the rows' unit (a beyond-the-thesis experiment's: metres of line, a touchdown's m/s); a row's
+    bar is green where it meets its target, red where it misses it, dark grey where it has none."""
+    import textwrap
+
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     import numpy as np
+    from matplotlib.ticker import LogFormatter
 
     rows = [r for r in rows if r["thesis"] is not None]
-    x = np.arange(len(rows))
-    fig, ax = plt.subplots(figsize=(max(7, 0.6 * len(rows) + 2), 4.4), constrained_layout=True)
-    ax.bar(x - 0.2, [r["thesis"] for r in rows], 0.4, color="0.65", label="baseline")
+    y = np.arange(len(rows))[::-1]
+    fig, ax = plt.subplots(figsize=(10, 0.42 * len(rows) + 1.4), constrained_layout=True)
+    ax.barh(y + 0.2, [r["thesis"] for r in rows], 0.4, color="0.75", label="baseline ('thesis' column)")
     colour = ["0.35" if r.get("target") is None else _MET[r["ratio"] <= r["target"]] for r in rows]
-    ax.bar(x + 0.2, [r["ours"] for r in rows], 0.4, color=colour, label="this row (green: target met)")
-    ax.set_yscale("log")
+    ax.barh(y - 0.2, [r["ours"] for r in rows], 0.4, color=colour, label="this row (green: target met)")
+    ax.set_xscale("log")
+    ax.xaxis.set_major_formatter(LogFormatter(labelOnlyBase=False, minor_thresholds=(2, 0.5)))
     unit = rows[0]["unit"] if rows else "m"
-    ax.set_ylabel("error std [m]" if unit == "m" else f"[{unit}]")
-    ax.set_xticks(x, [r["label"] for r in rows], rotation=35, ha="right", fontsize=7)
-    ax.legend(fontsize=8)
+    ax.set_xlabel("error std [m]" if unit == "m" else f"[{unit}]")
+    ax.set_yticks(y, [textwrap.fill(r["label"], 60) for r in rows], fontsize=7)
+    ax.legend(fontsize=8, loc="lower right")
     return fig
 
 
