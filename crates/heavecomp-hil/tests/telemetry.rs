@@ -23,6 +23,13 @@ use common::{rig_key, sine_ship};
 const SENSOR: &str = "127.0.0.1:40001";
 const PERIOD: f64 = 0.05;
 
+/// The sensor of the tests built from a scenario: TSS1 at the loop's 20 Hz.
+const TSS1_20HZ: heavecomp_hil::from_scenario::Sensor = heavecomp_hil::from_scenario::Sensor {
+    format: heavecomp_rt::config::MotionFormat::Tss1,
+    rate_hz: 20.0,
+    smoothing_samples: None,
+};
+
 fn telemetry_path(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("heavecomp-telemetry-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -270,12 +277,8 @@ fn the_runtime_smooths_a_fast_sensors_heave() {
 /// command steps less than with τ = 0.
 #[test]
 fn the_runtime_switches_modes_on_the_plants_request_without_a_bump() {
-    use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
-    let sensor = Sensor {
-        format: heavecomp_rt::config::MotionFormat::Tss1,
-        rate_hz: 20.0,
-        smoothing_samples: None,
-    };
+    use heavecomp_hil::from_scenario::{hil_config, rt_config};
+    let sensor = TSS1_20HZ;
     let run_with = |tau: f64| {
         let s: heavecomp_sim::Scenario = serde_json::from_str(&format!(
             r#"{{"controller": {{"kind": "mpc"}}, "preview": "hold",
@@ -352,12 +355,8 @@ fn the_runtime_switches_modes_on_the_plants_request_without_a_bump() {
 /// drum's line stops at the limit with the compensation in it, and the telemetry says when.
 #[test]
 fn the_runtimes_end_limit_holds_the_compensated_line() {
-    use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
-    let sensor = Sensor {
-        format: heavecomp_rt::config::MotionFormat::Tss1,
-        rate_hz: 20.0,
-        smoothing_samples: None,
-    };
+    use heavecomp_hil::from_scenario::{hil_config, rt_config};
+    let sensor = TSS1_20HZ;
     let s: heavecomp_sim::Scenario = serde_json::from_str(
         r#"{"controller": {"kind": "mpc"}, "preview": "hold",
             "reference": {"kind": "sine", "freq_hz": 0.1, "amplitude_rev": 0.3916},
@@ -391,12 +390,8 @@ fn the_runtimes_end_limit_holds_the_compensated_line() {
 /// drum's (the HIL plant here keeps its single layer: this checks the runtime's conversion).
 #[test]
 fn the_runtimes_set_point_follows_the_drums_layers() {
-    use heavecomp_hil::from_scenario::{hil_config, rt_config, Sensor};
-    let sensor = Sensor {
-        format: heavecomp_rt::config::MotionFormat::Tss1,
-        rate_hz: 20.0,
-        smoothing_samples: None,
-    };
+    use heavecomp_hil::from_scenario::{hil_config, rt_config};
+    let sensor = TSS1_20HZ;
     let s: heavecomp_sim::Scenario = serde_json::from_str(
         r#"{"controller": {"kind": "mpc"}, "preview": "hold",
             "reference": {"kind": "sine", "freq_hz": 0.1, "amplitude_rev": 0.3916},

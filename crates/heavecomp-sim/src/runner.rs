@@ -319,41 +319,28 @@ pub fn run_until(s: &Scenario, stop: &AtomicBool) -> Result<RunResult, SimError>
         touchdown,
         fault,
         hydraulics,
-    } = match AnyPlant::new(&s.plant)? {
-        AnyPlant::Identified(p) => simulate(
-            &p,
-            &mut lp,
-            Environment {
-                drive: &drive,
-                heave,
-                operator: operator.as_ref(),
-                drum: drum.as_ref(),
-                seabed: s.seabed.as_ref(),
-                modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
-                safety: s.safety.as_ref(),
-                estop: s.emergency_stop.as_ref(),
-            },
-            &mut preview,
-            timing,
-            stop,
-        ),
-        AnyPlant::Hydraulic(p) => simulate(
-            &p.on_drum(drum).on_seabed(s.seabed),
-            &mut lp,
-            Environment {
-                drive: &drive,
-                heave,
-                operator: operator.as_ref(),
-                drum: drum.as_ref(),
-                seabed: s.seabed.as_ref(),
-                modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
-                safety: s.safety.as_ref(),
-                estop: s.emergency_stop.as_ref(),
-            },
-            &mut preview,
-            timing,
-            stop,
-        ),
+    } = {
+        let env = Environment {
+            drive: &drive,
+            heave,
+            operator: operator.as_ref(),
+            drum: drum.as_ref(),
+            seabed: s.seabed.as_ref(),
+            modes: modes.as_ref().map(|m| (m, &s.mode_requests[..])),
+            safety: s.safety.as_ref(),
+            estop: s.emergency_stop.as_ref(),
+        };
+        match AnyPlant::new(&s.plant)? {
+            AnyPlant::Identified(p) => simulate(&p, &mut lp, env, &mut preview, timing, stop),
+            AnyPlant::Hydraulic(p) => simulate(
+                &p.on_drum(drum).on_seabed(s.seabed),
+                &mut lp,
+                env,
+                &mut preview,
+                timing,
+                stop,
+            ),
+        }
     }?;
     let controller = match &drive {
         Drive::Valve(_) => "open-loop",
@@ -428,7 +415,9 @@ fn line_scored(trace: &Trace, wanted: &[f64], drum: &Drum, from: f64, to: f64) -
 }
 
 /// What a run's loop follows and where: the controller's set-points, the true heave, the
-/// operator's command, the drum, the seabed and the mode requests.
+/// operator's command, the drum, the seabed, the mode requests, the line guard and the emergency
+/// stop.
+#[derive(Clone, Copy)]
 struct Environment<'a> {
     drive: &'a Drive,
     heave: &'a Drive,

@@ -3,8 +3,7 @@
 
 use heavecomp_core::pipeline::ControllerConfig;
 use heavecomp_sim::operator::OperatorCommand;
-use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
-use heavecomp_sim::plant::hydraulic::load::{CableParams, LoadParams};
+use heavecomp_sim::plant::hydraulic::load::CableParams;
 use heavecomp_sim::plant::hydraulic::HydraulicParams;
 use heavecomp_sim::plant::PlantConfig;
 use heavecomp_sim::reference::ReferenceConfig;
@@ -31,18 +30,13 @@ fn lowering(amplitude_rev: f64, seabed: Option<Seabed>, plant: PlantConfig) -> S
 }
 
 fn cable() -> PlantConfig {
-    PlantConfig::Hydraulic(Box::new(HydraulicParams {
-        load: LoadParams::Cable(CableParams {
+    PlantConfig::Hydraulic(Box::new(HydraulicParams::on_cable(
+        CableParams {
             length_m: 300.0,
             ..Default::default()
-        }),
-        // (without it the payload runs away as soon as the valve pays out)
-        cbv: CbvParams {
-            enabled: true,
-            ..Default::default()
         },
-        ..Default::default()
-    }))
+        true,
+    )))
 }
 
 /// The payload's height in the earth's frame from the trace: its motion about the commanded line
@@ -121,19 +115,15 @@ fn lifting_through_the_splash_zone_takes_the_buoyancy_away() {
         start_depth_m: 4.0,
         ..Default::default()
     };
-    let plant = PlantConfig::Hydraulic(Box::new(HydraulicParams {
-        load: LoadParams::Cable(CableParams {
+    let plant = PlantConfig::Hydraulic(Box::new(HydraulicParams::on_cable(
+        CableParams {
             length_m: 50.0,
             damping_ratio: 0.2,
             water: Some(water),
             ..Default::default()
-        }),
-        cbv: CbvParams {
-            enabled: true,
-            ..Default::default()
         },
-        ..Default::default()
-    }));
+        true,
+    )));
     let r = run(&Scenario {
         plant,
         reference: ReferenceConfig::Sine {

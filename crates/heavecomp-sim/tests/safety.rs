@@ -6,25 +6,20 @@ use heavecomp_core::modes::{Mode, ModeConfig};
 use heavecomp_core::safety::SafetyConfig;
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::operator::OperatorCommand;
-use heavecomp_sim::plant::hydraulic::cbv::CbvParams;
-use heavecomp_sim::plant::hydraulic::load::{CableParams, LoadParams};
+use heavecomp_sim::plant::hydraulic::load::CableParams;
 use heavecomp_sim::plant::hydraulic::HydraulicParams;
 use heavecomp_sim::plant::PlantConfig;
 use heavecomp_sim::reference::ReferenceConfig;
 use heavecomp_sim::{run, RunResult, Scenario};
 
 fn cable() -> PlantConfig {
-    PlantConfig::Hydraulic(Box::new(HydraulicParams {
-        load: LoadParams::Cable(CableParams {
+    PlantConfig::Hydraulic(Box::new(HydraulicParams::on_cable(
+        CableParams {
             length_m: 300.0,
             ..Default::default()
-        }),
-        cbv: CbvParams {
-            enabled: true,
-            ..Default::default()
         },
-        ..Default::default()
-    }))
+        true,
+    )))
 }
 
 /// A 0.125 Hz, 1 rev heave; AHC switched to manual abruptly at its fastest instant (16 s), which

@@ -123,6 +123,19 @@ impl Default for HydraulicParams {
 }
 
 impl HydraulicParams {
+    /// The defaults with a payload on an elastic `cable`, with or without the counter-balance
+    /// valve (without it the payload runs away as soon as the valve pays out).
+    pub fn on_cable(cable: load::CableParams, cbv: bool) -> Self {
+        Self {
+            load: LoadParams::Cable(cable),
+            cbv: CbvParams {
+                enabled: cbv,
+                ..Default::default()
+            },
+            ..Default::default()
+        }
+    }
+
     /// The defaults with the thesis's kind of load: a constant `torque_nm` on the drum (§5.5.1:
     /// 1800), with or without the counter-balance valve.
     pub fn loaded(torque_nm: f64, cbv: bool) -> Self {
