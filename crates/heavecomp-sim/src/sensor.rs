@@ -39,6 +39,15 @@ pub const REALISTIC_RESOLUTION_M: f64 = 0.01;
 pub const REALISTIC_RATE_HZ: f64 = 200.0;
 /// The realistic profile's latency [s] **[A]**: one 200 Hz period (vendors quote a few ms).
 pub const REALISTIC_LATENCY_S: f64 = 0.005;
+/// The realistic profile's attitude error [deg] **[A]**: the roll and pitch accuracy vendors
+/// quote for a motion reference unit (0.01–0.03° RMS).
+pub const REALISTIC_ATTITUDE_ERROR_DEG: f64 = 0.02;
+/// The realistic profile's lever arm from the motion sensor to the winch [m] **[A]**: x forward,
+/// y to port (the sensor near midships, the winch aft).
+pub const REALISTIC_LEVER_ARM_M: [f64; 2] = [-10.0, 0.0];
+/// Correlation time of the attitude error [s] **[A]** (an error that drifts over tens of seconds).
+pub const ATTITUDE_ERROR_TIME_S: f64 = 30.0;
+
 /// The realistic profile's heave-filter corner period T_c [s] **[A]**: the second-order
 /// Butterworth high-pass whose error on a JONSWAP Hs 2.5 m, Tp 8 s sea is about 5 % of the heave,
 /// the "5 cm or 5 %" vendors quote for real-time heave; its phase lead is 3.2° at 8 s and 10° at
@@ -68,6 +77,16 @@ pub struct MotionSensor {
     /// How old the newest sample is at the controller's instant [s], in [0, 1], rounded to whole
     /// sensor periods (an asynchronous sensor's phase, its own processing). Default 0.
     pub latency_s: f64,
+    /// The lever arm from the sensor to the winch [m], x forward, y to port: the sensor reports
+    /// the heave there from its own and its measured roll and pitch, so its attitude error shows
+    /// as e = Δx δθ + Δy δφ (small angles). Default [0, 0] (the sensor at the winch).
+    pub lever_arm_m: [f64; 2],
+    /// The std of its roll and pitch errors δφ, δθ [deg], in [0, 1]: each a first-order
+    /// Gauss–Markov process with correlation time [`ATTITUDE_ERROR_TIME_S`], seeded by
+    /// `attitude_seed`. Default 0.
+    pub attitude_error_deg: f64,
+    /// Seed of the attitude error. Default 0.
+    pub attitude_seed: u64,
 }
 
 impl Default for MotionSensor {
@@ -79,6 +98,9 @@ impl Default for MotionSensor {
             rate_hz: None,
             smoothing_samples: 1,
             latency_s: 0.0,
+            lever_arm_m: [0.0; 2],
+            attitude_error_deg: 0.0,
+            attitude_seed: 0,
         }
     }
 }
@@ -108,6 +130,16 @@ impl MotionSensor {
                 } else {
                     self.latency_s
                 },
+                lever_arm_m: if self.lever_arm_m == [0.0; 2] {
+                    REALISTIC_LEVER_ARM_M
+                } else {
+                    self.lever_arm_m
+                },
+                attitude_error_deg: if self.attitude_error_deg == 0.0 {
+                    REALISTIC_ATTITUDE_ERROR_DEG
+                } else {
+                    self.attitude_error_deg
+                },
                 ..*self
             },
         }
@@ -115,7 +147,8 @@ impl MotionSensor {
 
     /// Whether the controller reads the reference as it is.
     fn is_exact(&self) -> bool {
-        self.heave_filter_period_s.is_none()
+        self.attitude_error_deg * (self.lever_arm_m[0].abs() + self.lever_arm_m[1].abs()) == 0.0
+            && self.heave_filter_period_s.is_none()
             && self.resolution_m.is_none()
             && self.rate_hz.is_none()
             && self.smoothing_samples == 1
@@ -136,6 +169,19 @@ impl MotionSensor {
                     t,
                     "in [10, 10000] s",
                 ));
+            }
+        }
+        if !(self.attitude_error_deg.is_finite() && (0.0..=1.0).contains(&self.attitude_error_deg))
+        {
+            return Err(out_of_range(
+                "motion.attitude_error_deg",
+                self.attitude_error_deg,
+                "in [0, 1] deg",
+            ));
+        }
+        for a in self.lever_arm_m {
+            if !(a.is_finite() && a.abs() <= 500.0) {
+                return Err(out_of_range("motion.lever_arm_m", a, "within ±500 m"));
             }
         }
         if !(self.latency_s.is_finite() && (0.0..=1.0).contains(&self.latency_s)) {
@@ -198,11 +244,12 @@ impl MotionSensor {
         let mut filter = self
             .heave_filter_period_s
             .map(|t| HeaveFilter::new(t, m as f64 / ts_s, fine[0]));
+        let mut attitude = AttitudeError::new(self, ts_s / m as f64);
         let reported: Vec<f64> = fine
             .iter()
             .map(|&r| {
                 let r = filter.as_mut().map_or(r, |f| f.step(r));
-                let heave_m = r * M_PER_REV;
+                let heave_m = r * M_PER_REV + attitude.next_m();
                 let rounded = match self.resolution_m {
                     Some(q) => (heave_m / q).round() * q,
                     None => heave_m,
@@ -263,6 +310,58 @@ impl HeaveFilter {
         self.x = [x, self.x[0]];
         self.y = [y, self.y[0]];
         y + self.offset
+    }
+}
+
+/// The sensor's attitude error at the winch ([`MotionSensor::attitude_error_deg`]):
+///
+/// ```text
+/// δ(j+1) = a δ(j) + σ √(1 − a²) n(j),   a = e^{−Δt/τ},  n ~ N(0, 1) (Box–Muller),  δ(0) ~ N(0, σ²)
+/// e(j) = Δx δθ(j) + Δy δφ(j)
+/// ```
+struct AttitudeError {
+    rng: rand::rngs::ChaCha8Rng,
+    a: f64,
+    sigma_rad: f64,
+    arm: [f64; 2],
+    /// δθ, δφ [rad]
+    angles: [f64; 2],
+}
+
+impl AttitudeError {
+    fn new(sensor: &MotionSensor, dt_s: f64) -> Self {
+        use rand::SeedableRng;
+        let sigma_rad = sensor.attitude_error_deg.to_radians();
+        let mut e = Self {
+            rng: rand::rngs::ChaCha8Rng::seed_from_u64(sensor.attitude_seed),
+            a: (-dt_s / ATTITUDE_ERROR_TIME_S).exp(),
+            sigma_rad,
+            arm: sensor.lever_arm_m,
+            angles: [0.0; 2],
+        };
+        e.angles = [e.normal() * sigma_rad, e.normal() * sigma_rad];
+        e
+    }
+
+    /// A standard normal sample (Box–Muller).
+    fn normal(&mut self) -> f64 {
+        use rand::RngExt;
+        let u1: f64 = 1.0 - self.rng.random::<f64>(); // in (0, 1]
+        let u2: f64 = self.rng.random::<f64>();
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+
+    /// The heave error now [m], then one sample on.
+    fn next_m(&mut self) -> f64 {
+        if self.sigma_rad == 0.0 {
+            return 0.0;
+        }
+        let e = self.arm[0] * self.angles[0] + self.arm[1] * self.angles[1];
+        let drive = self.sigma_rad * (1.0 - self.a * self.a).sqrt();
+        for i in 0..2 {
+            self.angles[i] = self.a * self.angles[i] + drive * self.normal();
+        }
+        e
     }
 }
 
@@ -422,6 +521,37 @@ mod tests {
         assert_eq!(r.resolved(), r);
     }
 
+    /// The attitude error times the lever arm: std Δx σ (σ in rad) about zero, correlated over
+    /// its 30 s, the same for the same seed and another for another.
+    #[test]
+    fn the_attitude_error_shows_through_the_lever_arm() {
+        let sensor = |seed| MotionSensor {
+            lever_arm_m: [20.0, 0.0],
+            attitude_error_deg: 0.05,
+            attitude_seed: seed,
+            ..Default::default()
+        };
+        let run = |seed| {
+            let mut e = AttitudeError::new(&sensor(seed), 0.05);
+            (0..400_000).map(|_| e.next_m()).collect::<Vec<f64>>()
+        };
+        let e = run(1);
+        let mean = e.iter().sum::<f64>() / e.len() as f64;
+        let std = (e.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / e.len() as f64).sqrt();
+        let expected = 20.0 * 0.05f64.to_radians();
+        assert!((std / expected - 1.0).abs() < 0.1, "{std} vs {expected}");
+        assert!(mean.abs() < 0.2 * expected, "{mean}");
+        let lag1 = e.windows(2).map(|w| w[0] * w[1]).sum::<f64>() / (e.len() as f64 * std * std);
+        assert!(lag1 > 0.99, "{lag1}");
+        assert_eq!(run(1)[..10], e[..10]);
+        assert_ne!(run(2)[..10], e[..10]);
+        // through the sensor: the error is what the controller reads less the truth
+        let s = sensor(1).sense(&sine(), 0.05, 4000).unwrap();
+        let (seen, truth) = (set_points(&s.drive), set_points(s.truth.as_ref().unwrap()));
+        let first = (seen[0] - truth[0]) * M_PER_REV;
+        assert!((first - run(1)[0]).abs() < 1e-12);
+    }
+
     #[test]
     fn bad_fields_are_named() {
         for (m, field) in [
@@ -459,6 +589,13 @@ mod tests {
                     ..Default::default()
                 },
                 "motion.heave_filter_period_s",
+            ),
+            (
+                MotionSensor {
+                    attitude_error_deg: 2.0,
+                    ..Default::default()
+                },
+                "motion.attitude_error_deg",
             ),
         ] {
             let e = m.sense(&sine(), 0.05, 10).err().unwrap().to_string();

@@ -251,10 +251,9 @@ OPERATION: list[Experiment] = [
             "previewing ar-adaptive on the heave it reads. 'ideal' reads the heave as it is at its instants; "
             "'realistic' reads it as a motion reference unit reports it (motion.profile = realistic: a "
             "second-order Butterworth high-pass heave filter with a 200 s corner, whole centimetres, 200 Hz, "
-            "5 ms late; every value assumed from vendors' specifications, heavecomp_sim::sensor). A row is the "
-            "standard deviation of the load's own motion (the error against the true heave) in metres. The "
-            "sensor's heave at the winch is the sea's own (its lever arm and roll/pitch exact): the MRU's "
-            "attitude error times the lever arm is not modelled."
+            "5 ms late, 10 m from the winch with a 0.02° attitude error; every value assumed from vendors' "
+            "specifications, heavecomp_sim::sensor). A row is the standard deviation of the load's own motion "
+            "(the error against the true heave) in metres."
         ],
     ),
     Experiment(
