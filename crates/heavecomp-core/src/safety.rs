@@ -21,6 +21,7 @@
 
 use crate::error::{check_range, ConfigError};
 use crate::units::M_PER_REV;
+use alloc::format;
 use serde::{Deserialize, Serialize};
 
 /// The line guard's settings (a scenario's `safety`, the runtime's `[safety]`).
