@@ -38,7 +38,9 @@ def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
         metrics.update(touchdown_speed_mps=r.touchdown.speed_mps, touchdown_time_s=r.touchdown.time_s)
     if r.hydraulics is not None:
         h = r.hydraulics
-        metrics.update(cavitation=h.cavitation, peak_pressure_b_bar=h.peak_pressure_bar["b"])
+        metrics.update(
+            cavitation=h.cavitation, peak_pressure_b_bar=h.peak_pressure_bar["b"], above_relief=h.above_relief
+        )
     if r.fault is not None:
         raise RuntimeError(f"{scenario.get('reference', {}).get('kind')}: {r.fault.message()}")
     out: dict[str, Any] = {"metrics": metrics, "wall_time_s": r.wall_time_s}

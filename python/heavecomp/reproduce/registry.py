@@ -453,7 +453,15 @@ def _best_rows(m: dict[str, dict]) -> list[Row]:
         load = f"{length:g} m cable"
         e = {c: m[f"{load}/{name}/{c}"]["payload_error_std_rev"] for c in ("best", "mpc", "pid")}
         rows.append(Row(f"{load}, {name}: best vs thesis MPC", e["best"], e["mpc"]))
-        rows.append(Row(f"{load}, {name}: best vs thesis PID", e["best"], e["pid"]))
+        if m[f"{load}/{name}/pid"].get("above_relief"):
+            # the thesis PID rings the cable until it goes slack and snaps (on 10 m the load runs
+            # away): a line above the relief pressure, the hydraulics out of their range, so there is
+            # nothing to compare with
+            rows.append(
+                Row(f"{load}, {name}: the thesis PID leaves the hydraulics' range (not compared)", e["pid"], None)
+            )
+        else:
+            rows.append(Row(f"{load}, {name}: best vs thesis PID", e["best"], e["pid"]))
     for load in ("unloaded", "1800 N·m + CBV"):
         for name in BEST_CASES:
             e = {c: m[f"{load}/{name}/{c}"]["error_std_rev"] for c in ("best", "mpc", "pid")}
