@@ -29,16 +29,6 @@ fn lowering(amplitude_rev: f64, seabed: Option<Seabed>, plant: PlantConfig) -> S
     }
 }
 
-fn cable() -> PlantConfig {
-    PlantConfig::Hydraulic(Box::new(HydraulicParams::on_cable(
-        CableParams {
-            length_m: 300.0,
-            ..Default::default()
-        },
-        true,
-    )))
-}
-
 /// The payload's height in the earth's frame from the trace: its motion about the commanded line
 /// (`payload_m`) less the line.
 fn earth_height_m(r: &RunResult, k: usize, line_mps: f64, from_s: f64) -> f64 {
@@ -47,7 +37,12 @@ fn earth_height_m(r: &RunResult, k: usize, line_mps: f64, from_s: f64) -> f64 {
 
 #[test]
 fn a_still_ship_lands_the_payload_near_the_lowering_speed() {
-    let r = run(&lowering(0.0, Some(Seabed::at(3.0)), cable())).unwrap();
+    let r = run(&lowering(
+        0.0,
+        Some(Seabed::at(3.0)),
+        PlantConfig::cable(300.0),
+    ))
+    .unwrap();
     let t = r.touchdown.expect("it reaches the seabed");
     // 3 m at 0.2 m/s from 2 s, the winch's lag behind the command, the payload's bounce on 300 m
     assert!((16.0..18.0).contains(&t.time_s), "{t:?}");
@@ -69,11 +64,15 @@ fn the_touchdown_speed_is_the_payloads_own_in_the_earths_frame() {
     // seabed's depth, in the same run without a seabed there (its motion up to the contact is the
     // same; the seabed stops it within the sample)
     for amplitude in [0.5, 1.0] {
-        let t = run(&lowering(amplitude, Some(Seabed::at(3.0)), cable()))
-            .unwrap()
-            .touchdown
-            .unwrap();
-        let free = run(&lowering(amplitude, None, cable())).unwrap();
+        let t = run(&lowering(
+            amplitude,
+            Some(Seabed::at(3.0)),
+            PlantConfig::cable(300.0),
+        ))
+        .unwrap()
+        .touchdown
+        .unwrap();
+        let free = run(&lowering(amplitude, None, PlantConfig::cable(300.0))).unwrap();
         let k = free
             .trace
             .time_s
@@ -92,7 +91,12 @@ fn the_touchdown_speed_is_the_payloads_own_in_the_earths_frame() {
 
 #[test]
 fn no_touchdown_above_the_seabed_and_a_seabed_needs_a_payload() {
-    let r = run(&lowering(0.0, Some(Seabed::at(100.0)), cable())).unwrap();
+    let r = run(&lowering(
+        0.0,
+        Some(Seabed::at(100.0)),
+        PlantConfig::cable(300.0),
+    ))
+    .unwrap();
     assert_eq!(r.touchdown, None);
     assert_eq!(r.trace.len(), 601);
     let e = run(&lowering(

@@ -3,8 +3,6 @@
 //! tension from jumping where the abrupt one does not, and each mode does what it says.
 
 use heavecomp_core::modes::{Mode, ModeConfig};
-use heavecomp_sim::plant::hydraulic::load::CableParams;
-use heavecomp_sim::plant::hydraulic::HydraulicParams;
 use heavecomp_sim::plant::PlantConfig;
 use heavecomp_sim::reference::ReferenceConfig;
 use heavecomp_sim::runner::TransitionReport;
@@ -14,13 +12,7 @@ use heavecomp_sim::{run, RunResult, Scenario};
 /// heave's fastest instant (an up-crossing).
 fn switching(from: Mode, to: Mode, transfer_time_s: f64) -> RunResult {
     let r = run(&Scenario {
-        plant: PlantConfig::Hydraulic(Box::new(HydraulicParams::on_cable(
-            CableParams {
-                length_m: 300.0,
-                ..Default::default()
-            },
-            true,
-        ))),
+        plant: PlantConfig::cable(300.0),
         reference: ReferenceConfig::Sine {
             freq_hz: 0.125,
             amplitude_rev: 1.0,

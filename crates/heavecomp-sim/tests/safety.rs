@@ -6,27 +6,15 @@ use heavecomp_core::modes::{Mode, ModeConfig};
 use heavecomp_core::safety::SafetyConfig;
 use heavecomp_core::units::M_PER_REV;
 use heavecomp_sim::operator::OperatorCommand;
-use heavecomp_sim::plant::hydraulic::load::CableParams;
-use heavecomp_sim::plant::hydraulic::HydraulicParams;
 use heavecomp_sim::plant::PlantConfig;
 use heavecomp_sim::reference::ReferenceConfig;
 use heavecomp_sim::{run, RunResult, Scenario};
-
-fn cable() -> PlantConfig {
-    PlantConfig::Hydraulic(Box::new(HydraulicParams::on_cable(
-        CableParams {
-            length_m: 300.0,
-            ..Default::default()
-        },
-        true,
-    )))
-}
 
 /// A 0.125 Hz, 1 rev heave; AHC switched to manual abruptly at its fastest instant (16 s), which
 /// slackens the cable and snaps it taut again.
 fn snapping(safety: Option<SafetyConfig>) -> RunResult {
     let r = run(&Scenario {
-        plant: cable(),
+        plant: PlantConfig::cable(300.0),
         reference: ReferenceConfig::Sine {
             freq_hz: 0.125,
             amplitude_rev: 1.0,
@@ -121,7 +109,7 @@ fn the_end_limit_holds_the_line_with_the_compensation_in_it() {
 fn stopped(resume: Option<ModeConfig>) -> RunResult {
     use heavecomp_sim::estop::EmergencyStop;
     run(&Scenario {
-        plant: cable(),
+        plant: PlantConfig::cable(300.0),
         reference: ReferenceConfig::Sine {
             freq_hz: 0.125,
             amplitude_rev: 1.0,

@@ -101,6 +101,18 @@ impl PlantConfig {
         }
     }
 
+    /// The hydraulic plant with the counter-balance valve and the default payload (903 kg) on
+    /// `length_m` of elastic cable: the rig of the payload experiments.
+    pub fn cable(length_m: f64) -> Self {
+        PlantConfig::Hydraulic(Box::new(HydraulicParams::on_cable(
+            hydraulic::load::CableParams {
+                length_m,
+                ..Default::default()
+            },
+            true,
+        )))
+    }
+
     /// Whether a payload hangs on an elastic cable (the hydraulic plant's `load.kind = cable`).
     pub fn has_payload(&self) -> bool {
         matches!(self, PlantConfig::Hydraulic(p) if matches!(p.load, hydraulic::load::LoadParams::Cable(_)))
