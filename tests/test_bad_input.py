@@ -4,12 +4,14 @@ on stderr and a non-zero exit status (2 usage, 1 configuration or data); for the
 `heavecomp.HeavecompError` subclass — never a traceback and never a crash."""
 
 import math
+import pickle
 
 import heavecomp
 import numpy as np
 import pytest
 from heavecomp import ConfigError, DataError, HeavecompError
 from heavecomp.cli import main
+from heavecomp.sweep import execute
 
 GOOD_HEAVE = "time_s,heave_m\n" + "".join(f"{0.05 * i:.2f},{0.5 * math.sin(0.3 * i):.4f}\n" for i in range(400))
 
@@ -250,3 +252,17 @@ def test_a_bad_api_call_raises_its_own_error_naming_it(name, call, cls, needle, 
     assert isinstance(e.value, HeavecompError)
     assert needle in str(e.value), str(e.value)
     assert "\n" not in str(e.value).strip(), str(e.value)
+
+
+def test_an_error_keeps_its_class_and_fields_across_processes():
+    # a sweep runs scenarios in other processes (a process pool, Dask workers): the error a bad
+    # scenario raises there must reach the caller as itself, not as a pickling failure
+    bad = {"controller": {"kind": "mpc", "np": 0}, "duration_s": 1.0}
+    with pytest.raises(ConfigError) as direct:
+        heavecomp.run_scenario(bad)
+    back = pickle.loads(pickle.dumps(direct.value))
+    assert type(back) is ConfigError and str(back) == str(direct.value)
+    assert (back.field, back.bound, back.value) == (direct.value.field, direct.value.bound, direct.value.value)
+    with pytest.raises(ConfigError) as swept:
+        execute([(bad, False), (bad, False)], workers=2, dask_scheduler=None, advance=lambda: None)
+    assert swept.value.field == direct.value.field and str(swept.value) == str(direct.value)

@@ -10,16 +10,14 @@ from dataclasses import asdict
 from typing import Any
 
 from heavecomp.api import run_scenario
-from heavecomp.errors import ConfigError, HeavecompError
+from heavecomp.errors import ConfigError
 
 
 def run_one(scenario: dict[str, Any], keep_trace: bool) -> dict[str, Any]:
-    """Runs one scenario; returns its metrics (and its trace if asked). Top level, so it pickles."""
-    try:
-        r = run_scenario(scenario)
-    except HeavecompError as e:
-        # the extension's exception classes do not pickle across processes; the message does
-        raise RuntimeError(f"{type(e).__name__}: {e}") from None
+    """Runs one scenario; returns its metrics (and its trace if asked). Top level, so it pickles, as
+    do heavecomp's errors: a bad scenario raises its :class:`~heavecomp.ConfigError` in the caller's
+    process, whichever executor ran it."""
+    r = run_scenario(scenario)
     metrics = asdict(r.metrics)
     if r.true_metrics is not None:
         metrics["true_error_std_rev"] = r.true_metrics.error_std_rev

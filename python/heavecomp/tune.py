@@ -15,7 +15,7 @@ from collections.abc import Iterable
 from typing import Any
 
 from heavecomp.api import best_controller, run_scenario
-from heavecomp.errors import ConfigError, DataError, HeavecompError
+from heavecomp.errors import ConfigError, DataError
 from heavecomp.reproduce.registry import TUNING_CASES
 from heavecomp.sweep import execute
 from heavecomp.tuned import SPACE, UNTUNED, TuneResult, apply, check_params
@@ -25,11 +25,7 @@ def score_one(scenario: dict[str, Any], _keep: bool = False) -> float:
     """Error std [rev] of one run — on an elastic cable the payload's motion std — +∞ if the plant's
     integration fails (top level, so it pickles).
     Any other error is the caller's and is raised (every point of SPACE is a valid controller)."""
-    try:
-        r = run_scenario(scenario)
-    except HeavecompError as e:
-        # the extension's exception classes do not pickle across processes; the message does
-        raise RuntimeError(f"{type(e).__name__}: {e}") from None
+    r = run_scenario(scenario)
     if r.fault is not None:
         return math.inf
     # on an elastic cable what compensation is for is the payload's motion, not the drum's tracking

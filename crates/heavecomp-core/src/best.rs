@@ -346,6 +346,10 @@ pub struct BestConfig {
     /// On an elastic cable, damp the payload's bounce from the cable tension (the simulator adds
     /// the loop's payload compensation with ζ_a = `payload_damping_ratio`). Default true.
     pub damp_payload: bool,
+    /// Decay τ [s] of the tracking weight along the preview ([`MpcConfig::preview_decay_s`],
+    /// beyond the thesis), > 0. Default none: no recorded profile was tuned with it
+    /// (docs/tuning.md, "Longer horizons").
+    pub preview_decay_s: Option<f64>,
 }
 
 impl Default for BestConfig {
@@ -366,6 +370,7 @@ impl Default for BestConfig {
             integral_limit_v: ParallelIntegral::default().limit_v,
             encoder_counts_per_rev: 57_600.0,
             damp_payload: true,
+            preview_decay_s: None,
         }
     }
 }
@@ -450,6 +455,9 @@ impl BestConfig {
             self.encoder_counts_per_rev >= 0.0,
             ">= 0",
         )?;
+        if let Some(tau) = self.preview_decay_s {
+            check_range("controller.preview_decay_s", tau, tau > 0.0, "> 0")?;
+        }
         let counts = if self.encoder_counts_per_rev > 0.0 {
             self.encoder_counts_per_rev
         } else {
@@ -474,6 +482,7 @@ impl BestConfig {
                 ki_v_per_rev_s: v.ki_v_per_rev_s,
                 limit_v: self.integral_limit_v,
             }),
+            preview_decay_s: self.preview_decay_s,
             ..MpcConfig::default()
         };
         let valve = ValveCorrectionConfig {
@@ -615,7 +624,32 @@ mod tests {
         assert_eq!(mpc.integral.unwrap().ki_v_per_rev_s, v.ki_v_per_rev_s);
         assert_eq!(valve.deadband, Some(model.valve.deadband));
         assert_eq!(valve.gain_table, model.valve.gain_table);
+        assert_eq!(mpc.preview_decay_s, None);
         assert!(mpc.validate().is_ok());
+    }
+
+    #[test]
+    fn preview_decay_passes_to_the_mpc_and_is_checked() {
+        let model = IdentifiedModel::recorded("hydraulic");
+        let with = |tau| {
+            BestConfig {
+                preview_decay_s: Some(tau),
+                ..BestConfig::default()
+            }
+            .resolved(None, model.clone())
+            .unwrap()
+            .expand(&ValveCorrectionConfig::default())
+        };
+        let (mpc, _) = with(0.2).unwrap();
+        assert_eq!(mpc.preview_decay_s, Some(0.2));
+        assert!(mpc.q_at(2) < mpc.q_at(1));
+        for bad in [0.0, -0.1, f64::NAN] {
+            let e = with(bad).unwrap_err();
+            assert!(
+                e.to_string().starts_with("controller.preview_decay_s"),
+                "{e}"
+            );
+        }
     }
 
     #[test]

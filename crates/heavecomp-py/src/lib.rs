@@ -22,19 +22,19 @@ use pyo3::types::PyDict;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 create_exception!(
-    _core,
+    heavecomp._core,
     HeavecompError,
     pyo3::exceptions::PyException,
     "Base class of every heavecomp error."
 );
 create_exception!(
-    _core,
+    heavecomp._core,
     ConfigError,
     HeavecompError,
     "A configuration value is out of range, inconsistent or unknown; the message names the field."
 );
 create_exception!(
-    _core,
+    heavecomp._core,
     DataError,
     HeavecompError,
     "Input data (a heave record, ...) is unusable; the message says where."
