@@ -9,7 +9,7 @@ best's error over the thesis MPC's, both scored as the tuner scores, against the
 gives) of the untuned values, the recorded default profile and the search's best, the values it ends
 on, and both sets of values' error against the true heave on Test Case A.
 
-Run: ``python docs/analysis/sensor_retune.py``  (about 3 minutes on two cores)
+Run: ``python docs/analysis/sensor_retune.py``  (about 2 minutes on two cores)
 """
 
 from heavecomp import api
