@@ -15,7 +15,7 @@ import copy
 from heavecomp.reproduce.registry import _loaded_rows, _loaded_runs
 from heavecomp.sweep import execute
 
-LEAKAGES = (2e-12, 3e-12, 4e-12, 5e-12)  # m³/(s·Pa); the first is the plant's default
+LEAKAGES = (0.0, 1e-12, 2e-12, 3e-12, 4e-12, 5e-12)  # m³/(s·Pa); the plant's default is 2e-12
 
 
 def with_leakage(scenario: dict, leakage: float) -> dict:
