@@ -1,6 +1,7 @@
 """`heavecomp reproduce`: registry, outputs, atomic writes, executors (local, Dask), the report in a
 browser."""
 
+import html as html_module
 import json
 import shutil
 import subprocess
@@ -37,11 +38,12 @@ def test_quick_run_writes_results_and_a_self_contained_report(tmp_path):
     first = html.index("<h2 id='ch3-identification'")
     for part in ("<h2 id='summary'>", "<p class='legend'><b>Colours.</b>", "<nav><b>Contents</b>"):
         assert html.index(part) < first, part
-    _check_ledger(res)
+    _check_ledger(res, html)
 
 
-def _check_ledger(res: dict) -> None:
-    """Every thesis number is tagged, a calibration says why, and the ledger counts its rows."""
+def _check_ledger(res: dict, html: str) -> None:
+    """Every thesis number is tagged, a calibration says why, every validation row that misses says what
+    is known of why (in results.json and in the report's list of misses), and the ledger counts its rows."""
     from heavecomp.reproduce.ledger import agrees
 
     tagged = []
@@ -53,6 +55,10 @@ def _check_ledger(res: dict) -> None:
             elif r["thesis"] is not None and EXPERIMENTS[name].in_ledger:
                 assert r["tag"] in ("calibration", "validation"), r
                 assert (r["tag"] == "calibration") == bool(r.get("why")), r
+                missed = r["tag"] == "validation" and not agrees(r["ratio"])
+                assert missed == bool(r.get("miss_why")), r
+                if missed:
+                    assert html_module.escape(r["label"]) in html and html_module.escape(r["miss_why"]) in html
                 tagged.append(r)
             else:
                 assert r["tag"] is None, r
@@ -89,7 +95,7 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
     assert all(cases[f"MPC {c}, {ar}"] < cases[f"MPC {c}"] for c in ("benchmark", "a", "b", "c"))
     corner = {r["label"]: r["ours"] for r in res["experiments"]["fig-4.20"]["rows"]}
     assert all(corner[f"{c}: error increase at ×0.1"] > 0 for c in ("benchmark", "a", "b", "c"))
-    _check_ledger(res)
+    _check_ledger(res, (tmp_path / "report.html").read_text())
     # the PID's test-case rows are what the cases were calibrated on; the MPC's validate
     tags = {r["label"]: r["tag"] for r in res["experiments"]["test-cases"]["rows"]}
     assert tags["PID a"] == "calibration" and tags["MPC a"] == "validation"
@@ -290,3 +296,18 @@ def test_the_thesis_mpc_as_written_is_the_as_written_row(tmp_path):
     rows = {r["label"]: r["ours"] for r in res["experiments"]["table-4.4"]["rows"]}
     for f in ("0.1", "0.125", "0.15", "0.2"):
         assert rows[f"MPC {f} Hz"] == rows[f"MPC {f} Hz, eq. 4.1 as written"], f
+
+
+def test_a_validation_row_says_why_only_while_it_misses():
+    from heavecomp.reproduce.experiment import Experiment
+    from heavecomp.reproduce.ledger import tag_row
+
+    e = Experiment(
+        "x", "X", "§0", lambda quick: [], lambda m: [], calibration={"fit": "fitted"}, misses={"row": "known"}
+    )
+    assert tag_row(e, "row a", 1.0, 1.5) == {"tag": "validation", "miss_why": "known"}
+    assert tag_row(e, "row a", 1.0, 0.5) == {"tag": "validation", "miss_why": "known"}
+    assert tag_row(e, "row a", 1.0, 1.1) == {"tag": "validation"}
+    assert tag_row(e, "other", 1.0, 2.0) == {"tag": "validation"}  # a miss nothing explains yet
+    assert tag_row(e, "fit row", 1.0, 2.0) == {"tag": "calibration", "why": "fitted"}
+    assert tag_row(e, "row a", None, None) == {"tag": None}

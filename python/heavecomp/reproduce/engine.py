@@ -92,7 +92,7 @@ def reproduce(
                     "thesis": r.thesis,
                     "ratio": r.ratio,
                     "unit": r.unit,
-                    **ledger.tag_row(e, r.label, r.thesis),
+                    **ledger.tag_row(e, r.label, r.thesis, r.ratio),
                 }
                 for r in rows
             ],

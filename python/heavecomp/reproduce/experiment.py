@@ -60,6 +60,9 @@ class Experiment:
     #: row label pattern (a regular expression, matched from the start) → why that thesis number is
     #: calibration; every other row with a thesis number validates
     calibration: dict[str, str] = field(default_factory=dict)
+    #: validation rows: label pattern → what is known of why the row misses ±25 %, and where it is
+    #: analysed; given on a row only while it misses (``miss_why`` in results.json)
+    misses: dict[str, str] = field(default_factory=dict)
     #: beyond the thesis: row label pattern → the largest ratio that meets the target
     targets: dict[str, float] = field(default_factory=dict)
     #: whether its thesis numbers enter the fidelity ledger (not when they repeat another

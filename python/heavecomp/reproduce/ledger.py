@@ -21,9 +21,10 @@ def agrees(ratio: float | None) -> bool:
     return ratio is not None and abs(ratio - 1.0) <= TOLERANCE
 
 
-def tag_row(experiment, label: str, thesis: float | None) -> dict[str, Any]:
+def tag_row(experiment, label: str, thesis: float | None, ratio: float | None) -> dict[str, Any]:
     """The ledger fields of one row: ``tag`` (calibration | validation | beyond | None: nothing to
-    compare) and ``why`` (a calibration's reason) or ``target`` (the largest ratio that meets a
+    compare) and ``why`` (a calibration's reason), ``miss_why`` (a validation row outside ±25 %:
+    what is known of why, if the registry says) or ``target`` (the largest ratio that meets a
     beyond-the-thesis target)."""
     for pattern, limit in experiment.targets.items():
         if re.match(pattern, label):
@@ -33,6 +34,10 @@ def tag_row(experiment, label: str, thesis: float | None) -> dict[str, Any]:
     for pattern, why in experiment.calibration.items():
         if re.match(pattern, label):
             return {"tag": "calibration", "why": why}
+    if not agrees(ratio):
+        for pattern, why in experiment.misses.items():
+            if re.match(pattern, label):
+                return {"tag": "validation", "miss_why": why}
     return {"tag": "validation"}
 
 

@@ -95,6 +95,43 @@ def _t41_rows(m: dict[str, dict]) -> list[Row]:
     return rows
 
 
+# --- why validation rows miss: what is known, and where it is analysed (Experiment.misses) ----------
+BENCHMARK_REALISATION = (
+    "The thesis predictor's preview on the Benchmark, which is one realisation (seed 2011) of an assumed "
+    "JONSWAP sea: among 21 seeds of that sea it is one of the least predictable (predicted- to exact-preview "
+    "error 2.11 at Np 5, Nc 1, against a median of 1.48 over 20 others and the testbed's 1.22), and on 14 "
+    "of the 20 others the MPC previewing it beats the PID (docs/analysis/benchmark_realisations.py)"
+)
+LATER_FREE_INPUTS = (
+    "How the thesis's LabVIEW MPC weighed its free inputs after the first is not published, and Table 4.1 "
+    "(Nc = 1) cannot fix it. Under the reproduction's reading (R on u) the held last input makes the plan "
+    "lag one or two samples at 1 < Nc < Np, and at Nc = Np nothing lags and heavecomp tracks 1.3–5 × better "
+    "than the testbed; the reset-memory reading gives the table's shape but not its size "
+    "(docs/analysis/mpc_weights.md, 'Table 4.2: what the later free inputs do')"
+)
+ASSUMED_ADDED_SINE = (
+    "B's and C's added components are assumed (B: a 0.4 Hz sine; C: a chirp from 0.5 to 0.8 Hz over the "
+    "record): the thesis gives neither frequency, so what the thesis predictor's modes make of them, and "
+    "where in the record a span falls, are assumed with them (docs/scenarios.md)"
+)
+SIMULATOR_PEAKS = (
+    "The thesis's Simulink MPC error on this case includes error peaks it puts down to its simulator "
+    "(§5.4.4–5); heavecomp's has none. The rows over the thesis's peak-free spans are scored separately"
+)
+LOADED_CHANGE = (
+    "A change of a few thousandths of a revolution or less, set by the motor's leakage, assumed 2e-12 m³/(s·Pa) "
+    "(the design-guide curve of the thesis's Fig. 5.3 is not readable). Both controllers' changes grow with "
+    "it, but the MPC's rows want 3–5e-12 and the PID's 1–2e-12, so no leakage fits both "
+    "(docs/analysis/loaded_leakage.py; docs/analysis/sensitivity.md)"
+)
+CORNER_LAG = (
+    "Not known: heavecomp's MPC with the ×0.1 model lags the set-point, so its error grows with the case's "
+    "speed, where the testbed's grew by about the same on every case; none of the other readings tried (the "
+    "velocity estimate, eq. 4.1 as written, the predicted preview, the model's numerator held) brings all "
+    "four into the band (docs/analysis/corner_scale.py)"
+)
+
+
 # --- Table 4.2: horizons × preview × cases ----------------------------------------------------
 T42 = {  # (np, nc): {case: (optimal, heave)}
     (5, 1): {"benchmark": (0.0129, 0.0157), "a": (0.0131, 0.0137), "b": (0.0218, 0.0336)},
@@ -603,6 +640,13 @@ EXPERIMENTS: dict[str, Experiment] = {
             "§5.4, Figs. 5.13–5.26 (thesis simulator)",
             _ch5_runs,
             _ch5_rows,
+            misses={
+                r"MPC [bc]$": SIMULATOR_PEAKS,
+                r"MPC c, t": ASSUMED_ADDED_SINE,
+                r"PID c$": "heavecomp's hydraulic plant gives the PID on C 1.07 × the testbed's error (0.1635 against "
+                "0.1528 rev), where the thesis's simulator gave 0.81 × (0.1234): this row compares with a simulator "
+                "that was itself 19 % off its testbed. " + ASSUMED_ADDED_SINE,
+            },
             figure="sines",
             quick=True,
             notes=[
@@ -624,6 +668,12 @@ EXPERIMENTS: dict[str, Experiment] = {
             "§5.5, Figs. 5.27–5.38",
             _loaded_runs,
             _loaded_rows,
+            misses={
+                r"b: MPC loaded": "The thesis's loaded B is its unloaded B plus its loaded change, and its unloaded B "
+                "carries its simulator's error peaks (ch5-simulator; §5.5.4: the peaks \"maintain their shape\" under "
+                "load). " + LOADED_CHANGE,
+                r".*loaded − unloaded": LOADED_CHANGE,
+            },
             figure="loaded",
             quick=True,
             notes=[
@@ -708,6 +758,15 @@ EXPERIMENTS: dict[str, Experiment] = {
             "Table 4.2 (testbed)",
             _t42_runs,
             _t42_rows,
+            misses={
+                r"Np \d+, Nc (3|5|10),": LATER_FREE_INPUTS,
+                r"Np \d+, Nc 1, benchmark, heave": BENCHMARK_REALISATION,
+                r"Np \d+, Nc 1, b, heave": ASSUMED_ADDED_SINE,
+                r"Np \d+, Nc 1, a, optimal": "Not known: with the exact preview and one free input heavecomp's MPC "
+                "tracks A 1.4–1.5 × better than the testbed, while its heave rows are within ±25 %. A's "
+                "realisation moves these rows (1–6 of A's 12 within ±25 % over 12 seeds that meet Table 3.1; "
+                "docs/analysis/case_a_realisations.py); nothing was fitted to them",
+            },
             notes=[
                 "'heave' previews the thesis's predictor (§4.2: the FFT of the first 120 s, 3 modes, the observer "
                 f"of eq. 4.9), as the thesis ran it; the '{AR_LABEL}' rows are heavecomp's own, with no thesis value."
@@ -719,6 +778,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             "Figs. 4.12–4.15 (testbed)",
             _cases_runs,
             _cases_rows,
+            misses={"MPC benchmark": BENCHMARK_REALISATION},
             figure="cases",
             quick=True,
             notes=[
@@ -779,6 +839,11 @@ EXPERIMENTS: dict[str, Experiment] = {
             "Fig. 4.20, §4.5",
             _f420_runs,
             _f420_rows,
+            misses={
+                r".*error increase at ×0.1": CORNER_LAG,
+                r"c: (lowest|highest) error": "With the exact preview heavecomp's MPC tracks C better than the testbed "
+                "over the whole ×0.6–1.4 range (0.73–0.76 ×); the range's spread is within ±25 % (26 % against 31 %)",
+            },
             notes=[
                 "The thesis gives the errors over ×0.6–1.4 once, for its 'Test Case D' (4.234e-2 to 5.570e-2 "
                 "rev, a 31 % spread, §4.5). That is Test Case C: the 74 % MPC-to-PID difference it quotes for "

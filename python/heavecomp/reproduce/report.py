@@ -27,6 +27,7 @@ td:first-child,th:first-child{text-align:left} .src{color:#666;font-size:.9em} i
 .far{color:#b00} .near{color:#070} .note{color:#555;font-size:.9em}
 .legend{background:#f6f6f6;padding:.4em .8em;font-size:.9em} .tag{color:#666;font-size:.85em}
 nav ol{columns:2;font-size:.95em} .summary{font-size:1.05em}
+td.why{text-align:left;font-size:.9em;color:#444;max-width:32em} td.rows{text-align:left;font-size:.9em}
 """
 
 
@@ -356,6 +357,7 @@ def _summary(results: dict[str, Any], exps) -> list[str]:
         link = f"<a href='#{html.escape(name)}'>{html.escape(name)}</a>"
         out.append(f"<tr><td>{link}</td>{cells}<td>{_fmt(c['all']['median_ratio'])}</td></tr>")
     out.append("</table>")
+    out += _misses(rows)
     b = led["beyond"]
     if b["total"]:
         per = {}
@@ -371,6 +373,27 @@ def _summary(results: dict[str, Any], exps) -> list[str]:
             "of the thesis's MPC and PID on the same case, plant and preview; the operation experiments against "
             f"their own targets): the target is met on <b>{b['met']} of {b['total']}</b> comparisons ({parts}).</p>"
         )
+    return out
+
+
+def _misses(rows: list[dict[str, Any]]) -> list[str]:
+    """The validation rows outside ±25 %, grouped by what is known of why they miss."""
+    missed = [r for r in rows if r["tag"] == "validation" and not agrees(r["ratio"])]
+    if not missed:
+        return []
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in missed:
+        groups.setdefault((r["experiment"], r.get("miss_why") or "not known"), []).append(r)
+    out = [
+        f"<p class='summary'><b>The {len(missed)} validation rows outside ±25 %, and why</b> "
+        "(what heavecomp knows of each; the analysis named is in its documentation):</p>",
+        "<table><tr><th>experiment</th><th>rows: ours/thesis</th><th>why</th></tr>",
+    ]
+    for (name, why), rs in groups.items():
+        cells = "<br>".join(f"{html.escape(r['label'])}: {_fmt(r['ratio'])}" for r in rs)
+        link = f"<a href='#{html.escape(name)}'>{html.escape(name)}</a>"
+        out.append(f"<tr><td>{link}</td><td class='rows'>{cells}</td><td class='why'>{html.escape(why)}</td></tr>")
+    out.append("</table>")
     return out
 
 
@@ -419,10 +442,11 @@ def render(results: dict[str, Any], exps, per_exp: dict[str, dict], wall_s: floa
         for row in r["rows"]:
             tag = row.get("tag") or ""
             why = f" title='{html.escape(row['why'])}'" if row.get("why") else ""
+            miss = f" title='{html.escape(row['miss_why'])}'" if row.get("miss_why") else ""
             label = {"beyond": f"target ≤ {row.get('target')}"}.get(tag, tag)
             parts.append(
                 f"<tr><td>{html.escape(row['label'])}</td><td>{_fmt(row['ours'])}</td>"
-                f"<td>{_fmt(row['thesis'])}</td><td class='{_ratio_class(row)}'>{_fmt(row['ratio'])}</td>"
+                f"<td>{_fmt(row['thesis'])}</td><td class='{_ratio_class(row)}'{miss}>{_fmt(row['ratio'])}</td>"
                 f"<td class='tag'{why}>{html.escape(label)}</td></tr>"
             )
         parts.append("</table>")
