@@ -385,15 +385,15 @@ def _misses(rows: list[dict[str, Any]]) -> list[str]:
     for r in missed:
         groups.setdefault((r["experiment"], r.get("miss_why") or "not known"), []).append(r)
     out = [
-        f"<p class='summary'><b>The {len(missed)} validation rows outside ±25 %, and why</b> "
-        "(what heavecomp knows of each; the analysis named is in its documentation):</p>",
+        f"<details><summary class='summary'><b>The {len(missed)} validation rows outside ±25 %, and why</b> "
+        "(what heavecomp knows of each; the analysis named is in its documentation)</summary>",
         "<table><tr><th>experiment</th><th>rows: ours/thesis</th><th>why</th></tr>",
     ]
     for (name, why), rs in groups.items():
         cells = "<br>".join(f"{html.escape(r['label'])}: {_fmt(r['ratio'])}" for r in rs)
         link = f"<a href='#{html.escape(name)}'>{html.escape(name)}</a>"
         out.append(f"<tr><td>{link}</td><td class='rows'>{cells}</td><td class='why'>{html.escape(why)}</td></tr>")
-    out.append("</table>")
+    out.append("</table></details>")
     return out
 
 
