@@ -338,8 +338,8 @@ def _summary(results: dict[str, Any], exps) -> list[str]:
         f"validate it): {cal['within_25_percent']} within ±{TOLERANCE:.0%}.</p>"
     )
     order = [e.name for e in exps if e.name in led["by_experiment"]]
-    rows = sorted(led["rows"], key=lambda r: order.index(r["experiment"]))
-    rows = [r for r in rows if (r["ratio"] or 0) > 0]
+    ordered = sorted(led["rows"], key=lambda r: order.index(r["experiment"]))
+    rows = [r for r in ordered if (r["ratio"] or 0) > 0]  # the log axis
     groups = [(name, sum(r["experiment"] == name for r in rows)) for name in order]
     groups = [g for g in groups if g[1]]
     if rows:
@@ -357,7 +357,7 @@ def _summary(results: dict[str, Any], exps) -> list[str]:
         link = f"<a href='#{html.escape(name)}'>{html.escape(name)}</a>"
         out.append(f"<tr><td>{link}</td>{cells}<td>{_fmt(c['all']['median_ratio'])}</td></tr>")
     out.append("</table>")
-    out += _misses(rows)
+    out += _misses(ordered)
     b = led["beyond"]
     if b["total"]:
         per = {}
