@@ -13,29 +13,36 @@ Run: ``python docs/analysis/corner_scale.py``  (about 5 s on two cores)
 
 import copy
 
-from heavecomp.reproduce.registry import _MODEL_CORNER, CASES, MPC, THESIS_PREVIEW, _case
+from heavecomp.reproduce import EXPERIMENTS
+from heavecomp.reproduce.registry import CASES, THESIS_PREVIEW
 from heavecomp.sweep import execute
 
 THESIS_INCREASE = {"benchmark": 0.05925, "a": 0.06915, "b": 0.06357, "c": 0.08909}
 SCALES = (0.1, 1.0, 10.0)
 _KALMAN = {"kalman": {"input_noise_v": 0.1, "position_noise_rev": 1e-4}}
 READINGS = {
-    "the ledger's": ({}, "exact", False),
-    "velocity differenced": ({"velocity_estimate": "difference"}, "exact", False),
-    "velocity from a Kalman filter": ({"velocity_estimate": _KALMAN}, "exact", False),
-    "eq. 4.1 as written": ({"weighting": "as_written"}, "exact", False),
+    "the ledger's": ({}, None, False),
+    "velocity differenced": ({"velocity_estimate": "difference"}, None, False),
+    "velocity from a Kalman filter": ({"velocity_estimate": _KALMAN}, None, False),
+    "eq. 4.1 as written": ({"weighting": "as_written"}, None, False),
     "thesis predictor as preview": ({}, THESIS_PREVIEW, False),
-    "numerator held": ({}, "exact", True),
+    "numerator held": ({}, None, True),
 }
+#: the ledger's runs of Fig. 4.20, by "case@scale"
+RUNS = {r.key: r.scenario for r in EXPERIMENTS["fig-4.20"].runs(False)}
+#: eq. 4.16's numerator K a, 26.6167 rps/(V s)
+NUMERATOR = 26.6167
 
 
 def scenario(case: str, k: float, change: dict, preview, numerator_held: bool) -> dict:
-    model = {"corner_rad_s": _MODEL_CORNER * k}
+    """The ledger's run of `case` at corner ×`k`, with the reading's changes."""
+    s = copy.deepcopy(RUNS[f"{case}@{k}"])
+    s["controller"].update(change)
     if numerator_held:
-        gain = 26.6167 / _MODEL_CORNER  # eq. 4.16's K = 26.6167 / 23.78
-        model["gain_rps_per_v"] = gain / k
-    c = {**copy.deepcopy(MPC), **change, "model": model}
-    return {**_case(case), "controller": c, "preview": preview}
+        s["controller"]["model"]["gain_rps_per_v"] = NUMERATOR / s["controller"]["model"]["corner_rad_s"]
+    if preview is not None:
+        s["preview"] = preview
+    return s
 
 
 def main() -> None:

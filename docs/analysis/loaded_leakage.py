@@ -2,17 +2,17 @@
 
 The hydraulic plant's ``motor.internal_leakage_m3_per_s_pa`` is assumed (2e-12 m³/(s·Pa): the design
 guide's curve the thesis used, its Fig. 5.3, is not readable). This runs the ledger's ch5-loaded
-experiment (heavecomp.reproduce.registry: the 0.1 Hz sine and the four test cases, 1800 N·m with the
-counter-balance valve against unloaded, the same leakage in both, the thesis MPC and PID) at several leakages and prints, per
+experiment (the 0.1 Hz sine and the four test cases, 1800 N·m with the counter-balance valve against
+unloaded, the same leakage in both, the thesis MPC and PID) at several leakages and prints, per
 leakage, each row of the ledger that has a thesis value: heavecomp / thesis, and how many are within
-±25 %. A scratch study of what the ledger rests on: the leakage is not fitted to these rows.
+±25 %. A study of what the ledger rests on: the leakage is not fitted to these rows.
 
 Run: ``python docs/analysis/loaded_leakage.py``  (about 25 s on two cores)
 """
 
 import copy
 
-from heavecomp.reproduce.registry import _loaded_rows, _loaded_runs
+from heavecomp.reproduce import EXPERIMENTS
 from heavecomp.sweep import execute
 
 LEAKAGES = (0.0, 1e-12, 2e-12, 3e-12, 4e-12, 5e-12)  # m³/(s·Pa); the plant's default is 2e-12
@@ -26,14 +26,15 @@ def with_leakage(scenario: dict, leakage: float) -> dict:
 
 
 def main() -> None:
-    runs = _loaded_runs(quick=False)
+    loaded = EXPERIMENTS["ch5-loaded"]
+    runs = loaded.runs(False)
     jobs = [(with_leakage(r.scenario, leak), False) for leak in LEAKAGES for r in runs]
     out = execute(jobs, workers=2, dask_scheduler=None, advance=lambda: None)
     table: dict[str, list[float]] = {}
     within = []
     for i in range(len(LEAKAGES)):
         m = {r.key: o["metrics"] for r, o in zip(runs, out[i * len(runs) : (i + 1) * len(runs)])}
-        rows = [row for row in _loaded_rows(m) if row.ratio is not None]
+        rows = [row for row in loaded.rows(m) if row.ratio is not None]
         within.append(sum(abs(row.ratio - 1) <= 0.25 for row in rows))
         for row in rows:
             table.setdefault(row.label, []).append(row.ratio)
