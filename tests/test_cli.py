@@ -189,3 +189,28 @@ def test_an_exported_case_is_scored_over_the_cases_window(tmp_path):
     # the file's 17 digits round-trip the set-point, and the closed loop (whose encoder quantises the
     # position) gives the same run
     assert by_file["error_std_rev"] == pytest.approx(by_case["error_std_rev"], rel=1e-9)
+
+
+def _strict(text: str):
+    def refuse(name):
+        raise ValueError(f"non-standard JSON constant {name}")
+
+    return json.loads(text, parse_constant=refuse)
+
+
+def test_reproduce_json_is_results_json_with_the_tag_per_row(tmp_path):
+    p = cli("reproduce", "--only", "table-4.4,test-cases", "--out", str(tmp_path), "--json")
+    assert p.returncode == 0, p.stderr
+    out = _strict(p.stdout)  # no table around it, and no NaN
+    written = _strict((tmp_path / "results.json").read_text())
+    assert out.pop("wall_time_s") > 0 and out == written
+    rows = [r for e in out["experiments"].values() for r in e["rows"] if r["thesis"] is not None]
+    assert rows and {r["tag"] for r in rows} == {"calibration", "validation"}
+    assert "wrote" in p.stderr
+
+
+def test_strict_json_writes_nan_as_null_at_any_depth():
+    from heavecomp.ioutil import strict_json
+
+    doc = {"a": float("nan"), "rows": [{"x": float("inf")}, (1.0, float("-inf"))], "ok": 2.5}
+    assert _strict(strict_json(doc)) == {"a": None, "rows": [{"x": None}, [1.0, None]], "ok": 2.5}

@@ -9,7 +9,6 @@ plot is asked for, so ``heavecomp --help`` stays fast.
 from __future__ import annotations
 
 import json
-import math
 import sys
 import tomllib
 from enum import Enum
@@ -28,6 +27,7 @@ from heavecomp.cli_options import (
     scenario_keywords,
     scenario_options,
 )
+from heavecomp.ioutil import strict_json
 
 app = typer.Typer(
     name="heavecomp",
@@ -140,7 +140,7 @@ def run(
         # an open-loop ramp tracks nothing: what it measures is the static curve (thesis §3.4)
         summary["ramp"] = ramp
     if json_out:
-        typer.echo(json.dumps(_nan_to_none(summary)))
+        typer.echo(strict_json(summary))
     elif ramp is not None:
         _print_ramp(res, ramp)
     else:
@@ -303,7 +303,7 @@ def predict(
         prediction_figure(input_file, results, rate_hz, snapshot_at, heave_sign).savefig(plot, dpi=110)
     if json_out:
         out = [r.to_dict() for r in results]
-        typer.echo(json.dumps(out[0] if method != Method.all else out))
+        typer.echo(strict_json(out[0] if method != Method.all else out))
         return
     from rich.console import Console
     from rich.table import Table
@@ -379,7 +379,7 @@ def identify(
     if save_record and data is None:
         ident.write_record(ident.plant_experiment(experiment.value, name, edges or res.get("deadband_v")), save_record)
     if json_out:
-        typer.echo(json.dumps(_nan_to_none(res)))
+        typer.echo(strict_json(res))
         return
     from rich.console import Console
     from rich.table import Table
@@ -425,6 +425,9 @@ def reproduce(
         str | None,
         typer.Option(help="Another reading: fields changed on the thesis predictor (JSON), e.g. '{\"modes\": 2}'."),
     ] = None,
+    json_out: Annotated[
+        bool, typer.Option("--json", help="Print the results (what results.json holds) as JSON instead of the tables.")
+    ] = False,
 ) -> None:
     """Run the thesis's experiments; print ours vs the thesis; write results.json and report.html."""
     from rich.console import Console
@@ -447,6 +450,12 @@ def reproduce(
         mpc=_json_option("--thesis-mpc", thesis_mpc), predictor=_json_option("--thesis-predictor", thesis_predictor)
     )
     res = run_all(only.split(",") if only else None, quick, out, workers, dask_scheduler, assumptions=assumed)
+    if json_out:
+        typer.echo(strict_json(res, sort_keys=True))
+        Console(stderr=True).print(
+            f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)"
+        )
+        return
     for e in res["experiments"].values():
         t = Table(title=f"{e['title']} — {e['source']}", title_justify="left")
         for col in ("", "heavecomp", "thesis", "ratio", "tag"):
@@ -542,15 +551,6 @@ def _title(res) -> str:
         sine = f"{ref['freq_hz']:g} Hz, {ref['amplitude_rev']:g} rev sine"
         return f"{res.controller.upper()} tracking a {sine} ({res.plant} plant)"
     return f"{res.controller.upper()} on the {res.plant} plant ({ref.get('kind', '?')})"
-
-
-def _nan_to_none(o):
-    """NaN (e.g. the metrics of an open-loop run) → null, so the output is strict JSON."""
-    if isinstance(o, float) and not math.isfinite(o):
-        return None
-    if isinstance(o, dict):
-        return {k: _nan_to_none(v) for k, v in o.items()}
-    return o
 
 
 def _ramp_measurement(res) -> dict[str, Any] | None:

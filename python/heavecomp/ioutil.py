@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+import json
+import math
 import os
 import tempfile
 from pathlib import Path
+from typing import Any
 
 
 def atomic_write_text(path: str | Path, text: str) -> None:
@@ -20,6 +23,22 @@ def atomic_write_text(path: str | Path, text: str) -> None:
     except BaseException:
         Path(tmp).unlink(missing_ok=True)
         raise
+
+
+def strict_json(o: Any, **dumps_kwargs: Any) -> str:
+    """``o`` as strict JSON: a NaN or infinity (e.g. the metrics of an open-loop run) becomes null,
+    in nested dicts and lists too, where ``json.dumps`` would write the non-standard ``NaN``."""
+
+    def clean(v: Any) -> Any:
+        if isinstance(v, float) and not math.isfinite(v):
+            return None
+        if isinstance(v, dict):
+            return {k: clean(x) for k, x in v.items()}
+        if isinstance(v, list | tuple):
+            return [clean(x) for x in v]
+        return v
+
+    return json.dumps(clean(o), allow_nan=False, **dumps_kwargs)
 
 
 def read_text(path: str | Path) -> str:

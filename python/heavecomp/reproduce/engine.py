@@ -4,7 +4,6 @@ fidelity ledger: :mod:`heavecomp.reproduce.ledger`) and ``report.html``."""
 
 from __future__ import annotations
 
-import json
 import subprocess
 import time
 from collections.abc import Iterable
@@ -13,7 +12,7 @@ from typing import Any
 
 from heavecomp import __version__
 from heavecomp.errors import ConfigError
-from heavecomp.ioutil import atomic_write_text
+from heavecomp.ioutil import atomic_write_text, strict_json
 from heavecomp.progress import progress as show_progress
 from heavecomp.reproduce import ledger
 from heavecomp.reproduce.assumptions import Assumptions
@@ -103,7 +102,7 @@ def reproduce(
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     html = render(results, exps, per_exp, wall)
-    atomic_write_text(out / "results.json", json.dumps(results, indent=1, sort_keys=True))
+    atomic_write_text(out / "results.json", strict_json(results, indent=1, sort_keys=True))
     atomic_write_text(out / "report.html", html)
     results["wall_time_s"] = wall
     return results
