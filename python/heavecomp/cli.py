@@ -472,6 +472,11 @@ def reproduce(
             console.print(
                 f"fidelity ledger, {tag}: {n['within_25_percent']} of {n['rows']} within "
                 f"±{ledger['tolerance'] * 100:g} %{median}"
+                + (
+                    f"; report.html says why each of the other {n['rows'] - n['within_25_percent']} misses"
+                    if tag == "validation" and n["within_25_percent"] < n["rows"]
+                    else ""
+                )
             )
     if ledger["beyond"]["total"]:
         console.print(f"beyond the thesis: {ledger['beyond']['met']} of {ledger['beyond']['total']} targets met")
