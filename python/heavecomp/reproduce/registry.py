@@ -100,7 +100,8 @@ BENCHMARK_REALISATION = (
     "The thesis predictor's preview on the Benchmark, which is one realisation (seed 2011) of an assumed "
     "JONSWAP sea: among 21 seeds of that sea it is one of the least predictable (predicted- to exact-preview "
     "error 2.11 at Np 5, Nc 1, against a median of 1.48 over 20 others and the testbed's 1.22), and on 14 "
-    "of the 20 others the MPC previewing it beats the PID (docs/analysis/benchmark_realisations.py)"
+    "of the 20 others the MPC previewing it beats the PID. Its 9 s peak period is assumed too: with the same "
+    "seed at 8, 10 or 11 s the MPC beats the PID (docs/analysis/benchmark_realisations.py [--tp 7,8,10,11])"
 )
 LATER_FREE_INPUTS = (
     "How the thesis's LabVIEW MPC weighed its free inputs after the first is not published, and Table 4.1 "
