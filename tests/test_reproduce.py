@@ -3,6 +3,7 @@ browser."""
 
 import html as html_module
 import json
+import re
 import shutil
 import subprocess
 import sys
@@ -96,6 +97,11 @@ def test_full_run_has_every_experiment_and_the_thesis_trends(tmp_path):
     corner = {r["label"]: r["ours"] for r in res["experiments"]["fig-4.20"]["rows"]}
     assert all(corner[f"{c}: error increase at ×0.1"] > 0 for c in ("benchmark", "a", "b", "c"))
     _check_ledger(res, (tmp_path / "report.html").read_text())
+    # every reason the registry gives for a miss names rows that exist (none is left behind by a relabelling)
+    for name, e in EXPERIMENTS.items():
+        labels = [r["label"] for r in res["experiments"][name]["rows"]]
+        for pattern in e.misses:
+            assert any(re.match(pattern, label) for label in labels), (name, pattern)
     # the PID's test-case rows are what the cases were calibrated on; the MPC's validate
     tags = {r["label"]: r["tag"] for r in res["experiments"]["test-cases"]["rows"]}
     assert tags["PID a"] == "calibration" and tags["MPC a"] == "validation"
