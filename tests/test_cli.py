@@ -207,6 +207,12 @@ def test_reproduce_json_is_results_json_with_the_tag_per_row(tmp_path):
     rows = [r for e in out["experiments"].values() for r in e["rows"] if r["thesis"] is not None]
     assert rows and {r["tag"] for r in rows} == {"calibration", "validation"}
     assert "wrote" in p.stderr
+    from heavecomp.reproduce import EXPERIMENTS
+
+    listed = _strict(cli("reproduce", "--list", "--json").stdout)
+    assert [e["name"] for e in listed] == list(EXPERIMENTS)
+    assert all(e["source"] and e["title"] for e in listed)
+    assert {"table-4.4", "test-cases"} <= {e["name"] for e in listed if e["quick"]}
 
 
 def test_strict_json_writes_nan_as_null_at_any_depth():

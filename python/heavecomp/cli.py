@@ -439,6 +439,10 @@ def reproduce(
 
     console = Console()
     if list_:
+        if json_out:
+            keys = ("name", "source", "title", "quick")
+            typer.echo(strict_json([{k: getattr(e, k) for k in keys} for e in EXPERIMENTS.values()]))
+            return
         for e in EXPERIMENTS.values():
             console.print(f"{e.name:12s} {e.source:38s} {e.title}{'  [quick]' if e.quick else ''}")
         return
