@@ -763,10 +763,12 @@ EXPERIMENTS: dict[str, Experiment] = {
                 r"Np \d+, Nc (3|5|10),": LATER_FREE_INPUTS,
                 r"Np \d+, Nc 1, benchmark, heave": BENCHMARK_REALISATION,
                 r"Np \d+, Nc 1, b, heave": ASSUMED_ADDED_SINE,
-                r"Np \d+, Nc 1, a, optimal": "Not known: with the exact preview and one free input heavecomp's MPC "
-                "tracks A 1.4–1.5 × better than the testbed, while its heave rows are within ±25 %. A's "
-                "realisation moves these rows (1–6 of A's 12 within ±25 % over 12 seeds that meet Table 3.1; "
-                "docs/analysis/case_a_realisations.py); nothing was fitted to them",
+                r"Np \d+, Nc 1, a, optimal": "Not known, but A is where the testbed stands out: relative to the "
+                "set-point's speed its exact-preview error at (5, 1) is 0.036 s of the speed's std on A, against "
+                "0.029–0.032 s on the Benchmark, B and Table 4.4's 0.1 Hz sine, where heavecomp's is 0.024–0.027 s on "
+                "all four (docs/analysis/error_per_speed.py). A's realisation moves these rows too (1–6 of A's 12 "
+                "within ±25 % over 12 seeds that meet Table 3.1; docs/analysis/case_a_realisations.py); nothing was "
+                "fitted to them",
             },
             notes=[
                 "'heave' previews the thesis's predictor (§4.2: the FFT of the first 120 s, 3 modes, the observer "
