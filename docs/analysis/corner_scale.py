@@ -14,10 +14,9 @@ Run: ``python docs/analysis/corner_scale.py``  (about 5 s on two cores)
 import copy
 
 from heavecomp.reproduce import EXPERIMENTS
-from heavecomp.reproduce.registry import CASES, THESIS_PREVIEW
+from heavecomp.reproduce.registry import CASES, F420_INCREASE, THESIS_PREVIEW
 from heavecomp.sweep import execute
 
-THESIS_INCREASE = {"benchmark": 0.05925, "a": 0.06915, "b": 0.06357, "c": 0.08909}
 SCALES = (0.1, 1.0, 10.0)
 _KALMAN = {"kalman": {"input_noise_v": 0.1, "position_noise_rev": 1e-4}}
 READINGS = {
@@ -53,7 +52,7 @@ def main() -> None:
         cells = []
         for case in CASES:
             e01, e1, e10 = (next(out)["metrics"]["error_std_rev"] for _ in SCALES)
-            cells.append(f"{case} {e01 - e1:+.4f} ({THESIS_INCREASE[case]:.4f}) | {e10 - e1:+.4f}")
+            cells.append(f"{case} {e01 - e1:+.4f} ({F420_INCREASE[case]:.4f}) | {e10 - e1:+.4f}")
         print(f"{name}: " + "; ".join(cells))
 
 

@@ -12,10 +12,8 @@ Run: ``python docs/analysis/error_per_speed.py``  (about 2 s)
 import numpy as np
 from heavecomp.api import reference_series
 from heavecomp.reproduce import EXPERIMENTS
-from heavecomp.reproduce.registry import T42
+from heavecomp.reproduce.registry import SINES, T42
 from heavecomp.sweep import execute
-
-TABLE_4_4_MPC_01HZ = 0.0279  # Table 4.4, testbed MPC at 0.1 Hz
 
 
 def speed_std(scenario: dict) -> float:
@@ -32,7 +30,7 @@ def main() -> None:
     t42 = {r.key: r.scenario for r in EXPERIMENTS["table-4.2"].runs(False)}
     t44 = {r.key: r.scenario for r in EXPERIMENTS["table-4.4"].runs(False)}
     cases = {case: (t42[f"5,1/{case}/optimal"], T42[5, 1][case][0]) for case in ("benchmark", "a", "b")}
-    cases["sine 0.1 Hz"] = (t44["mpc@0.1"], TABLE_4_4_MPC_01HZ)
+    cases["sine 0.1 Hz"] = (t44["mpc@0.1"], SINES[0.1][0])  # Table 4.4: (MPC, PID)
     out = execute([(s, False) for s, _ in cases.values()], workers=2, dask_scheduler=None, advance=lambda: None)
     print("case: error std / speed std [s], heavecomp | testbed (speed std [rev/s])")
     for (name, (s, testbed)), o in zip(cases.items(), out):

@@ -454,11 +454,10 @@ def reproduce(
         mpc=_json_option("--thesis-mpc", thesis_mpc), predictor=_json_option("--thesis-predictor", thesis_predictor)
     )
     res = run_all(only.split(",") if only else None, quick, out, workers, dask_scheduler, assumptions=assumed)
+    wrote = f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)"
     if json_out:
         typer.echo(strict_json(res, sort_keys=True))
-        Console(stderr=True).print(
-            f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)"
-        )
+        Console(stderr=True).print(wrote)
         return
     for e in res["experiments"].values():
         t = Table(title=f"{e['title']} — {e['source']}", title_justify="left")
@@ -484,7 +483,7 @@ def reproduce(
             )
     if ledger["beyond"]["total"]:
         console.print(f"beyond the thesis: {ledger['beyond']['met']} of {ledger['beyond']['total']} targets met")
-    console.print(f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)")
+    console.print(wrote)
 
 
 @app.command()

@@ -220,6 +220,10 @@ CORNERS = (0.1, 0.6, 0.8, 1.0, 1.2, 1.4, 10.0)
 _MODEL_CORNER = _core.resolve_scenario({})["controller"]["model"]["corner_rad_s"]
 
 
+#: the error increase the ×0.1 model corner gave the testbed, per case (§4.5) [rev]
+F420_INCREASE = {"benchmark": 0.05925, "a": 0.06915, "b": 0.06357, "c": 0.08909}
+
+
 def _f420_runs(quick: bool) -> list[Run]:
     return [
         Run(f"{case}@{k}", {**_case(case), "controller": {**MPC, "model": {"corner_rad_s": _MODEL_CORNER * k}}})
@@ -229,12 +233,12 @@ def _f420_runs(quick: bool) -> list[Run]:
 
 
 def _f420_rows(m: dict[str, dict]) -> list[Row]:
-    # the thesis gives the ×0.1 increase per case (§4.5): 0.05925, 0.06915, 0.06357, 0.08909 rev
-    inc = {"benchmark": 0.05925, "a": 0.06915, "b": 0.06357, "c": 0.08909}
     rows = []
     for case in CASES:
         base = m[f"{case}@1.0"]["error_std_rev"]
-        rows.append(Row(f"{case}: error increase at ×0.1", m[f"{case}@0.1"]["error_std_rev"] - base, inc[case]))
+        rows.append(
+            Row(f"{case}: error increase at ×0.1", m[f"{case}@0.1"]["error_std_rev"] - base, F420_INCREASE[case])
+        )
     # §4.5 gives the range over ×0.6–1.4 once, for its "Test Case D": 4.234e-2 to 5.570e-2 rev, a 31 %
     # spread. That case is C: the "74 % error difference between MPC and PID" it quotes for it is C's
     # (0.1528 / 0.08765 = 1.74; A 1.24, B 2.49, the Benchmark 1.19). The other cases' spreads are only
