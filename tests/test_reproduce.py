@@ -308,7 +308,7 @@ def test_another_reading_changes_the_thesis_runs_only(tmp_path):
         assert (a[label] == b[label]) == same, label
     assert rows(base, "prediction")["thesis: growth with noise"] != rows(two, "prediction")["thesis: growth with noise"]
     assert rows(base, "prediction")["ar: growth with noise"] == rows(two, "prediction")["ar: growth with noise"]
-    assert two["assumptions"] == {"mpc": {}, "predictor": {"modes": 2}, "testbed_latency_s": 0.0}
+    assert two["assumptions"] == {"mpc": {}, "predictor": {"modes": 2}, "testbed_latency_s": 0.0, "testbed": {}}
     assert base["assumptions"]["predictor"] == {}
     assert two["experiments"]["test-cases"]["scenarios"]["mpc/a"]["preview"]["predicted"]["modes"] == 2
     assert "Another reading" in (tmp_path / "b" / "report.html").read_text()
@@ -415,6 +415,37 @@ def test_the_step_responses_tell_the_pid_limits_apart_and_a_latency_fits_the_p_a
     # the hydraulic plant (the thesis's simulator, ch. 5) is not the testbed: no latency there
     s = Assumptions(testbed_latency_s=0.029).apply({"plant": {"kind": "hydraulic"}, "controller": {"kind": "pid"}})
     assert "command_delay_s" not in s
+
+
+def test_a_testbed_reading_changes_the_identified_plant_and_its_identification(tmp_path):
+    """`Assumptions.testbed` changes the identified plant wherever it runs: the closed-loop steps and
+    ch. 3's open-loop identification see the same spool, so a 0.2 s spool travel that makes the P
+    overshoot more also lowers the step fit's pole; the hydraulic plant is left alone."""
+    from heavecomp.reproduce.assumptions import Assumptions
+
+    names = ["ch3-identification", "fig-4.10"]
+    rows = lambda res, e: {r["label"]: r["ours"] for r in res["experiments"][e]["rows"]}  # noqa: E731
+    base = reproduce(names, out_dir=tmp_path / "a", progress=False)
+    slow = reproduce(
+        names, out_dir=tmp_path / "b", progress=False, assumptions=Assumptions(testbed={"spool_full_travel_s": 0.2})
+    )
+    pole = "velocity pole, first-order fit [rad/s]"
+    assert rows(slow, "ch3-identification")[pole] < 0.6 * rows(base, "ch3-identification")[pole]
+    assert rows(slow, "fig-4.10")["P overshoot"] > 1.5 * rows(base, "fig-4.10")["P overshoot"]
+    assert slow["experiments"]["fig-4.10"]["scenarios"]["P"]["plant"] == {
+        "kind": "identified",
+        "spool_full_travel_s": 0.2,
+    }
+    assert slow["assumptions"]["testbed"] == {"spool_full_travel_s": 0.2}
+    assert "testbed (identified plant)" in (tmp_path / "b" / "report.html").read_text()
+    hydraulic = {"plant": {"kind": "hydraulic"}, "controller": {"kind": "pid"}}
+    assert Assumptions(testbed={"pole_rad_s": 50.27}).apply(hydraulic) == hydraulic
+    with pytest.raises(ConfigError, match="plant.spool_full_travel_s"):
+        Assumptions(testbed={"spool_full_travel_s": 0.0})
+    with pytest.raises(ConfigError, match="kind"):
+        Assumptions(testbed={"kind": "hydraulic"})
+    p = cli("reproduce", "--only", "fig-4.10", "--testbed", "[0.2]", "--out", "/nonexistent/x")
+    assert p.returncode != 0 and "--testbed" in p.stderr and "JSON object" in p.stderr, p.stderr
 
 
 def test_a_testbed_latency_out_of_range_is_named():

@@ -10,7 +10,11 @@ figure only. This prints, on the identified plant (the testbed as ch. 3 identifi
   and the latency that fits the P and PD overshoots together (least squares on the log ratio);
 * the same against a slew limit on the valve command (`command_slew_v_per_s`, a ramp before the
   dither), with the thesis PID and MPC tracking Test Cases A and C and the 0.1 Hz sine beside it;
-* the thesis PID on the test cases and Table 4.4's sines under both readings of the ±3 V.
+* the thesis PID on the test cases and Table 4.4's sines under both readings of the ±3 V;
+* what ch. 3's open-loop identification allows: a lag in the valve's path (the spool's travel at a
+  rate limit, `plant.spool_full_travel_s`, or a latency before the valve) shows in the step fit of
+  eq. 3.3 (thesis: 23.78 rad/s) and the frequency response's corner (measured: 50.27 rad/s) as well
+  as in the closed-loop steps; each testbed is printed with the three.
 
 Run: ``python docs/analysis/step_response.py``  (about 10 s)
 """
@@ -18,6 +22,8 @@ Run: ``python docs/analysis/step_response.py``  (about 10 s)
 import math
 
 import heavecomp
+import numpy as np
+from heavecomp.identify import OpenLoopRecord, identify_frequency, identify_steps, plant_experiment
 from heavecomp.reproduce.registry import CASES, SINES, STEP_RESPONSES, step_overshoot
 
 HEIGHTS = (0.5, 1.0, 2.0)
@@ -25,8 +31,27 @@ LATENCIES_MS = (0, 10, 20, 25, 30, 35, 40)
 SLEWS_V_PER_S = (None, 50.0, 20.0, 15.0, 12.0, 10.0)
 
 
+#: testbeds whose valve path has a lag that ch. 3's open-loop tests would see too: (label, identified
+#: plant fields, latency before the valve [s])
+VALVE_PATH_LAGS = (
+    ("eq. 3.3's TF (the reproduction's)", {}, 0.0),
+    ("the TF, spool travel 0.12 s", {"spool_full_travel_s": 0.12}, 0.0),
+    ("the TF, spool travel 0.2 s (15 V/s)", {"spool_full_travel_s": 0.2}, 0.0),
+    ("the TF, spool travel 0.3 s", {"spool_full_travel_s": 0.3}, 0.0),
+    ("the TF, 29 ms before the valve", {}, 0.029),
+    ("pole 50.27 rad/s, spool travel 0.1 s", {"pole_rad_s": 50.27, "spool_full_travel_s": 0.1}, 0.0),
+    ("pole 50.27 rad/s, 20 ms before the valve", {"pole_rad_s": 50.27}, 0.02),
+)
+THESIS_EDGES = (5.37, 7.125)
+
+
 def overshoot(
-    name: str, height: float, latency_s: float = 0.0, anti_windup: str = "output_range", slew: float | None = None
+    name: str,
+    height: float,
+    latency_s: float = 0.0,
+    anti_windup: str = "output_range",
+    slew: float | None = None,
+    plant: dict | None = None,
 ) -> float:
     """The overshoot [rev] of controller `name` (a key of STEP_RESPONSES) on a `height` rev step."""
     ti, td, _ = STEP_RESPONSES[name]
@@ -37,7 +62,9 @@ def overshoot(
         duration_s=6.0,
         overrides={"controller.ti_min": ti, "controller.td_min": td, "controller.anti_windup": anti_windup},
     )
-    t = heavecomp.run_scenario({**s, "command_delay_s": latency_s, "command_slew_v_per_s": slew}).trace
+    testbed = {"kind": "identified", **(plant or {})}
+    run = {**s, "command_delay_s": latency_s, "command_slew_v_per_s": slew, "plant": testbed}
+    t = heavecomp.run_scenario(run).trace
     return step_overshoot({"time_s": t.time_s, "position_rev": t.position_rev}, height)
 
 
@@ -47,6 +74,28 @@ def error(controller: str, slew: float | None = None, anti_windup: str = "output
     pid = {"overrides": {"controller.anti_windup": anti_windup}} if controller == "pid" else {}
     s = heavecomp.scenario(controller=controller, **mpc, **pid, **reference)
     return heavecomp.run_scenario({**s, "command_slew_v_per_s": slew}).metrics.error_std_rev
+
+
+def open_loop(plant: dict, latency_s: float) -> tuple[float, float]:
+    """The step fit's pole and the frequency response's −3 dB corner [rad/s] of ch. 3's open-loop tests
+    on the identified plant with `plant`'s fields, the motor answering each command `latency_s` late."""
+    p = {"kind": "identified", **plant}
+    rec = plant_experiment("step", p, edges=THESIS_EDGES)
+    late = int(round(latency_s / (rec.t_s[1] - rec.t_s[0])))
+    w = np.concatenate([np.zeros(late), rec.velocity_rps[: len(rec.velocity_rps) - late]])
+    pole = identify_steps(OpenLoopRecord(rec.t_s, rec.voltage_v, w), THESIS_EDGES)["pole_rad_s"]
+    # a latency delays the sweep's response without changing its gain, so the corner is the plant's
+    return pole, identify_frequency(plant_experiment("frequency", p, edges=THESIS_EDGES))["corner_rad_s"]
+
+
+def valve_path_lags(thesis: dict[str, float]) -> None:
+    print("a lag in the valve's path: the open-loop step fit's pole and the sweep's corner [rad/s] "
+          "(thesis 23.78 and 50.27), and the 1 rev step overshoots")  # fmt: skip
+    for label, plant, latency_s in VALVE_PATH_LAGS:
+        pole, corner = open_loop(plant, latency_s)
+        o = {n: overshoot(n, 1.0, latency_s, plant=plant) for n in thesis}
+        cells = ", ".join(f"{n} {v / thesis[n]:.2f} ×" for n, v in o.items())
+        print(f"  {label}: pole {pole:.1f}, corner {corner:.1f}; {cells}")
 
 
 def main() -> None:
@@ -83,6 +132,7 @@ def main() -> None:
             for c in ("pid", "mpc")
         )  # fmt: skip
         print(f"  {'none' if slew is None else f'{slew:g} V/s'}: {cells}; {track}")
+    valve_path_lags(thesis)
     print("the thesis PID tracking [rev], output range / integral alone clamped")
     for c in CASES:
         print(f"  case {c}: {error('pid', reference='case', case=c):.5f} / "

@@ -429,6 +429,13 @@ def reproduce(
         float,
         typer.Option(help="Another reading: a loop latency [s] on the testbed's runs (the identified plant)."),
     ] = 0.0,
+    testbed: Annotated[
+        str | None,
+        typer.Option(
+            help="Another reading: fields changed on the testbed's plant (the identified plant, JSON), "
+            'e.g. \'{"pole_rad_s": 50.27, "spool_full_travel_s": 0.1}\'.'
+        ),
+    ] = None,
     json_out: Annotated[
         bool, typer.Option("--json", help="Print the results (what results.json holds) as JSON instead of the tables.")
     ] = False,
@@ -459,6 +466,7 @@ def reproduce(
         mpc=_json_option("--thesis-mpc", thesis_mpc),
         predictor=_json_option("--thesis-predictor", thesis_predictor),
         testbed_latency_s=testbed_latency_s,
+        testbed=_json_option("--testbed", testbed),
     )
     res = run_all(only.split(",") if only else None, quick, out, workers, dask_scheduler, assumptions=assumed)
     wrote = f"wrote {out / 'results.json'} and {out / 'report.html'} ({res['wall_time_s']:.1f} s)"

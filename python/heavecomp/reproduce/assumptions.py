@@ -12,7 +12,9 @@ those of the default reading, so a changed reading's counts say how far the ledg
 (for instance ``predictor = {"modes": 2}``: the number of modes was calibrated on the `prediction`
 rows). ``testbed_latency_s`` gives the testbed a loop latency, a delay between each sample and the
 valve command, on every closed-loop run on the identified plant (the testbed's runs; the step
-responses of Fig. 4.10 point to one, docs/reproduce.md).
+responses of Fig. 4.10 point to one, docs/reproduce.md). ``testbed`` fields are merged into the
+identified plant on every run on it, the identification experiments' included (for instance a faster
+velocity pole with a rate-limited spool: docs/reproduce.md, "The step responses of Fig. 4.10").
 """
 
 from __future__ import annotations
@@ -32,19 +34,22 @@ THESIS_PREDICTOR = {"kind": "harmonic", "modes": THESIS_MODES}
 
 @dataclass(frozen=True)
 class Assumptions:
-    """Fields merged into the thesis MPC and the thesis predictor, and the testbed's loop latency [s]
-    (empty and 0: the default reading)."""
+    """Fields merged into the thesis MPC, the thesis predictor and the identified plant (the
+    testbed), and the testbed's loop latency [s] (empty and 0: the default reading)."""
 
     mpc: dict[str, Any] = field(default_factory=dict)
     predictor: dict[str, Any] = field(default_factory=dict)
     testbed_latency_s: float = 0.0
+    testbed: dict[str, Any] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
-        for name, value in (("mpc", self.mpc), ("predictor", self.predictor)):
+        for name, value in (("mpc", self.mpc), ("predictor", self.predictor), ("testbed", self.testbed)):
             if not isinstance(value, dict):
                 raise ConfigError(f"assumptions.{name} must be a table of fields, not {value!r}")
-        if "kind" in self.mpc or "kind" in self.predictor:
-            raise ConfigError("assumptions: 'kind' cannot change (they change the thesis MPC and predictor)")
+        if "kind" in self.mpc or "kind" in self.predictor or "kind" in self.testbed:
+            raise ConfigError(
+                "assumptions: 'kind' cannot change (they change the thesis MPC, its predictor and the testbed)"
+            )
         lat = self.testbed_latency_s
         if isinstance(lat, bool) or not isinstance(lat, int | float) or not 0.0 <= lat < 0.05:
             raise ConfigError(
@@ -64,15 +69,20 @@ class Assumptions:
                 "controller": {**THESIS_MPC, **self.mpc},
                 "preview": {"predicted": self.thesis_predictor()},
                 "command_delay_s": self.testbed_latency_s,
+                "plant": self.testbed_plant(),
             }
         )
 
     @property
     def is_default(self) -> bool:
-        return not self.mpc and not self.predictor and self.testbed_latency_s == 0.0
+        return not self.mpc and not self.predictor and self.testbed_latency_s == 0.0 and not self.testbed
 
     def thesis_predictor(self) -> dict[str, Any]:
         return {**THESIS_PREDICTOR, **self.predictor}
+
+    def testbed_plant(self, plant: dict[str, Any] | None = None) -> dict[str, Any]:
+        """The identified plant `plant` (default: the default one) with ``testbed``'s fields."""
+        return {**(plant or {"kind": "identified"}), **self.testbed}
 
     def apply(self, scenario: dict[str, Any]) -> dict[str, Any]:
         """The scenario with the thesis MPC and the thesis predictor changed, if it runs them."""
@@ -87,11 +97,19 @@ class Assumptions:
         )
         if self.predictor and thesis_predictor:
             s["preview"] = {**p, "predicted": {**predicted, **self.predictor}}
-        plant = s.get("plant") or {}
-        on_testbed = (plant.get("kind", "identified") if isinstance(plant, dict) else plant) == "identified"
+        plant = s.get("plant") or {"kind": "identified"}
+        plant = plant if isinstance(plant, dict) else {"kind": plant}
+        on_testbed = plant.get("kind", "identified") == "identified"
         if self.testbed_latency_s and on_testbed and isinstance(c, dict):
             s["command_delay_s"] = self.testbed_latency_s
+        if self.testbed and on_testbed:
+            s["plant"] = self.testbed_plant(plant)
         return s
 
     def to_dict(self) -> dict[str, Any]:
-        return {"mpc": dict(self.mpc), "predictor": dict(self.predictor), "testbed_latency_s": self.testbed_latency_s}
+        return {
+            "mpc": dict(self.mpc),
+            "predictor": dict(self.predictor),
+            "testbed_latency_s": self.testbed_latency_s,
+            "testbed": dict(self.testbed),
+        }

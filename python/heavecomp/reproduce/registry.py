@@ -363,7 +363,7 @@ def _prediction_rows(assumed: Assumptions) -> list[Row]:
 
 
 # --- Chapter 3: identification ---------------------------------------------------------------
-def _identification_rows(plant: str, edges: tuple[float, float], corner: float, corner_label: str) -> list[Row]:
+def _identification_rows(plant: str | dict, edges: tuple[float, float], corner: float, corner_label: str) -> list[Row]:
     ramp = identify("ramp", plant)
     found = (ramp["deadband_low_v"], ramp["deadband_high_v"])
     step, freq = identify("step", plant, edges=found), identify("frequency", plant, edges=found)
@@ -384,7 +384,9 @@ def _identification_rows(plant: str, edges: tuple[float, float], corner: float, 
 
 
 def _ch3_rows(assumed: Assumptions) -> list[Row]:
-    return _identification_rows("identified", (5.37, 7.125), 29.47, "−3 dB corner [rad/s] (thesis TF; measured 50.27)")
+    return _identification_rows(
+        assumed.testbed_plant(), (5.37, 7.125), 29.47, "−3 dB corner [rad/s] (thesis TF; measured 50.27)"
+    )
 
 
 def _ch5_identification_rows(assumed: Assumptions) -> list[Row]:

@@ -462,7 +462,11 @@ def render(results: dict[str, Any], exps, per_exp: dict[str, dict], wall_s: floa
         changed = "; ".join(
             [
                 f"the thesis {what}: {html.escape(json.dumps(fields, sort_keys=True))}"
-                for what, fields in (("MPC", assumed.get("mpc")), ("predictor", assumed.get("predictor")))
+                for what, fields in (
+                    ("MPC", assumed.get("mpc")),
+                    ("predictor", assumed.get("predictor")),
+                    ("testbed (identified plant)", assumed.get("testbed")),
+                )
                 if fields
             ]
             + [f"the testbed's loop latency: {1e3 * lat:g} ms" for lat in [assumed.get("testbed_latency_s")] if lat]

@@ -4,7 +4,9 @@
 //!
 //! ```text
 //! v  →  u:  τ_s u̇ = v − u              optional spool lag (the PVE actuator), off by default
-//! u  →  s = play_h(u)                  hysteresis: s follows u with a backlash of ±h   (§3.4, Fig. 3.9)
+//! u  →  p = play_h(u)                  hysteresis: p follows u with a backlash of ±h   (§3.4, Fig. 3.9)
+//! p  →  s:  ṡ = sat((p − s)/dt, ±3 V/t_r)  optional rate limit of the PVE's spool travel, off by
+//!                                        default (the hydraulic plant's servo, valve.rs)
 //! s  →  ω_ss(s) = +c₊(s − V_hi)   for s > V_hi                                           (Figs. 3.13, 4.5)
 //!                 −ρ·c₊(V_lo − s)  for s < V_lo,   0 inside the deadband [V_lo, V_hi]     (§3.4)
 //! τ ω̇ = ω_ss − ω,  1/τ = a = 23.78 rad/s  (eq. 3.3; 50.27 rad/s, the measured −3 dB corner, §3.5)
@@ -22,7 +24,7 @@
 
 use super::Plant;
 use heavecomp_core::error::ConfigError;
-use heavecomp_core::units::ENCODER_COUNTS_PER_REV;
+use heavecomp_core::units::{self, ENCODER_COUNTS_PER_REV};
 use heavecomp_core::valve::curve::THESIS_POSITIVE_CURVE;
 use heavecomp_core::valve::Table;
 use serde::{Deserialize, Serialize};
@@ -60,6 +62,13 @@ pub struct IdentifiedParams {
     /// the deadband. Default none — the thesis identified no such lag (its step fit folds every
     /// lag into the velocity pole); **assumed** when set (the hydraulic plant's PVE: 0.028 s).
     pub spool_time_constant_s: Option<f64>,
+    /// Time for the spool's full travel, neutral to end (3 V of signal), at its rate limit t_r
+    /// [s], in (0, 1], after the play: the spool is at most 3 V/t_r from where it was a second ago.
+    /// Default none — the thesis identified no such limit; **assumed** when set (a PVEH's reaction
+    /// time, neutral to full travel, is 0.12 / 0.15 / 0.23 s min / rated / max, hydraulics.md
+    /// §5.2 [M]; the hydraulic plant's servo runs at 0.12 s). The play comes first, as in the
+    /// hydraulic plant's valve, so the dither still sweeps the play as the thesis applied it.
+    pub spool_full_travel_s: Option<f64>,
     /// Encoder resolution [counts/rev], ≥ 1. Default 57 600 (§3.3). 0 disables quantisation.
     pub encoder_counts_per_rev: f64,
     /// Initial motor position [rev]. Default 0.
@@ -76,6 +85,7 @@ impl Default for IdentifiedParams {
             pole_rad_s: heavecomp_core::model::THESIS_CORNER_RAD_S,
             hysteresis_v: 0.33,
             spool_time_constant_s: None,
+            spool_full_travel_s: None,
             encoder_counts_per_rev: ENCODER_COUNTS_PER_REV,
             initial_position_rev: 0.0,
         }
@@ -96,7 +106,9 @@ pub struct IdentifiedState {
     pub theta_rev: f64,
     /// Motor velocity [rev/s].
     pub omega_rps: f64,
-    /// Output of the hysteresis play: the signal the spool responds to [V].
+    /// Output of the hysteresis play: the signal the spool's servo follows [V].
+    pub play_v: f64,
+    /// The spool's position, as signal [V]: the play's output, rate-limited if the plant limits it.
     pub spool_v: f64,
     /// The lagged valve signal u [V] (the valve signal itself without a spool lag).
     pub signal_v: f64,
@@ -136,6 +148,14 @@ impl IdentifiedPlant {
                 "plant.spool_time_constant_s",
                 tau,
                 tau > 0.0 && tau <= 1.0,
+                "in (0, 1] s",
+            )?;
+        }
+        if let Some(t_r) = p.spool_full_travel_s {
+            check(
+                "plant.spool_full_travel_s",
+                t_r,
+                t_r > 0.0 && t_r <= 1.0,
                 "in (0, 1] s",
             )?;
         }
@@ -192,8 +212,9 @@ impl Plant for IdentifiedPlant {
         IdentifiedState {
             theta_rev: self.p.initial_position_rev,
             omega_rps: 0.0,
-            spool_v: heavecomp_core::units::VALVE_NEUTRAL_V,
-            signal_v: heavecomp_core::units::VALVE_NEUTRAL_V,
+            play_v: units::VALVE_NEUTRAL_V,
+            spool_v: units::VALVE_NEUTRAL_V,
+            signal_v: units::VALVE_NEUTRAL_V,
         }
     }
 
@@ -205,11 +226,19 @@ impl Plant for IdentifiedPlant {
             None => valve_v,
         };
         let (u, h) = (x.signal_v, self.p.hysteresis_v);
-        if u > x.spool_v + h {
-            x.spool_v = u - h;
-        } else if u < x.spool_v - h {
-            x.spool_v = u + h;
+        if u > x.play_v + h {
+            x.play_v = u - h;
+        } else if u < x.play_v - h {
+            x.play_v = u + h;
         }
+        x.spool_v = match self.p.spool_full_travel_s {
+            Some(t_r) => {
+                let full_travel_v = units::VALVE_MAX_V - units::VALVE_NEUTRAL_V;
+                let max = full_travel_v / t_r * dt_s;
+                x.spool_v + (x.play_v - x.spool_v).clamp(-max, max)
+            }
+            None => x.play_v,
+        };
         let w_ss = self.steady_velocity_rps(x.spool_v);
         let a = self.p.pole_rad_s;
         let one_minus_e = -(-a * dt_s).exp_m1();
@@ -294,6 +323,47 @@ mod tests {
     }
 
     #[test]
+    fn the_spool_travels_at_most_at_its_rate_limit_after_the_play() {
+        // a 3 V step past the play: with t_r = 0.2 s the spool covers 15 V/s · 0.1 s = 1.5 V in
+        // 0.1 s and arrives at the play's output (9 − h) after 0.2 s · (3 − h)/3
+        let limited = IdentifiedPlant::new(&IdentifiedParams {
+            spool_full_travel_s: Some(0.2),
+            ..Default::default()
+        })
+        .unwrap();
+        let mut x = limited.initial_state();
+        for _ in 0..100 {
+            limited.step(&mut x, 9.0, 1e-3);
+        }
+        assert!((x.play_v - (9.0 - 0.33)).abs() < 1e-12, "{}", x.play_v);
+        assert!((x.spool_v - 7.5).abs() < 1e-9, "{}", x.spool_v);
+        for _ in 0..100 {
+            limited.step(&mut x, 9.0, 1e-3);
+        }
+        assert!((x.spool_v - (9.0 - 0.33)).abs() < 1e-12, "{}", x.spool_v);
+        // stepping down to 8.5 V with the dither (0.3 V peak): the play stops at the dither's low
+        // peak plus h, 8.2 + 0.33, and the spool, at most 1.5 mV a step, gets there too
+        for k in 0..1000 {
+            let t = k as f64 * 1e-4;
+            limited.step(
+                &mut x,
+                8.5 + 0.3 * (std::f64::consts::TAU * 50.0 * t).sin(),
+                1e-4,
+            );
+        }
+        assert!((x.spool_v - (8.2 + 0.33)).abs() < 1e-9, "{}", x.spool_v);
+        let e = IdentifiedPlant::new(&IdentifiedParams {
+            spool_full_travel_s: Some(f64::NAN),
+            ..Default::default()
+        })
+        .unwrap_err();
+        assert!(
+            e.to_string().starts_with("plant.spool_full_travel_s"),
+            "{e}"
+        );
+    }
+
+    #[test]
     fn neutral_signal_holds_position() {
         let p = plant();
         let x = settle(&p, 6.0);
@@ -364,6 +434,7 @@ mod tests {
         let x = IdentifiedState {
             theta_rev: 1.0 / 57600.0 * 10.7,
             omega_rps: 0.0,
+            play_v: 6.0,
             spool_v: 6.0,
             signal_v: 6.0,
         };
