@@ -107,6 +107,12 @@ ABSENT = [
         0.028,
         "assumed none: none identified (the PVE's tried)",
     ),
+    (
+        "identified",
+        "plant.spool_full_travel_s",
+        0.15,
+        "assumed none: ch. 3's step fit leaves no room (a PVEH's rated 0.15 s tried)",
+    ),
     ("hydraulic", "command_delay_s", 0.025, "assumed 0 (half a period tried)"),
 ]
 

@@ -167,7 +167,10 @@ LOOP_LAG = (
     "heavecomp's identified plant is eq. 3.3's TF with no delay, and on it the P and PD loops overshoot less "
     "than the testbed's: the testbed's loop had more lag. A latency between each sample and the valve command "
     "of 29 ms reproduces both overshoots and costs the MPC's tracking rows more than it gains "
-    "(`heavecomp reproduce --testbed-latency-s 0.029`; docs/reproduce.md, 'The step responses of Fig. 4.10')"
+    "(`heavecomp reproduce --testbed-latency-s 0.029`). That lag cannot have been in the valve's path (a "
+    "latency before the valve, or the spool's travel at a rate limit): ch. 3's open-loop step fit would have "
+    "seen it and found a pole of 9–13 rad/s, not eq. 3.3's 23.78 (docs/analysis/step_response.py; "
+    "docs/reproduce.md, 'The step responses of Fig. 4.10')"
 )
 STEP_HEIGHT = (
     "The step's height is assumed, and with the output range's correction of the integral the PID's overshoot "
