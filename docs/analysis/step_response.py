@@ -132,6 +132,9 @@ def main() -> None:
             for c in ("pid", "mpc")
         )  # fmt: skip
         print(f"  {'none' if slew is None else f'{slew:g} V/s'}: {cells}; {track}")
+    # the ramp lags a reversal by the time it takes to cross the play (2h): without the play it does not
+    no_play = {n: overshoot(n, 1.0, slew=15.0, plant={"hysteresis_v": 0.0}) / t for n, t in thesis.items()}
+    print("  15 V/s with no play (h = 0): " + ", ".join(f"{n} {v:.2f} ×" for n, v in no_play.items()))
     valve_path_lags(thesis)
     print("the thesis PID tracking [rev], output range / integral alone clamped")
     for c in CASES:
