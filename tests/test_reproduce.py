@@ -390,30 +390,36 @@ def test_an_ordering_counts_the_pairs_heavecomp_keeps_and_skips_rows_not_run():
     assert held["holds"] == 1 and "why_not" not in held
 
 
-def test_the_step_responses_tell_the_pid_limits_apart_and_a_latency_fits_the_p_and_pd(tmp_path):
-    """Fig. 4.10's overshoots on the identified plant: the P's exceeds the PD's; the PID's ±3 V as an
-    output range keeps its overshoot below a tenth of the integral clamp's; a 29 ms loop latency,
-    on the testbed's runs only, brings the P's and PD's within ±25 % of the testbed's."""
+def test_the_step_responses_tell_the_pid_limits_apart_and_a_latency_fits_all_three(tmp_path):
+    """Fig. 4.10's overshoots on the identified plant, for the downward step Table 4.3's negative
+    integrals of e = SP − PV point to: the P's exceeds the PD's; with the PID's ±3 V as an output range
+    its overshoot is within 2 × the testbed's, with the integral alone clamped over 10 ×; a 30 ms loop
+    latency, on the testbed's runs only, brings the P's and PD's within ±25 % of the testbed's, and the
+    PID's with them."""
     import heavecomp
     from heavecomp.reproduce.assumptions import Assumptions
-    from heavecomp.reproduce.registry import STEP_REV, _step_runs, step_overshoot
+    from heavecomp.reproduce.registry import STEP_RESPONSES, STEP_REV, _step_runs, step_overshoot
 
+    assert STEP_REV < 0
     base = reproduce(["fig-4.10"], out_dir=tmp_path / "a", progress=False)
     ours = {r["label"].split()[0]: r["ours"] for r in base["experiments"]["fig-4.10"]["rows"]}
     assert ours["P"] > ours["PD"]
     clamped = next(r for r in _step_runs(False) if r.key == "PID").scenario
+    assert clamped["reference"]["amplitude_rev"] == STEP_REV
     clamped = {**clamped, "controller": {**clamped["controller"], "anti_windup": "integral_clamp"}}
     t = heavecomp.run_scenario(clamped).trace
-    assert ours["PID"] < 0.1 * step_overshoot({"time_s": t.time_s, "position_rev": t.position_rev}, STEP_REV)
+    testbed = STEP_RESPONSES["PID"][2]
+    assert ours["PID"] < 2 * testbed
+    assert step_overshoot({"time_s": t.time_s, "position_rev": t.position_rev}, STEP_REV) > 10 * testbed
     late = reproduce(
-        ["fig-4.10"], out_dir=tmp_path / "b", progress=False, assumptions=Assumptions(testbed_latency_s=0.029)
+        ["fig-4.10"], out_dir=tmp_path / "b", progress=False, assumptions=Assumptions(testbed_latency_s=0.03)
     )
     ratios = {r["label"].split()[0]: r["ratio"] for r in late["experiments"]["fig-4.10"]["rows"]}
-    assert 0.75 <= ratios["P"] <= 1.25 and 0.75 <= ratios["PD"] <= 1.25, ratios
-    assert late["experiments"]["fig-4.10"]["scenarios"]["P"]["command_delay_s"] == 0.029
-    assert late["assumptions"]["testbed_latency_s"] == 0.029
+    assert all(0.75 <= ratios[n] <= 1.25 for n in ("P", "PD", "PID")), ratios
+    assert late["experiments"]["fig-4.10"]["scenarios"]["P"]["command_delay_s"] == 0.03
+    assert late["assumptions"]["testbed_latency_s"] == 0.03
     # the hydraulic plant (the thesis's simulator, ch. 5) is not the testbed: no latency there
-    s = Assumptions(testbed_latency_s=0.029).apply({"plant": {"kind": "hydraulic"}, "controller": {"kind": "pid"}})
+    s = Assumptions(testbed_latency_s=0.03).apply({"plant": {"kind": "hydraulic"}, "controller": {"kind": "pid"}})
     assert "command_delay_s" not in s
 
 
@@ -456,3 +462,13 @@ def test_a_testbed_latency_out_of_range_is_named():
             Assumptions(testbed_latency_s=bad)
     p = cli("reproduce", "--only", "fig-4.10", "--testbed-latency-s", "0.2", "--out", "/nonexistent/x")
     assert p.returncode != 0 and "testbed_latency_s" in p.stderr and "50 ms" in p.stderr, p.stderr
+
+
+def test_the_overshoot_is_measured_in_the_steps_direction():
+    """A step down overshoots below it: the overshoot is the furthest point past the step in its direction."""
+    from heavecomp.reproduce.registry import STEP_AT_S, step_overshoot
+
+    trace = {"time_s": [0.0, STEP_AT_S, STEP_AT_S + 0.5, STEP_AT_S + 1.0], "position_rev": [0.5, 0.0, -1.2, -0.9]}
+    assert step_overshoot(trace, -1.0) == pytest.approx(0.2)
+    # the same motion read as a step up never arrives; what came before the step does not count
+    assert step_overshoot(trace, 1.0) == pytest.approx(-1.0)

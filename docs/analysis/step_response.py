@@ -1,11 +1,12 @@
 """Fig. 4.10's step responses (§4.3.5): what the P, PD and PID overshoots say about the testbed's loop.
 
 §4.3.5 tuned the PID on a step: Kp = 8 V/rev alone overshoots by 0.155 rev and then undershoots, the
-PD (Td = 0.0005 min) by 0.037 rev, the PID (Ti = 0.005 min) by 0.027 rev. The step's height is in the
-figure only. This prints, on the identified plant (the testbed as ch. 3 identified it):
+PD (Td = 0.0005 min) by 0.037 rev, the PID (Ti = 0.005 min) by 0.027 rev. The step went downwards
+(Table 4.3's integrals of e = SP − PV are negative); its height is in the figure only. This prints, on
+the identified plant (the testbed as ch. 3 identified it):
 
-* the three overshoots against the step's height (0.5, 1, 2 rev), under both readings of the PID's
-  ±3 V (LabVIEW's output range, the default, and the integral alone clamped);
+* the three overshoots against the step's height (0.5, 1, 2 rev down, and 1 rev up), under both
+  readings of the PID's ±3 V (LabVIEW's output range, the default, and the integral alone clamped);
 * the same against a loop latency between each sample and the valve command (`command_delay_s`),
   and the latency that fits the P and PD overshoots together (least squares on the log ratio);
 * the same against a slew limit on the valve command (`command_slew_v_per_s`, a ramp before the
@@ -16,7 +17,7 @@ figure only. This prints, on the identified plant (the testbed as ch. 3 identifi
   eq. 3.3 (thesis: 23.78 rad/s) and the frequency response's corner (measured: 50.27 rad/s) as well
   as in the closed-loop steps; each testbed is printed with the three.
 
-Run: ``python docs/analysis/step_response.py``  (about 10 s)
+Run: ``python docs/analysis/step_response.py``  (about 50 s)
 """
 
 import math
@@ -24,9 +25,10 @@ import math
 import heavecomp
 import numpy as np
 from heavecomp.identify import OpenLoopRecord, identify_frequency, identify_steps, plant_experiment
-from heavecomp.reproduce.registry import CASES, SINES, STEP_RESPONSES, step_overshoot
+from heavecomp.reproduce.registry import CASES, SINES, STEP_RESPONSES, STEP_REV, step_overshoot
 
-HEIGHTS = (0.5, 1.0, 2.0)
+DOWN = tuple(STEP_REV * k for k in (0.5, 1.0, 2.0))  # the thesis's direction
+HEIGHTS = DOWN + (-STEP_REV,)
 LATENCIES_MS = (0, 10, 20, 25, 30, 35, 40)
 SLEWS_V_PER_S = (None, 50.0, 20.0, 15.0, 12.0, 10.0)
 
@@ -38,7 +40,7 @@ VALVE_PATH_LAGS = (
     ("the TF, spool travel 0.12 s", {"spool_full_travel_s": 0.12}, 0.0),
     ("the TF, spool travel 0.2 s (15 V/s)", {"spool_full_travel_s": 0.2}, 0.0),
     ("the TF, spool travel 0.3 s", {"spool_full_travel_s": 0.3}, 0.0),
-    ("the TF, 29 ms before the valve", {}, 0.029),
+    ("the TF, 30 ms before the valve", {}, 0.03),
     ("pole 50.27 rad/s, spool travel 0.1 s", {"pole_rad_s": 50.27, "spool_full_travel_s": 0.1}, 0.0),
     ("pole 50.27 rad/s, 20 ms before the valve", {"pole_rad_s": 50.27}, 0.02),
 )
@@ -90,10 +92,10 @@ def open_loop(plant: dict, latency_s: float) -> tuple[float, float]:
 
 def valve_path_lags(thesis: dict[str, float]) -> None:
     print("a lag in the valve's path: the open-loop step fit's pole and the sweep's corner [rad/s] "
-          "(thesis 23.78 and 50.27), and the 1 rev step overshoots")  # fmt: skip
+          f"(thesis 23.78 and 50.27), and the overshoots of the {STEP_REV:g} rev step")  # fmt: skip
     for label, plant, latency_s in VALVE_PATH_LAGS:
         pole, corner = open_loop(plant, latency_s)
-        o = {n: overshoot(n, 1.0, latency_s, plant=plant) for n in thesis}
+        o = {n: overshoot(n, STEP_REV, latency_s, plant=plant) for n in thesis}
         cells = ", ".join(f"{n} {v / thesis[n]:.2f} ×" for n, v in o.items())
         print(f"  {label}: pole {pole:.1f}, corner {corner:.1f}; {cells}")
 
@@ -103,27 +105,30 @@ def main() -> None:
     print("overshoot [rev] per step height; thesis: " + ", ".join(f"{n} {t}" for n, t in thesis.items()))
     for h in HEIGHTS:
         cells = [f"{n} {overshoot(n, h):+.3f}" for n in thesis]
-        print(f"  {h:g} rev, no latency: " + ", ".join(cells) + f"; PID, integral alone clamped "
-              f"{overshoot('PID', h, anti_windup='integral_clamp'):+.3f}")  # fmt: skip
-    print("overshoot [rev] of a 1 rev step against the loop latency")
+        clamped = overshoot("PID", h, anti_windup="integral_clamp")
+        way = "down" if h < 0 else "up"
+        print(
+            f"  {abs(h):g} rev {way}, no latency: " + ", ".join(cells) + f"; PID, integral alone clamped {clamped:+.3f}"
+        )
+    print(f"overshoot [rev] of the {STEP_REV:g} rev step against the loop latency")
     fits = {}
     for ms in LATENCIES_MS:
-        o = {n: overshoot(n, 1.0, ms / 1e3) for n in thesis}
+        o = {n: overshoot(n, STEP_REV, ms / 1e3) for n in thesis}
         print(f"  {ms:2d} ms: " + ", ".join(f"{n} {v:+.4f} ({v / thesis[n]:.2f} ×)" for n, v in o.items()))
     for ms in range(15, 41):
-        logs = [math.log(max(overshoot(n, 1.0, ms / 1e3), 1e-6) / thesis[n]) for n in ("P", "PD")]
+        logs = [math.log(max(overshoot(n, STEP_REV, ms / 1e3), 1e-6) / thesis[n]) for n in ("P", "PD")]
         fits[ms] = math.sqrt(sum(x * x for x in logs) / 2)
     best = min(fits, key=fits.get)
-    lo, hi = min(HEIGHTS), max(HEIGHTS)
-    spans = {n: [overshoot(n, h, best / 1e3) for h in HEIGHTS] for n in thesis}
+    spans = {n: [overshoot(n, h, best / 1e3) for h in DOWN] for n in thesis}
     print(
         f"the latency that fits the P and PD overshoots: {best} ms (log-rms {fits[best]:.3f}); at it, over "
-        f"{lo:g}–{hi:g} rev: " + ", ".join(f"{n} {min(v):.4f}–{max(v):.4f}" for n, v in spans.items())
+        f"{min(map(abs, DOWN)):g}–{max(map(abs, DOWN)):g} rev down: "
+        + ", ".join(f"{n} {min(v):.4f}–{max(v):.4f}" for n, v in spans.items())
     )
-    print("overshoot [rev] of a 1 rev step against a slew limit on the command; tracking [rev] beside it")
+    print(f"overshoot [rev] of the {STEP_REV:g} rev step against a slew limit on the command; tracking [rev] beside it")
     sine = {"reference": "sine", "freq_hz": 0.1, "amplitude_rev": 2.0, "duration_s": 20.0, "score_from_s": 2.0}
     for slew in SLEWS_V_PER_S:
-        o = {n: overshoot(n, 1.0, slew=slew) for n in thesis}
+        o = {n: overshoot(n, STEP_REV, slew=slew) for n in thesis}
         cells = ", ".join(f"{n} {v:+.4f} ({v / thesis[n]:.2f} ×)" for n, v in o.items())
         track = ", ".join(
             f"{c} {name} {error(c, slew, **ref):.4f}"
@@ -133,7 +138,7 @@ def main() -> None:
         )  # fmt: skip
         print(f"  {'none' if slew is None else f'{slew:g} V/s'}: {cells}; {track}")
     # the ramp lags a reversal by the time it takes to cross the play (2h): without the play it does not
-    no_play = {n: overshoot(n, 1.0, slew=15.0, plant={"hysteresis_v": 0.0}) / t for n, t in thesis.items()}
+    no_play = {n: overshoot(n, STEP_REV, slew=15.0, plant={"hysteresis_v": 0.0}) / t for n, t in thesis.items()}
     print("  15 V/s with no play (h = 0): " + ", ".join(f"{n} {v:.2f} ×" for n, v in no_play.items()))
     valve_path_lags(thesis)
     print("the thesis PID tracking [rev], output range / integral alone clamped")

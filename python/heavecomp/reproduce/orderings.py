@@ -51,7 +51,7 @@ class Claim:
 
 #: why heavecomp's PD overshoots a step less than its PID
 STEP_ORDER = (
-    "Without the testbed's extra loop lag heavecomp's PD does not overshoot at all; with a latency of 29 ms "
+    "Without the testbed's extra loop lag heavecomp's PD does not overshoot at all; with a latency of 30 ms "
     "it overshoots as the testbed's did, and the order holds (docs/analysis/step_response.py)"
 )
 

@@ -76,9 +76,11 @@ def _t44_rows(m: dict[str, dict]) -> list[Row]:
 # --- §4.3.5, Fig. 4.10: the P, PD and PID step responses ---------------------------------------
 #: controller: (Ti [min], Td [min], the overshoot §4.3.5 gives for it [rev]), Kp = 8 throughout
 STEP_RESPONSES = {"P": (None, 0.0, 0.155), "PD": (None, 0.0005, 0.037), "PID": (0.005, 0.0005, 0.027)}
-#: the step's height [rev], **assumed**: Fig. 4.10 shows it, the text does not give it. The P and PD
-#: overshoots move by under 10 % over 0.5–2 rev, the PID's does not (docs/analysis/step_response.py)
-STEP_REV = 1.0
+#: the step [rev]. Downwards: Table 4.3's integrals of the error e = SP − PV (eq. 4.15) are all negative
+#: (−1.237, −1.176, −1.042), so the motor was behind a set-point that fell. Its height is **assumed**:
+#: Fig. 4.10 shows it, the text does not give it. Over 0.5–2 rev the P and PD overshoots barely move
+#: (0.047–0.056 and 0.000–0.001 rev), the PID's does (0.079 to 0.037) (docs/analysis/step_response.py)
+STEP_REV = -1.0
 STEP_AT_S = 1.0
 
 
@@ -99,10 +101,11 @@ def _step_runs(quick: bool) -> list[Run]:
 
 
 def step_overshoot(trace: dict[str, list[float]], height_rev: float = STEP_REV) -> float:
-    """How far past a step of `height_rev` at STEP_AT_S the motor goes [rev]: the largest position
-    after the step, less the step (negative when it never arrives)."""
-    after = [p for t, p in zip(trace["time_s"], trace["position_rev"]) if t >= STEP_AT_S]
-    return float(max(after)) - height_rev
+    """How far past a step of `height_rev` at STEP_AT_S (either sign) the motor goes [rev]: the furthest
+    position after the step in the step's direction, less the step (negative when it never arrives)."""
+    sign = 1.0 if height_rev > 0 else -1.0
+    past = [sign * (p - height_rev) for t, p in zip(trace["time_s"], trace["position_rev"]) if t >= STEP_AT_S]
+    return float(max(past))
 
 
 def _step_rows(m: dict[str, dict]) -> list[Row]:
@@ -166,15 +169,16 @@ LOADED_CHANGE = (
 LOOP_LAG = (
     "heavecomp's identified plant is eq. 3.3's TF with no delay, and on it the P and PD loops overshoot less "
     "than the testbed's: the testbed's loop had more lag. A latency between each sample and the valve command "
-    "of 29 ms reproduces both overshoots and costs the MPC's tracking rows more than it gains "
-    "(`heavecomp reproduce --testbed-latency-s 0.029`). That lag cannot have been in the valve's path (a "
-    "latency before the valve, or the spool's travel at a rate limit): ch. 3's open-loop step fit would have "
-    "seen it and found a pole of 9–13 rad/s, not eq. 3.3's 23.78 (docs/analysis/step_response.py; "
-    "docs/reproduce.md, 'The step responses of Fig. 4.10')"
+    "of 30 ms reproduces both overshoots, and the PID's with them (which it is not fitted on), but costs the "
+    "MPC's tracking rows more than it gains (`heavecomp reproduce --testbed-latency-s 0.03`). That lag cannot "
+    "have been in the valve's path (a latency before the valve, or the spool's travel at a rate limit): ch. 3's "
+    "open-loop step fit would have seen it and found a pole of 9–13 rad/s, not eq. 3.3's 23.78 "
+    "(docs/analysis/step_response.py; docs/reproduce.md, 'The step responses of Fig. 4.10')"
 )
 STEP_HEIGHT = (
-    "The step's height is assumed, and with the output range's correction of the integral the PID's overshoot "
-    "depends on it, as the P's and PD's do not (docs/analysis/step_response.py)"
+    "Without a loop latency the PID overshoots the testbed's by 1.4 ×, and by how much depends on the step's "
+    "height, which is assumed (0.079, 0.037 and 0.044 rev at 0.5, 1 and 2 rev down); with the 30 ms that fits "
+    "the P and PD it is within ±25 % (docs/analysis/step_response.py)"
 )
 CORNER_LAG = (
     "Not known: heavecomp's MPC with the ×0.1 model lags the set-point, so its error grows with the case's "
@@ -796,7 +800,8 @@ EXPERIMENTS: dict[str, Experiment] = {
         ),
         Experiment(
             "fig-4.10",
-            f"Step responses: P, PD and PID (Kp = 8), overshoot of a {STEP_REV:g} rev step",
+            f"Step responses: P, PD and PID (Kp = 8), overshoot of a {abs(STEP_REV):g} rev step "
+            f"{'down' if STEP_REV < 0 else 'up'}wards",
             "§4.3.5, Fig. 4.10, Table 4.3 (testbed)",
             _step_runs,
             _step_rows,
@@ -808,7 +813,8 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "twelve times as far as the testbed's did, where the testbed's PID overshot less than its PD "
                 "(docs/analysis/step_response.py). Table 4.3's "
                 "integrals of the error (−1.237, −1.176, −1.042) are not compared: they scale with the step and "
-                "the span integrated, which the thesis does not give."
+                "the span integrated, which the thesis does not give. Their sign, with e = SP − PV (eq. 4.15), "
+                "says the step was downwards, as it is run here."
             ],
         ),
         Experiment(
