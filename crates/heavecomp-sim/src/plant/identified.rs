@@ -97,6 +97,8 @@ impl Default for IdentifiedParams {
 pub struct IdentifiedPlant {
     p: IdentifiedParams,
     curve: Table,
+    /// The spool's largest speed [V/s]: 3 V / t_r, if its travel is rate-limited.
+    spool_rate_v_per_s: Option<f64>,
 }
 
 /// State of the identified plant.
@@ -181,9 +183,11 @@ impl IdentifiedPlant {
                 ),
             });
         }
+        let full_travel_v = units::VALVE_MAX_V - units::VALVE_NEUTRAL_V;
         Ok(Self {
             p: p.clone(),
             curve,
+            spool_rate_v_per_s: p.spool_full_travel_s.map(|t_r| full_travel_v / t_r),
         })
     }
 
@@ -231,12 +235,8 @@ impl Plant for IdentifiedPlant {
         } else if u < x.play_v - h {
             x.play_v = u + h;
         }
-        x.spool_v = match self.p.spool_full_travel_s {
-            Some(t_r) => {
-                let full_travel_v = units::VALVE_MAX_V - units::VALVE_NEUTRAL_V;
-                let max = full_travel_v / t_r * dt_s;
-                x.spool_v + (x.play_v - x.spool_v).clamp(-max, max)
-            }
+        x.spool_v = match self.spool_rate_v_per_s {
+            Some(rate) => x.spool_v + (x.play_v - x.spool_v).clamp(-rate * dt_s, rate * dt_s),
             None => x.play_v,
         };
         let w_ss = self.steady_velocity_rps(x.spool_v);
@@ -311,15 +311,6 @@ mod tests {
             "{filtered} vs {}",
             gain * raw
         );
-        let e = IdentifiedPlant::new(&IdentifiedParams {
-            spool_time_constant_s: Some(0.0),
-            ..Default::default()
-        })
-        .unwrap_err();
-        assert!(
-            e.to_string().starts_with("plant.spool_time_constant_s"),
-            "{e}"
-        );
     }
 
     #[test]
@@ -352,15 +343,6 @@ mod tests {
             );
         }
         assert!((x.spool_v - (8.2 + 0.33)).abs() < 1e-9, "{}", x.spool_v);
-        let e = IdentifiedPlant::new(&IdentifiedParams {
-            spool_full_travel_s: Some(f64::NAN),
-            ..Default::default()
-        })
-        .unwrap_err();
-        assert!(
-            e.to_string().starts_with("plant.spool_full_travel_s"),
-            "{e}"
-        );
     }
 
     #[test]
@@ -443,20 +425,39 @@ mod tests {
 
     #[test]
     fn bad_parameters_name_the_field() {
-        let e = IdentifiedPlant::new(&IdentifiedParams {
-            pole_rad_s: -3.0,
-            ..Default::default()
-        })
-        .unwrap_err();
+        let error = |p: IdentifiedParams| IdentifiedPlant::new(&p).unwrap_err().to_string();
         assert_eq!(
-            e.to_string(),
+            error(IdentifiedParams {
+                pole_rad_s: -3.0,
+                ..Default::default()
+            }),
             "plant.pole_rad_s = -3 is out of range: must be > 0"
         );
-        let e = IdentifiedPlant::new(&IdentifiedParams {
-            deadband_high_v: 5.9,
-            ..Default::default()
-        })
-        .unwrap_err();
-        assert!(e.to_string().starts_with("plant.deadband_high_v"));
+        for (p, field) in [
+            (
+                IdentifiedParams {
+                    deadband_high_v: 5.9,
+                    ..Default::default()
+                },
+                "plant.deadband_high_v",
+            ),
+            (
+                IdentifiedParams {
+                    spool_time_constant_s: Some(0.0),
+                    ..Default::default()
+                },
+                "plant.spool_time_constant_s",
+            ),
+            (
+                IdentifiedParams {
+                    spool_full_travel_s: Some(f64::NAN),
+                    ..Default::default()
+                },
+                "plant.spool_full_travel_s",
+            ),
+        ] {
+            let e = error(p);
+            assert!(e.starts_with(field), "{e}");
+        }
     }
 }
