@@ -10,11 +10,12 @@ import numpy as np
 import pytest
 from doc_quotes import check_scenarios_md_case_table, check_scenarios_md_pay_out
 from heavecomp import ConfigError, DataError
+from heavecomp.reproduce.assumptions import TESTBED_LATENCY_S
 from scipy.signal import welch
 
 # thesis testbed PID error std [rev] (§4.4.2; numbers.md)
 TESTBED_PID = {"benchmark": 0.01911, "a": 0.01704, "b": 0.07235, "c": 0.1528}
-A_PEAK_M = 1.724  # the calibrated scale of Test Case A (heavecomp_sim::cases::CaseParams::CALIBRATED)
+A_PEAK_M = 1.718  # the calibrated scale of Test Case A (heavecomp_sim::cases::CaseParams::CALIBRATED)
 
 
 def cli(*args: str) -> subprocess.CompletedProcess:
@@ -28,7 +29,7 @@ def _dominant_period_s(t, h):
 
 
 def test_exported_case_a_has_the_table_3_1_shape_at_the_derived_scale(tmp_path):
-    """Table 3.1 (±2.5 m, 7.5 s, 2.1 m/s) scaled to the calibrated 1.724 m peak: 7.5 s, 1.45 m/s."""
+    """Table 3.1 (±2.5 m, 7.5 s, 2.1 m/s) scaled to the calibrated 1.718 m peak: 7.5 s, 1.45 m/s."""
     out = tmp_path / "a.csv"
     p = cli("scenario", "export", "--reference", "case", "--case", "a", "--out", str(out))
     assert p.returncode == 0, p.stderr
@@ -68,6 +69,15 @@ def test_pid_on_reconstructed_cases_is_within_30_percent_of_the_testbed(pid_on_c
     m = pid_on_cases[case]
     assert m.score_from_s == 120.0 and m.score_to_s == (215.0 if case == "benchmark" else 240.0)
     assert abs(m.error_std_rev / TESTBED_PID[case] - 1) < 0.30, (case, m.error_std_rev)
+
+
+@pytest.mark.parametrize("case", sorted(TESTBED_PID))
+def test_the_cases_are_calibrated_on_the_reproductions_testbed(case):
+    """The amplitudes are bisected (examples/calibrate_cases.rs) until the thesis PID on the identified
+    plant with the testbed's loop latency gives the testbed PID's error; a case or plant change that
+    moves it fails here until they are re-derived."""
+    m = heavecomp.run(controller="pid", reference="case", case=case, command_delay_s=TESTBED_LATENCY_S).metrics
+    assert abs(m.error_std_rev / TESTBED_PID[case] - 1) < 0.005, (case, m.error_std_rev)
 
 
 def test_mpc_beats_pid_on_every_case_and_b_c_hurt_pid_most(pid_on_cases):

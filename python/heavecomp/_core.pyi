@@ -46,6 +46,7 @@ TRACE_COLUMNS: list[tuple[str, str, str]]
 STATUS_NAMES: list[tuple[int, str]]
 M_PER_REV: float
 DRUM_DIAMETER_M: float
+TESTBED_LATENCY_S: float
 
 class HeavecompError(Exception):
     """Base class of every heavecomp error."""

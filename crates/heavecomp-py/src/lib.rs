@@ -715,6 +715,10 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("M_PER_REV", M_PER_REV)?;
     m.add("DRUM_DIAMETER_M", heavecomp_core::units::DRUM_DIAMETER_M)?;
     m.add(
+        "TESTBED_LATENCY_S",
+        heavecomp_sim::plant::identified::TESTBED_LATENCY_S,
+    )?;
+    m.add(
         "BEST_SPACE",
         pythonize::pythonize(py, &heavecomp_core::best::SPACE)?,
     )?;

@@ -1,14 +1,15 @@
 //! Calibrates the free amplitudes of the reconstructed thesis cases ([`CaseParams`]) so that the
-//! thesis PID on the identified plant gives the testbed PID's tracking error (§4.4.2): Benchmark
-//! 0.01911, A 0.01704, B 0.07235, C 0.1528 rev. A first (B and C contain it), then the others; each
-//! amplitude by bisection (the error grows monotonically with it). It also prints what Table 3.1's
-//! full scale (2.5 m peak) would give. An optional argument is a loop latency [s] (`command_delay_s`)
-//! to calibrate with: the constants in use were bisected without one, before the testbed's 30 ms was
-//! identified (docs/reproduce.md).
+//! thesis PID on the reproduction's testbed (the identified plant with its loop latency,
+//! [`TESTBED_LATENCY_S`]) gives the testbed PID's tracking error (§4.4.2): Benchmark 0.01911, A
+//! 0.01704, B 0.07235, C 0.1528 rev. A first (B and C contain it), then the others; each amplitude by
+//! bisection (the error grows monotonically with it). It also prints what Table 3.1's full scale
+//! (2.5 m peak) would give. An optional argument is another loop latency [s] to calibrate with (0:
+//! none, as the constants were before the latency was identified).
 //! `cargo run --release -p heavecomp-sim --example calibrate_cases [-- LATENCY_S]`
 use heavecomp_core::pid::PidConfig;
 use heavecomp_core::pipeline::ControllerConfig;
 use heavecomp_sim::cases::{CaseParams, ThesisCase};
+use heavecomp_sim::plant::identified::TESTBED_LATENCY_S;
 use heavecomp_sim::reference::ReferenceConfig;
 use heavecomp_sim::{run, Scenario};
 
@@ -54,7 +55,7 @@ fn bisect(
 
 fn main() {
     let latency_s = match std::env::args().nth(1) {
-        None => 0.0,
+        None => TESTBED_LATENCY_S,
         Some(a) => a
             .parse::<f64>()
             .ok()

@@ -1,14 +1,15 @@
 //! Reconstructions of the thesis's test cases (§4.3.2, Fig. 4.6). The originals — the Benchmark of
 //! Kuchler et al. (2011) and Rolls-Royce Canada's Test Cases A, B and C — are not public; these are
 //! built from what the thesis states about them, and each free parameter is calibrated once so that
-//! the thesis PID on the identified plant lands near the testbed PID's error (§4.4.2 and
+//! the thesis PID on the reproduction's testbed (the identified plant with the loop latency
+//! [`crate::plant::identified::TESTBED_LATENCY_S`]) lands on the testbed PID's error (§4.4.2 and
 //! numbers.md: Benchmark 0.0191, A 0.0170, B 0.0724, C 0.153 rev).
 //! `cargo run --release -p heavecomp-sim --example calibrate_cases` re-derives the calibrated
 //! constants ([`CaseParams::CALIBRATED`]); `tests/test_cases.py` checks the result.
 //!
 //! | case | thesis | built as |
 //! |---|---|---|
-//! | A | RRC ship heave, 450 s, scored 120–240 s; the vessel of Table 3.1 (±2.5 m peak, 7.5 s peak period, 2.1 m/s peak velocity) | JONSWAP Tp = 7.5 s, γ = 3.3 through the small-vessel RAO, seed 9 — the first seed whose record, scaled to Table 3.1's 2.5 m peak, has its dominant period and peak velocity within 8 % of Table 3.1 (`examples/case_search.rs`) — then scaled to a 1.724 m peak by calibration: at Table 3.1's full scale the PID error is 0.0249 rev, 1.46× the testbed's, so the thesis's case must be the scaled version its figures show (peak 1.72 m, 7.5 s, peak velocity 1.45 m/s) |
+//! | A | RRC ship heave, 450 s, scored 120–240 s; the vessel of Table 3.1 (±2.5 m peak, 7.5 s peak period, 2.1 m/s peak velocity) | JONSWAP Tp = 7.5 s, γ = 3.3 through the small-vessel RAO, seed 9 — the first seed whose record, scaled to Table 3.1's 2.5 m peak, has its dominant period and peak velocity within 8 % of Table 3.1 (`examples/case_search.rs`) — then scaled to a 1.718 m peak by calibration: at Table 3.1's full scale the PID error is 0.0250 rev, 1.47× the testbed's, so the thesis's case must be the scaled version its figures show (peak 1.72 m, 7.5 s, peak velocity 1.45 m/s) |
 //! | Benchmark | Kuchler et al. data, 215 s, "relatively low frequency smooth motions" comparable to A, last 95 s scored | JONSWAP Tp = 9 s (**assumed**), seed 2011, peak scaled by calibration |
 //! | B | A + "a high frequency sine wave" | A + a 0.4 Hz sine (**frequency assumed**), amplitude by calibration |
 //! | C | A + a sine "of slowly modulating frequency", "of higher frequency than" B's, "small" | A + a chirp 0.5 → 0.8 Hz over 450 s (**assumed**), amplitude by calibration |
@@ -57,10 +58,10 @@ pub struct CaseParams {
 impl CaseParams {
     /// The values in use, from `examples/calibrate_cases.rs`.
     pub const CALIBRATED: CaseParams = CaseParams {
-        a_peak_m: 1.724,
-        benchmark_peak_m: 1.693,
-        b_amplitude_m: 0.477,
-        c_amplitude_m: 0.449,
+        a_peak_m: 1.718,
+        benchmark_peak_m: 1.684,
+        b_amplitude_m: 0.475,
+        c_amplitude_m: 0.433,
     };
 }
 /// Peak of the noisy variants' uniform noise [m] (§4.3.2: "0.05 peak amplitude").

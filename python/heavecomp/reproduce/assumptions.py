@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass, field
 from typing import Any
 
+from heavecomp import _core
 from heavecomp.errors import ConfigError
 from heavecomp.reproduce.experiment import THESIS_MPC
 
@@ -32,13 +33,9 @@ from heavecomp.reproduce.experiment import THESIS_MPC
 THESIS_MODES = 3
 THESIS_PREDICTOR = {"kind": "harmonic", "modes": THESIS_MODES}
 
-#: the testbed's loop latency [s]: the delay between the controller's sample and its valve command on
-#: the myRIO (§4.3 gives the 50 ms sample, not when in it the valve was written). **Identified from
-#: Fig. 4.10** (§4.3.5): the P and PD overshoots (0.155, 0.037 rev) need it, and 30 ms fits both, so
-#: those two rows calibrate it; the PID's overshoot, which it was not fitted on, validates it. It is in
-#: the closed loop only: the same lag in the valve's path would have taken ch. 3's open-loop step fit
-#: to a pole of about 13 rad/s, not eq. 3.3's 23.78 (docs/analysis/step_response.py)
-TESTBED_LATENCY_S = 0.03
+#: the testbed's loop latency [s], identified from Fig. 4.10's P and PD overshoots (the delay between
+#: the controller's sample and its valve command; heavecomp-sim's identified.rs says how)
+TESTBED_LATENCY_S: float = _core.TESTBED_LATENCY_S
 
 
 @dataclass(frozen=True)

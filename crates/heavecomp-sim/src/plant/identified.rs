@@ -29,6 +29,17 @@ use heavecomp_core::valve::curve::THESIS_POSITIVE_CURVE;
 use heavecomp_core::valve::Table;
 use serde::{Deserialize, Serialize};
 
+/// The testbed's loop latency [s]: the delay between the controller's sample and its valve command
+/// on the myRIO (§4.3 gives the 50 ms sample, not when in it the valve was written). It is not part of
+/// the plant: a run applies it as its `command_delay_s`. **Identified from Fig. 4.10** (§4.3.5): the P
+/// and PD overshoots (0.155, 0.037 rev) need it, and 30 ms fits both, so those two rows calibrate it;
+/// the PID's overshoot, which it was not fitted on, validates it. It is in the closed loop only: the
+/// same lag in the valve's path would have taken ch. 3's open-loop step fit to a pole of about
+/// 13 rad/s, not eq. 3.3's 23.78 (docs/analysis/step_response.py). The reproduction runs every
+/// closed-loop testbed run with it, and the reconstructed cases are calibrated with it
+/// (`examples/calibrate_cases.rs`).
+pub const TESTBED_LATENCY_S: f64 = 0.03;
+
 /// Parameters of the identified plant.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
