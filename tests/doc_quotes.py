@@ -321,7 +321,9 @@ def check_prediction_md_mpc_table() -> None:
 
 
 def check_scenarios_md_case_table() -> None:
-    """docs/scenarios.md's reconstructed cases: the PID and the MPC (eq. 4.1 as written, exact preview)."""
+    """docs/scenarios.md's reconstructed cases: the PID and the MPC (eq. 4.1 as written, exact preview) on
+    the reproduction's testbed (the identified plant with its loop latency), on which the cases are
+    calibrated."""
     for doc_name, case, noise in (
         ("Benchmark", "benchmark", False),
         ("A", "a", False),
@@ -333,7 +335,8 @@ def check_scenarios_md_case_table() -> None:
         cells = _quoted("docs/scenarios.md", rf"\| {doc_name} \| ([\d.]+) \([\d.]+\) \| ([\d.]+) \(")
         for quoted, controller in zip(cells, ("pid", "mpc")):
             s = {"reference": {"kind": "case", "case": case, "noise": noise}, "controller": {"kind": controller}}
-            value = heavecomp.run_scenario({**s, "preview": "exact"}).metrics.error_std_rev
+            s |= {"preview": "exact", "command_delay_s": TESTBED_LATENCY_S}
+            value = heavecomp.run_scenario(s).metrics.error_std_rev
             assert _rounds_to(quoted, value), (doc_name, controller, quoted, value)
 
 

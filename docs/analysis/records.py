@@ -1,8 +1,7 @@
 """Helpers for the analysis scripts that rebuild a thesis case as a heave record: write it, run a
 controller on it over a scoring window on the testbed (the identified plant with its loop latency, as
-`heavecomp reproduce` runs it), and scale it until the thesis PID's error is the testbed's (the rule
-`calibrate_cases` applies to the reconstructed cases, on the identified plant without the latency,
-which was identified after them)."""
+`heavecomp reproduce` runs it), and scale it until the thesis PID's error there is the testbed's (the
+rule `calibrate_cases` applies to the reconstructed cases)."""
 
 from pathlib import Path
 
@@ -33,6 +32,6 @@ def calibrated(t: np.ndarray, shape: np.ndarray, path: Path, pid_target: float, 
     for _ in range(30):
         peak = 0.5 * (lo + hi)
         write(path, t, shape * peak)
-        lo, hi = (peak, hi) if on_record(path, PID, "exact", window, latency_s=0.0) < pid_target else (lo, peak)
+        lo, hi = (peak, hi) if on_record(path, PID, "exact", window) < pid_target else (lo, peak)
     write(path, t, shape * peak)
     return peak

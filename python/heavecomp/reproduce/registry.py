@@ -882,11 +882,11 @@ EXPERIMENTS: dict[str, Experiment] = {
             quick=True,
             notes=[
                 "The cases are reconstructions calibrated on the PID (docs/scenarios.md): the PID rows match by "
-                "construction, to within the loop latency's effect (the calibration ran without it: 1.00–1.04 ×)."
+                "construction."
             ],
             calibration={
                 "PID": "each case's amplitude is bisected until this PID's error equals the testbed's, on the "
-                "identified plant without the loop latency, which was identified after them (docs/scenarios.md)"
+                "identified plant with the testbed's loop latency (docs/scenarios.md)"
             },
         ),
         Experiment(
