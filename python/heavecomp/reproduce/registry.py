@@ -149,7 +149,7 @@ LATER_FREE_INPUTS = (
     "(Nc = 1) cannot fix it. Under the reproduction's reading (R on u) the held last input makes the plan "
     "lag, most with two or three free inputs (1.5 and 0.9 samples behind the Benchmark) and less with each "
     "one more (0.1 at Np 10, Nc 10): heavecomp's Nc = 3 rows are worse than the testbed's on A, its Nc ≥ 5 "
-    "rows up to 4 × better (0.25–1.07 ×), where the testbed's Nc ≥ 3 rows are flat (run at Nc = Np − 1, as "
+    "rows up to 4 × better (0.24–1.06 ×), where the testbed's Nc ≥ 3 rows are flat (run at Nc = Np − 1, as "
     "LabVIEW's MPC requires Nc < Np, the Nc = Np rows barely move); the reset-memory reading gives the "
     "table's shape but not its size (docs/analysis/mpc_weights.md, 'Table 4.2: what the later free inputs do')"
 )
@@ -941,9 +941,9 @@ EXPERIMENTS: dict[str, Experiment] = {
             misses={
                 r".*error increase at ×0.1": CORNER_LAG,
                 r"c: (lowest|highest) error|c: spread": "With the exact preview heavecomp's MPC tracks C better than "
-                "the testbed over the whole ×0.6–1.4 range (0.56–0.70 ×), and nearly as well at every corner: the "
-                "testbed's loop latency lowers C's error, most at the small corners (×0.6: 0.0406 → 0.0311 rev; ×1.4: "
-                "0.0322 → 0.0298), so the spread is 5 % with it, 26 % without it, against the testbed's 31 % "
+                "the testbed over the whole ×0.6–1.4 range (0.54–0.68 ×), and nearly as well at every corner: the "
+                "testbed's loop latency lowers C's error, most at the small corners (×0.6: 0.0392 → 0.0302 rev; ×1.4: "
+                "0.0311 → 0.0289), so the spread is 5 % with it, 26 % without it, against the testbed's 31 % "
                 "(docs/analysis/corner_scale.py)",
             },
             notes=[
