@@ -29,7 +29,7 @@ def _dominant_period_s(t, h):
 
 
 def test_exported_case_a_has_the_table_3_1_shape_at_the_derived_scale(tmp_path):
-    """Table 3.1 (±2.5 m, 7.5 s, 2.1 m/s) scaled to the calibrated 1.718 m peak: 7.5 s, 1.45 m/s."""
+    """Table 3.1 (±2.5 m, 7.5 s, 2.1 m/s) scaled to the calibrated 1.718 m peak: 7.5 s, 1.44 m/s."""
     out = tmp_path / "a.csv"
     p = cli("scenario", "export", "--reference", "case", "--case", "a", "--out", str(out))
     assert p.returncode == 0, p.stderr

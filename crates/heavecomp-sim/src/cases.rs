@@ -9,7 +9,7 @@
 //!
 //! | case | thesis | built as |
 //! |---|---|---|
-//! | A | RRC ship heave, 450 s, scored 120–240 s; the vessel of Table 3.1 (±2.5 m peak, 7.5 s peak period, 2.1 m/s peak velocity) | JONSWAP Tp = 7.5 s, γ = 3.3 through the small-vessel RAO, seed 9 — the first seed whose record, scaled to Table 3.1's 2.5 m peak, has its dominant period and peak velocity within 8 % of Table 3.1 (`examples/case_search.rs`) — then scaled to a 1.718 m peak by calibration: at Table 3.1's full scale the PID error is 0.0250 rev, 1.47× the testbed's, so the thesis's case must be the scaled version its figures show (peak 1.72 m, 7.5 s, peak velocity 1.45 m/s) |
+//! | A | RRC ship heave, 450 s, scored 120–240 s; the vessel of Table 3.1 (±2.5 m peak, 7.5 s peak period, 2.1 m/s peak velocity) | JONSWAP Tp = 7.5 s, γ = 3.3 through the small-vessel RAO, seed 9 — the first seed whose record, scaled to Table 3.1's 2.5 m peak, has its dominant period and peak velocity within 8 % of Table 3.1 (`examples/case_search.rs`) — then scaled to a 1.718 m peak by calibration: at Table 3.1's full scale the PID error is 0.0250 rev, 1.47× the testbed's, so the thesis's case must be the scaled version its figures show (peak 1.72 m, 7.5 s, peak velocity 1.44 m/s) |
 //! | Benchmark | Kuchler et al. data, 215 s, "relatively low frequency smooth motions" comparable to A, last 95 s scored | JONSWAP Tp = 9 s (**assumed**), seed 2011, peak scaled by calibration |
 //! | B | A + "a high frequency sine wave" | A + a 0.4 Hz sine (**frequency assumed**), amplitude by calibration |
 //! | C | A + a sine "of slowly modulating frequency", "of higher frequency than" B's, "small" | A + a chirp 0.5 → 0.8 Hz over 450 s (**assumed**), amplitude by calibration |
