@@ -24,6 +24,7 @@ __all__ = [
     "STATUS_NAMES",
     "M_PER_REV",
     "DRUM_DIAMETER_M",
+    "TESTBED_LATENCY_S",
     "BEST_SPACE",
     "payload_compensation",
     "drum_turns",
