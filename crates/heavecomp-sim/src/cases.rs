@@ -2,10 +2,10 @@
 //! Kuchler et al. (2011) and Rolls-Royce Canada's Test Cases A, B and C — are not public; these are
 //! built from what the thesis states about them, and each free parameter is calibrated once so that
 //! the thesis PID on the reproduction's testbed (the identified plant with the loop latency
-//! [`crate::plant::identified::TESTBED_LATENCY_S`]) lands on the testbed PID's error (§4.4.2 and
-//! numbers.md: Benchmark 0.0191, A 0.0170, B 0.0724, C 0.153 rev).
+//! [`crate::plant::identified::TESTBED_LATENCY_S`]) lands on the testbed PID's error (§4.4.2:
+//! Benchmark 0.0191, A 0.0170, B 0.0724, C 0.153 rev).
 //! `cargo run --release -p heavecomp-sim --example calibrate_cases` re-derives the calibrated
-//! constants ([`CaseParams::CALIBRATED`]); `tests/test_cases.py` checks the result.
+//! constants ([`CaseParams::CALIBRATED`]); `tests/test_scenarios.py` checks the result.
 //!
 //! | case | thesis | built as |
 //! |---|---|---|
