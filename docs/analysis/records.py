@@ -15,13 +15,11 @@ def write(path: Path, t: np.ndarray, h: np.ndarray) -> None:
     np.savetxt(path, np.column_stack([t, h]), delimiter=",", header="time_s,heave_m", comments="")
 
 
-def on_record(
-    path: Path, controller: dict, preview, window: tuple[float, float], latency_s: float = TESTBED_LATENCY_S
-) -> float:
-    """The error std [rev] of `controller` with `preview` on the record, scored over `window` [s], with
-    a loop latency of `latency_s` (default: the testbed's)."""
+def on_record(path: Path, controller: dict, preview, window: tuple[float, float]) -> float:
+    """The error std [rev] of `controller` with `preview` on the record, scored over `window` [s], on the
+    testbed (with its loop latency)."""
     s = heavecomp.scenario(reference="heave-file", heave_file=path, score_from_s=window[0], score_to_s=window[1])
-    run = {**s, "controller": controller, "preview": preview, "command_delay_s": latency_s}
+    run = {**s, "controller": controller, "preview": preview, "command_delay_s": TESTBED_LATENCY_S}
     return heavecomp.run_scenario(run).metrics.error_std_rev
 
 
