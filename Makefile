@@ -40,6 +40,7 @@ lint: setup
 	$(BIN)/python -m ruff format --check python tests docs
 	$(BIN)/python -m pip install -q mypy
 	$(BIN)/python -m mypy.stubtest heavecomp._core   # the extension's type stubs match it
+	$(BIN)/python -m mypy   # the package's annotations hold ([tool.mypy] in pyproject.toml)
 
 wheel: setup
 	rm -rf dist

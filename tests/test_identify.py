@@ -52,8 +52,9 @@ def test_cli_json_keys_and_errors(tmp_path):
     bad.write_text("time_s,volts\n0,6\n1,6\n")
     p = cli("identify", "--data", str(bad), "--experiment", "ramp")
     assert p.returncode == 1 and "missing column voltage_v" in p.stderr
-    p = cli("identify", "--data", str(bad), "--experiment", "step", "--deadband", "7,5")
-    assert p.returncode == 2 and "--deadband" in p.stderr
+    for edges in ("7,5", "5.4", "5.4,7.1,8", "x,7.1", "nan,7.1"):
+        p = cli("identify", "--data", str(bad), "--experiment", "step", "--deadband", edges)
+        assert p.returncode == 2 and f"--deadband {edges!r}" in p.stderr, (edges, p.stderr)
     with pytest.raises(DataError, match="needs a velocity_rps or position_rev column"):
         ok = tmp_path / "nov.csv"
         ok.write_text("time_s,voltage_v\n" + "".join(f"{k},6\n" for k in range(20)))

@@ -425,14 +425,15 @@ def run(base: dict[str, Any] | None = None, **options: Any) -> RunResult:
 
 def reference_series(
     base: dict[str, Any] | None = None, *, ts_s: float = 0.05, duration_s: float | None = None, **options: Any
-) -> dict[str, np.ndarray]:
+) -> dict[str, Any]:
     """The set-point a reference produces: ``time_s``, ``heave_m`` and ``reference_rev`` arrays at
-    ``ts_s`` over the duration (default: the reference's own length, else 20 s)."""
+    ``ts_s`` over the duration (default: the reference's own length, else 20 s), and
+    ``score_window_s``, the (from, to) span [s] a run of it is scored over."""
     s = scenario(base, **options)
     if "reference" not in s:
         raise ConfigError("reference_series needs a reference")
     duration = duration_s if duration_s is not None else s.get("duration_s")
-    out = _core.reference_series(s["reference"], ts_s, duration)
+    out: dict[str, Any] = _core.reference_series(s["reference"], ts_s, duration)
     resolved = _core.resolve_scenario({"reference": s["reference"], "duration_s": duration})
     out["score_window_s"] = (resolved["score_from_s"], resolved["score_to_s"])
     return out

@@ -13,7 +13,7 @@ import sys
 import tomllib
 from enum import Enum
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -150,7 +150,9 @@ def run(
         raise typer.Exit(code=3)
 
 
-MotionFormat = Enum("MotionFormat", {m: m for m in ("tss1", "psxn23")}, type=str)
+class MotionFormat(str, Enum):
+    tss1 = "tss1"
+    psxn23 = "psxn23"
 
 
 @app.command("rt-config")
@@ -161,7 +163,9 @@ def rt_config(
         Path | None,
         typer.Option(help="Also write the matching HIL plant's configuration (TOML): the plant, and the heave given."),
     ] = None,
-    motion_format: Annotated[MotionFormat, typer.Option(help="The motion sensor's message format.")] = "tss1",
+    motion_format: Annotated[
+        MotionFormat, typer.Option(help="The motion sensor's message format.")
+    ] = MotionFormat.tss1,
     mru_rate_hz: Annotated[
         float, typer.Option(help="The motion sensor's message rate [Hz] (the HIL plant sends at it).")
     ] = 200.0,
@@ -232,8 +236,18 @@ def scenario_export(
     typer.echo(f"wrote {len(series['time_s'])} samples to {out}", err=True)
 
 
-Method = Enum("Method", {m: m for m in (*_core.PREDICT_METHODS, "all")}, type=str)
-SpectrumWindow = Enum("SpectrumWindow", {w: w for w in ("rectangular", "hann")}, type=str)
+if TYPE_CHECKING:  # statically a str Enum; its members are the core's predictors and "all"
+
+    class Method(str, Enum):
+        all = "all"
+
+else:
+    Method = Enum("Method", {m: m for m in (*_core.PREDICT_METHODS, "all")}, type=str)
+
+
+class SpectrumWindow(str, Enum):
+    rectangular = "rectangular"
+    hann = "hann"
 
 
 @app.command()
@@ -283,10 +297,11 @@ def predict(
         from heavecomp.plots import check_figure_path
 
         check_figure_path(plot)
-    snapshot_at = warmup_s + 60.0 if plot else None
+    snapshot_at = warmup_s + 60.0  # the figure's snapshot of each prediction
     with progress("scoring", len(methods), enabled=not json_out) as advance:
         results = predict_record(
-            input_file, methods, horizons, rate_hz, warmup_s, duration_s, noise_peak_m, seed, snapshot_at, heave_sign,
+            input_file, methods, horizons, rate_hz, warmup_s, duration_s, noise_peak_m, seed,
+            snapshot_at if plot else None, heave_sign,
             progress=advance,
         )  # fmt: skip
     for r, m in zip(results, methods):
@@ -325,6 +340,17 @@ class Experiment(str, Enum):
     frequency = "frequency"
 
 
+def _deadband_edges(text: str) -> tuple[float, float]:
+    """--deadband LO,HI: the valve's deadband edges [V], either side of its 6 V neutral."""
+    try:
+        lo, hi = (float(x) for x in text.split(","))
+    except ValueError:
+        lo = hi = float("nan")
+    if not lo < 6.0 < hi:
+        raise typer.BadParameter(f"--deadband {text!r}: expected LO,HI with LO < 6 < HI volts")
+    return lo, hi
+
+
 @app.command()
 def identify(
     experiment: Annotated[Experiment, typer.Option(help="Identification experiment (thesis ch. 3).")],
@@ -357,18 +383,17 @@ def identify(
         raise typer.BadParameter("give --plant or --data, not both")
     if model_out is not None and experiment.value != "step":
         raise typer.BadParameter("--model-out needs --experiment step (the transfer function comes from the steps)")
-    if model_out is not None and data is not None and ramp_data is None:
-        raise typer.BadParameter("--model-out with --data needs --ramp-data RAMP.csv (for the deadband and gain table)")
-    edges = None
-    if deadband:
-        try:
-            edges = tuple(float(x) for x in deadband.split(","))
-            assert len(edges) == 2 and edges[0] < 6.0 < edges[1]
-        except (ValueError, AssertionError):
-            raise typer.BadParameter(f"--deadband {deadband!r}: expected LO,HI with LO < 6 < HI volts") from None
+    edges = _deadband_edges(deadband) if deadband else None
     name = plant.value if plant else "identified"
     if model_out is not None:
-        ramp_rec = ident.read_record(ramp_data) if data is not None else ident.plant_experiment("ramp", name)
+        if data is None:
+            ramp_rec = ident.plant_experiment("ramp", name)
+        elif ramp_data is not None:
+            ramp_rec = ident.read_record(ramp_data)
+        else:
+            raise typer.BadParameter(
+                "--model-out with --data needs --ramp-data RAMP.csv (for the deadband and gain table)"
+            )
         ramp = ident.identify_ramp(ramp_rec)
         edges = edges or (ramp["deadband_low_v"], ramp["deadband_high_v"])
     res = ident.identify(experiment.value, None if data else name, data, edges)
@@ -668,10 +693,11 @@ def main(argv: list[str] | None = None) -> None:
         print("heavecomp: interrupted", file=sys.stderr)
         sys.exit(130)
     except _CLICK_ERRORS as e:
+        message = e.format_message()  # type: ignore[attr-defined]  # both usage-error classes have it
         if type(e).__name__ == "NoArgsIsHelpError":
-            print(e.format_message())
+            print(message)
             sys.exit(0)
-        print(f"heavecomp: error: {e.format_message()}{_help_hint(e)}", file=sys.stderr)
+        print(f"heavecomp: error: {message}{_help_hint(e)}", file=sys.stderr)
         sys.exit(getattr(e, "exit_code", 2))
     except HeavecompError as e:
         print(f"heavecomp: error: {_option_names(e)}", file=sys.stderr)

@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from enum import Enum
 from functools import cache
 from pathlib import Path
-from typing import Annotated, Any
+from typing import TYPE_CHECKING, Annotated, Any
 
 import typer
 
@@ -22,12 +22,18 @@ from heavecomp import _core
 from heavecomp.api import CASES, CONTROLLERS, PLANTS, PREVIEWS, REFERENCES, WEIGHTINGS
 
 
-def _choices(name: str, values: tuple[str, ...]) -> type[Enum]:
+def _choices(name: str, values: tuple[str, ...]) -> Any:
+    """A str-valued Enum whose members are `values`, made at import (they are the Rust core's names)."""
     return Enum(name, {v: v for v in values}, type=str)
 
 
 Controller = _choices("Controller", CONTROLLERS)
-PlantName = _choices("PlantName", PLANTS)
+if TYPE_CHECKING:  # an annotation of the CLI's; statically a str Enum, its members are PLANTS
+
+    class PlantName(str, Enum): ...
+
+else:
+    PlantName = _choices("PlantName", PLANTS)
 Reference = _choices("Reference", REFERENCES)
 Case = _choices("Case", CASES)
 SpectrumName = _choices("SpectrumName", ("jonswap", "pm"))
@@ -522,7 +528,7 @@ def scenario_options(*names: str, exclude: tuple[str, ...] = ()) -> Callable[[Ca
             )
             for o in chosen
         ]
-        f.__signature__ = sig.replace(parameters=[*own, *extra])
+        f.__signature__ = sig.replace(parameters=[*own, *extra])  # type: ignore[attr-defined]  # typer reads it
         return f
 
     return add

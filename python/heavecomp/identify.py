@@ -231,11 +231,15 @@ def identify(
         raise ConfigError(f"experiment = {experiment!r} is not one of {', '.join(EXPERIMENTS)}")
     if data is not None:
         rec = read_record(data)
+        source = str(data)
+    elif plant is None:
+        raise ConfigError("identification needs a plant to run the experiment on or a record to read (data)")
     else:
         if experiment in ("step", "frequency") and edges is None:
             r = identify_ramp(plant_experiment("ramp", plant))
             edges = (r["deadband_low_v"], r["deadband_high_v"])
         rec = plant_experiment(experiment, plant, edges)
+        source = f"plant:{plant if isinstance(plant, str) else plant.get('kind')}"
     if experiment == "ramp":
         out = identify_ramp(rec)
     elif experiment == "step":
@@ -245,7 +249,6 @@ def identify(
         out["deadband_v"] = list(edges)
     else:
         out = identify_frequency(rec)
-    source = str(data) if data else f"plant:{plant if isinstance(plant, str) else plant.get('kind')}"
     return {"experiment": experiment, "source": source, **out}
 
 

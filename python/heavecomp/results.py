@@ -5,7 +5,7 @@ from __future__ import annotations
 import csv
 from dataclasses import asdict, dataclass, field, fields, make_dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 import numpy as np
 
@@ -17,6 +17,11 @@ STATUS_NAMES: dict[int, str] = dict(_core.STATUS_NAMES)
 
 
 class _TraceMethods:
+    if TYPE_CHECKING:  # the columns are made at import time from Rust's list (below)
+        __dataclass_fields__: ClassVar[dict[str, Any]]
+
+        def __getattr__(self, name: str) -> np.ndarray: ...
+
     @property
     def error_m(self) -> np.ndarray:
         """Tracking error in metres of heave."""
@@ -43,14 +48,19 @@ def _trace_doc() -> str:
     return f"One row per controller sample, a NumPy array per column (heavecomp_sim::trace::COLUMNS):\n\n{rows}\n"
 
 
-# the columns are Rust's (heavecomp_sim::trace::COLUMNS), listed here from there
-Trace = make_dataclass(
-    "Trace",
-    [(name, np.ndarray) for name, _, _ in _core.TRACE_COLUMNS],
-    bases=(_TraceMethods,),
-    frozen=True,
-    namespace={"__doc__": _trace_doc(), "__module__": __name__},
-)
+if TYPE_CHECKING:
+
+    class Trace(_TraceMethods):
+        def __init__(self, **columns: np.ndarray) -> None: ...
+
+else:  # the columns are Rust's (heavecomp_sim::trace::COLUMNS), listed here from there
+    Trace = make_dataclass(
+        "Trace",
+        [(name, np.ndarray) for name, _, _ in _core.TRACE_COLUMNS],
+        bases=(_TraceMethods,),
+        frozen=True,
+        namespace={"__doc__": _trace_doc(), "__module__": __name__},
+    )
 
 
 @dataclass(frozen=True)
@@ -242,6 +252,6 @@ def _hydraulics(d: dict[str, Any]) -> HydraulicReport:
     return HydraulicReport(**d)
 
 
-def _num(v: Any) -> float:
+def _num(v: Any) -> Any:
     """Rust serialises NaN as None; bring it back as NaN."""
     return float("nan") if v is None else v

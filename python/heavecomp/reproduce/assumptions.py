@@ -99,10 +99,13 @@ class Assumptions:
             s["controller"] = {**c, **self.mpc}
         p = s.get("preview")
         predicted = p.get("predicted") if isinstance(p, dict) else None
-        thesis_predictor = (
-            isinstance(predicted, dict) and predicted.get("kind") == "harmonic" and "gain" not in predicted
-        )
-        if self.predictor and thesis_predictor:
+        if (
+            self.predictor
+            and isinstance(p, dict)
+            and isinstance(predicted, dict)
+            and predicted.get("kind") == "harmonic"
+            and "gain" not in predicted  # the thesis's predictor, not heavecomp's own harmonic
+        ):
             s["preview"] = {**p, "predicted": {**predicted, **self.predictor}}
         plant = s.get("plant") or {"kind": "identified"}
         plant = plant if isinstance(plant, dict) else {"kind": plant}

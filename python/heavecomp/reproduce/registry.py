@@ -487,10 +487,10 @@ def _loaded_runs(quick: bool) -> list[Run]:
 #: §5.5.2–5.5.5, the simulator loaded (CBV) on the test cases: the change from the unloaded error the
 #: thesis gives per case, for the MPC and for the PID (C's MPC has none), and the MPC's loaded error:
 #: A's is given, the Benchmark's and B's are §5.4's unloaded error plus their change
-LOADED_CASES_MPC_DELTA = {"benchmark": 0.0022, "a": 0.0026, "b": 0.01056, "c": None}
+LOADED_CASES_MPC_DELTA: dict[str, float | None] = {"benchmark": 0.0022, "a": 0.0026, "b": 0.01056, "c": None}
 LOADED_CASES_PID_DELTA = {"benchmark": 0.0003, "a": 0.00036, "b": 0.00229, "c": 0.0011}
 LOADED_CASES_MPC = {
-    **{c: SIM_CASES[c][0] + LOADED_CASES_MPC_DELTA[c] for c in ("benchmark", "b")},
+    **{c: SIM_CASES[c][0] + d for c in ("benchmark", "b") if (d := LOADED_CASES_MPC_DELTA[c]) is not None},
     "a": 0.02389,
     "c": None,
 }

@@ -367,7 +367,7 @@ def _summary(results: dict[str, Any], exps) -> list[str]:
     out += _orderings(results.get("orderings") or [])
     b = led["beyond"]
     if b["total"]:
-        per = {}
+        per: dict[str, tuple[int, int]] = {}
         for r in b["rows"]:
             met, total = per.get(r["experiment"], (0, 0))
             per[r["experiment"]] = (met + (r["ratio"] is not None and r["ratio"] <= r["target"]), total + 1)
