@@ -711,9 +711,10 @@ EXPERIMENTS: dict[str, Experiment] = {
             misses={
                 r"MPC [bc]$": SIMULATOR_PEAKS,
                 r"MPC c, t": ASSUMED_ADDED_SINE,
-                r"PID c$": "heavecomp's hydraulic plant gives the PID on C 1.07 × the testbed's error (0.1635 against "
-                "0.1528 rev), where the thesis's simulator gave 0.81 × (0.1234): this row compares with a simulator "
-                "that was itself 19 % off its testbed. " + ASSUMED_ADDED_SINE,
+                r"PID c$": "the thesis's simulator PID error on C (0.1234 rev) is over a span of Fig. 5.26 that §5.4.5 "
+                "does not state, over which the testbed's PID had 0.1191 (§5.4.5), 0.78 × its 0.1528 over chapter "
+                "4's scored window (§4.4.2); this row is over that whole window, where heavecomp's hydraulic plant "
+                "lands near the testbed's 0.1528. " + ASSUMED_ADDED_SINE,
             },
             figure="sines",
             quick=True,
