@@ -98,6 +98,9 @@ def _check_readme(res: dict, rows: dict) -> None:
     )
     noisy = _quoted("README.md", r"on the noisy cases \(([\d.]+)–([\d.]+) × MPC\)")
     assert noisy == _span(rows, rf"{load}, (a|b) \+ noise: best vs thesis MPC")
+    note = " ".join(res["experiments"]["best"]["notes"])  # the report's, from the registry
+    m = re.search(r"on every case but the noisy ones \(([\d.]+)–([\d.]+) × MPC\)", note)
+    assert m and m.groups() == noisy, "the best experiment's note quotes another range than this run's"
     profile = rf"{load}, (a|b) \+ noise: best, noisy-sensor profile, vs thesis MPC"
     said = _quoted(
         "README.md", r"([\d.]+)–([\d.]+) × MPC as the thesis scores it and ([\d.]+)–([\d.]+) × against the true heave"

@@ -775,7 +775,7 @@ EXPERIMENTS: dict[str, Experiment] = {
                 "recorded/tuned_default.toml): "
                 f"{_recorded_summary()}. Held out of the tuning: the 0.1 and 0.2 Hz sines, "
                 "the noisy cases, the seas of seeds 11 and 13, and every loaded case but A. It meets the "
-                "targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on every case but the noisy ones (0.67–0.95 × MPC). There no "
+                "targets (≤ 0.5 × MPC, ≤ 0.33 × PID) on every case but the noisy ones (0.66–0.94 × MPC). There no "
                 "controller can: the error is scored against the noisy set-point, so its variance is at least the "
                 "noise's, (0.05 m)²/3 = (0.0226 rev)², which is 0.69 × (A) and 0.52 × (B) the thesis MPC's error. "
                 "Against the true heave (the load's own motion; the 'against the true heave' rows) half the MPC's "
@@ -921,7 +921,7 @@ EXPERIMENTS: dict[str, Experiment] = {
             compute=_prediction_rows,
             calibration={
                 "thesis": "the thesis does not say how many modes its predictor used: 3 is the number that "
-                "reproduces these errors (1, 2, 3, 4 modes give 0.0082, 0.0086, 0.0121, 0.0148 rev clean)"
+                "reproduces these errors (1, 2, 3, 4 modes give 0.0082, 0.0086, 0.0120, 0.0148 rev clean)"
             },
             notes=[
                 "The thesis's metric, its 'average error' (§4.3.4) as the mean |error|, on its span (from 10 s "
