@@ -76,6 +76,11 @@ def _check_ledger(res: dict, html: str) -> None:
         assert ("why_not" in c) == (c["holds"] < c["of"]), c
         if "why_not" in c:
             assert c["why_not"] != "not known" and html_module.escape(c["why_not"]) in html, c
+        # and how far apart each broken pair of errors is (a tie reads as one)
+        for p in c["pairs"]:
+            smaller, larger = p["ours"]
+            if not p["holds"] and smaller > 0 and larger > 0:
+                assert f"({100 * (smaller / larger - 1):.1f} % apart)" in html, p
     led = res["ledger"]
     assert len(led["rows"]) == len(tagged) > 0
     for tag in ("calibration", "validation"):

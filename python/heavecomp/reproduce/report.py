@@ -421,6 +421,7 @@ def _orderings(claims: list[dict[str, Any]]) -> list[str]:
         thesis = "in words" if c["thesis_holds"] is None else f"{c['thesis_holds']} of {c['of']}"
         fails = "<br>".join(
             f"{html.escape(p['smaller'])} {_fmt(p['ours'][0])} ≥ {html.escape(p['larger'])} {_fmt(p['ours'][1])}"
+            + _apart(*p["ours"])
             for p in c["pairs"]
             if not p["holds"]
         )
@@ -434,6 +435,14 @@ def _orderings(claims: list[dict[str, Any]]) -> list[str]:
         )
     out.append("</table></details>")
     return out
+
+
+def _apart(smaller: float, larger: float) -> str:
+    """How far a broken pair's errors are apart, when both are errors (not differences of them): a
+    fraction of a per cent is a tie that the published ordering happens to fall on the wrong side of."""
+    if smaller > 0 and larger > 0:
+        return f" ({100 * (smaller / larger - 1):.1f} % apart)"
+    return ""
 
 
 LEGEND = (
