@@ -38,7 +38,7 @@ lint: setup
 	$(BIN)/python -m pip install -q ruff
 	$(BIN)/python -m ruff check python tests docs
 	$(BIN)/python -m ruff format --check python tests docs
-	$(BIN)/python -m pip install -q mypy
+	$(BIN)/python -m pip install -q "mypy>=2.5,<3"   # the series the annotations are checked with
 	$(BIN)/python -m mypy.stubtest heavecomp._core   # the extension's type stubs match it
 	$(BIN)/python -m mypy   # the package's annotations hold ([tool.mypy] in pyproject.toml)
 
